@@ -1,0 +1,49 @@
+# Mini-Cheetah-class quadruped, about 9 kg, 17/17/26 N·m joints (figures in tools/gen-quadruped-urdf).
+# Schema: config/robots/README.md
+name: pronk-m9
+urdf: m9.urdf
+
+# Leg order and, within each leg, joint order (hip to foot) define q_j.
+legs:
+  - {name: LF, joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_FOOT}
+  - {name: RF, joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_FOOT}
+  - {name: LH, joints: [LH_HAA, LH_HFE, LH_KFE], foot: LH_FOOT}
+  - {name: RH, joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_FOOT}
+
+nominal_stance:
+  base_height: 0.301
+  joint_positions:
+    LF: [0.0, 0.8, -1.6]
+    RF: [0.0, 0.8, -1.6]
+    LH: [0.0, 0.8, -1.6]
+    RH: [0.0, 0.8, -1.6]
+
+# The controller's limits: inside the URDF's hard limits.
+joint_limits:
+  LF_HAA: {position: [-0.9, 0.9], velocity: 40.0, effort: 17.0}
+  LF_HFE: {position: [-2.7, 2.7], velocity: 40.0, effort: 17.0}
+  LF_KFE: {position: [-2.6, -0.05], velocity: 25.8, effort: 26.0}
+  RF_HAA: {position: [-0.9, 0.9], velocity: 40.0, effort: 17.0}
+  RF_HFE: {position: [-2.7, 2.7], velocity: 40.0, effort: 17.0}
+  RF_KFE: {position: [-2.6, -0.05], velocity: 25.8, effort: 26.0}
+  LH_HAA: {position: [-0.9, 0.9], velocity: 40.0, effort: 17.0}
+  LH_HFE: {position: [-2.7, 2.7], velocity: 40.0, effort: 17.0}
+  LH_KFE: {position: [-2.6, -0.05], velocity: 25.8, effort: 26.0}
+  RH_HAA: {position: [-0.9, 0.9], velocity: 40.0, effort: 17.0}
+  RH_HFE: {position: [-2.7, 2.7], velocity: 40.0, effort: 17.0}
+  RH_KFE: {position: [-2.6, -0.05], velocity: 25.8, effort: 26.0}
+
+# One CAN bus per leg. joint angle = direction * (motor angle - zero_offset).
+motors:
+  LF_HAA: {bus: 0, id: 1, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  LF_HFE: {bus: 0, id: 2, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  LF_KFE: {bus: 0, id: 3, model: mini-cheetah-knee, direction: 1, zero_offset: 0.0}
+  RF_HAA: {bus: 1, id: 1, model: mini-cheetah, direction: -1, zero_offset: 0.0}
+  RF_HFE: {bus: 1, id: 2, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  RF_KFE: {bus: 1, id: 3, model: mini-cheetah-knee, direction: 1, zero_offset: 0.0}
+  LH_HAA: {bus: 2, id: 1, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  LH_HFE: {bus: 2, id: 2, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  LH_KFE: {bus: 2, id: 3, model: mini-cheetah-knee, direction: 1, zero_offset: 0.0}
+  RH_HAA: {bus: 3, id: 1, model: mini-cheetah, direction: -1, zero_offset: 0.0}
+  RH_HFE: {bus: 3, id: 2, model: mini-cheetah, direction: 1, zero_offset: 0.0}
+  RH_KFE: {bus: 3, id: 3, model: mini-cheetah-knee, direction: 1, zero_offset: 0.0}

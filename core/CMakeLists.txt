@@ -1,0 +1,15 @@
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# core/model: URDF + robot config -> floating-base model, kinematics and dynamics.
+add_library(pronk_model
+  model/algorithms.cpp
+  model/configuration.cpp
+  model/model.cpp
+  model/robot_config.cpp
+  model/urdf_loader.cpp)
+add_library(pronk::model ALIAS pronk_model)
+target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} yaml-cpp)
+pronk_target_warnings(pronk_model)

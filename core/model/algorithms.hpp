@@ -1,0 +1,60 @@
+// Free functions over (Model, Data): kinematics, Jacobians, CRBA, RNEA, CoM and centroidal
+// momentum. None allocates; each writes into the Data it is given. Output matrices passed in
+// must already have the documented size.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/model/data.hpp"
+#include "core/model/model.hpp"
+
+namespace pronk::model {
+
+using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+
+// How a frame's 6-D velocity [linear; angular] is expressed (Pinocchio's three choices).
+enum class ReferenceFrame {
+  kWorld,              // spatial velocity of the body, at the world origin, world axes
+  kLocal,              // twist of frame F at F's origin, F's axes
+  kLocalWorldAligned,  // velocity of F's origin and angular velocity, both in world axes
+};
+
+// Placements of all bodies and frames.
+void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q);
+// Placements, spatial velocities and the velocity-product accelerations (u̇ = 0, no gravity).
+void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u);
+
+// Joint-space inertia M (composite-rigid-body algorithm), gravity term g, CoM, J_CoM and the
+// centroidal momentum matrix A_G. Runs the placement pass itself.
+const Eigen::MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q);
+
+// Inverse dynamics τ = M(q) u̇ + h(q, u) (recursive Newton–Euler), into data.tau.
+const Eigen::VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u,
+                            const ConstVectorRef& u_dot);
+
+// h(q, u) = τ for u̇ = 0, into data.h.
+const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const ConstVectorRef& q,
+                                        const ConstVectorRef& u);
+
+// One pass for the control loop: kinematics with velocities, all frames, M, h, g, CoM, J_CoM, A_G.
+void computeAll(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u);
+
+// --- Frame queries; they read the last forwardKinematics/computeAll. ---
+
+// 6 × nu Jacobian of a frame: [v; ω] = J u.
+void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame rf, Eigen::Ref<Eigen::MatrixXd> J);
+// 3 × nu translational Jacobian in world axes: ṗ_WF = J u (rows 0–2 of kLocalWorldAligned).
+void frameTranslationJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<Eigen::MatrixXd> J);
+// Velocity of the frame, kLocalWorldAligned: [ṗ_WF; ω_WF].
+Vector6d frameVelocity(const Model& model, const Data& data, int frame);
+// J̇u of the frame, kLocalWorldAligned: the frame origin's classical acceleration and angular
+// acceleration for u̇ = 0, so that [p̈_WF; ω̇_WF] = J u̇ + J̇u. Needs the (q, u) kinematics.
+Vector6d frameDrift(const Model& model, const Data& data, int frame);
+
+// Centre of mass alone (placement pass plus a mass-weighted sum).
+Eigen::Vector3d centerOfMass(const Model& model, Data& data, const ConstVectorRef& q);
+
+// Kinetic energy ½ uᵀ M u computed body by body from the last velocity pass.
+double kineticEnergy(const Model& model, const Data& data);
+
+}  // namespace pronk::model

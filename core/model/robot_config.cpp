@@ -1,0 +1,258 @@
+#include "core/model/robot_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/common/error.hpp"
+#include "core/model/urdf_loader.hpp"
+
+namespace pronk::model {
+namespace {
+
+class ConfigReader {
+ public:
+  explicit ConfigReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(path_, (where.empty() ? "" : where + ": ") + what);
+  }
+
+  // Refuses keys the schema does not know, so a typo is an error and not a silent default.
+  void onlyKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> keys) const {
+    if (!node.IsMap()) fail(where, "must be a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
+        std::string known;
+        for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
+        fail(where, "unknown key '" + key + "' (known: " + known + ")");
+      }
+    }
+  }
+
+  YAML::Node require(const YAML::Node& node, const char* key, const std::string& where) const {
+    const YAML::Node child = node[key];
+    if (!child) fail(where, std::string("missing key '") + key + "'");
+    return child;
+  }
+
+  template <typename T>
+  T as(const YAML::Node& node, const std::string& where) const {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      std::ostringstream s;
+      s << "line " << node.Mark().line + 1 << ": cannot read this value as " << typeName<T>();
+      fail(where, s.str());
+    }
+  }
+
+  double finite(const YAML::Node& node, const std::string& where) const {
+    const double v = as<double>(node, where);
+    if (!std::isfinite(v)) fail(where, "must be a finite number");
+    return v;
+  }
+
+  double positive(const YAML::Node& node, const std::string& where) const {
+    const double v = finite(node, where);
+    if (!(v > 0.0)) fail(where, "must be > 0");
+    return v;
+  }
+
+ private:
+  template <typename T>
+  static const char* typeName() {
+    if constexpr (std::is_same_v<T, double>) return "a number";
+    if constexpr (std::is_same_v<T, int>) return "an integer";
+    if constexpr (std::is_same_v<T, std::string>) return "a string";
+    return "the expected type";
+  }
+
+  std::string path_;
+};
+
+// Every joint of the model named once, as keys of a mapping; returns the nodes in q_j order.
+std::vector<YAML::Node> perJoint(const ConfigReader& r, const YAML::Node& map, const std::string& where,
+                                 const Model& model) {
+  if (!map.IsMap()) r.fail(where, "must map each joint name to its entry");
+  std::vector<YAML::Node> out(model.nj);
+  for (const auto& kv : map) {
+    const std::string name = kv.first.as<std::string>();
+    const int k = model.jointIndex(name);
+    if (k < 0) r.fail(where, "'" + name + "' is not a joint of the robot");
+    out[k] = kv.second;
+  }
+  for (int k = 0; k < model.nj; ++k) {
+    if (!out[k]) r.fail(where, "no entry for joint '" + model.joint_names[k] + "'");
+  }
+  return out;
+}
+
+double footRadius(const ConfigReader& r, const Model& model, const Leg& leg) {
+  const std::string& foot = model.frames[leg.foot_frame].name;
+  for (const Collision& c : model.collisions) {
+    if (c.link == foot && c.shape == Collision::Shape::kSphere) return c.size.x();
+  }
+  r.fail("legs." + leg.name, "foot link '" + foot + "' has no sphere collision in the URDF");
+}
+
+}  // namespace
+
+Eigen::VectorXd Robot::nominalConfiguration() const {
+  Eigen::VectorXd q = model.neutralConfiguration();
+  q[2] = config.nominal_base_height;
+  q.tail(model.nj) = config.nominal_joints;
+  return q;
+}
+
+Robot loadRobot(const std::string& config_path) {
+  const ConfigReader r(config_path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(config_path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(config_path, "cannot open robot config");
+  } catch (const YAML::Exception& e) {
+    throw InputError(config_path, std::string("not valid YAML: ") + e.what());
+  }
+  r.onlyKeys(root, "", {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors"});
+
+  Robot robot;
+  RobotConfig& cfg = robot.config;
+  cfg.config_path = config_path;
+  cfg.name = r.as<std::string>(r.require(root, "name", ""), "name");
+  const std::filesystem::path urdf = r.as<std::string>(r.require(root, "urdf", ""), "urdf");
+  cfg.urdf_path = (urdf.is_absolute() ? urdf : std::filesystem::path(config_path).parent_path() / urdf).string();
+  if (!std::filesystem::is_regular_file(cfg.urdf_path)) r.fail("urdf", "no file '" + cfg.urdf_path + "'");
+
+  // Legs give the joint order: hip to foot, leg after leg.
+  const YAML::Node legs = r.require(root, "legs", "");
+  if (!legs.IsSequence() || legs.size() == 0) r.fail("legs", "must be a non-empty list");
+  std::vector<std::string> joint_order;
+  std::vector<std::string> foot_names;
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const std::string where = "legs[" + std::to_string(i) + "]";
+    r.onlyKeys(legs[i], where, {"name", "joints", "foot"});
+    Leg leg;
+    leg.name = r.as<std::string>(r.require(legs[i], "name", where), where + ".name");
+    for (const Leg& other : cfg.legs) {
+      if (other.name == leg.name) r.fail(where, "leg name '" + leg.name + "' is used twice");
+    }
+    const YAML::Node joints = r.require(legs[i], "joints", where);
+    if (!joints.IsSequence() || joints.size() == 0) r.fail(where + ".joints", "must be a non-empty list");
+    for (const auto& j : joints) joint_order.push_back(r.as<std::string>(j, where + ".joints"));
+    foot_names.push_back(r.as<std::string>(r.require(legs[i], "foot", where), where + ".foot"));
+    cfg.legs.push_back(leg);
+  }
+  // The URDF's own faults name the URDF; the config is named too, since its legs give the order.
+  try {
+    robot.model = loadUrdfFile(cfg.urdf_path, joint_order);
+  } catch (const InputError& e) {
+    r.fail("urdf", e.what());
+  }
+  const Model& model = robot.model;
+
+  std::size_t next_joint = 0;
+  for (std::size_t i = 0; i < cfg.legs.size(); ++i) {
+    Leg& leg = cfg.legs[i];
+    const std::string where = "legs." + leg.name;
+    for (std::size_t k = 0; k < legs[i]["joints"].size(); ++k) leg.joints.push_back(static_cast<int>(next_joint++));
+    leg.foot_frame = model.frameIndex(foot_names[i]);
+    if (leg.foot_frame < 0) r.fail(where, "foot frame '" + foot_names[i] + "' is not a link of the URDF");
+    // The leg's joints must all move the foot.
+    const std::vector<int>& chain = model.support[model.frames[leg.foot_frame].body];
+    for (int j : leg.joints) {
+      if (std::find(chain.begin(), chain.end(), model.joint_body[j]) == chain.end()) {
+        r.fail(where, "joint '" + model.joint_names[j] + "' does not move foot '" + foot_names[i] + "'");
+      }
+    }
+    const double radius = footRadius(r, model, leg);
+    if (i > 0 && std::abs(radius - cfg.foot_radius) > 1e-9) r.fail(where, "feet of different radii");
+    cfg.foot_radius = radius;
+  }
+
+  // Joint limits: the controller's, never wider than the URDF's.
+  const std::vector<YAML::Node> lim = perJoint(r, r.require(root, "joint_limits", ""), "joint_limits", model);
+  for (int k = 0; k < model.nj; ++k) {
+    const std::string where = "joint_limits." + model.joint_names[k];
+    r.onlyKeys(lim[k], where, {"position", "velocity", "effort"});
+    const YAML::Node pos = r.require(lim[k], "position", where);
+    if (!pos.IsSequence() || pos.size() != 2) r.fail(where + ".position", "must be [min, max]");
+    JointLimits jl;
+    jl.q_min = r.finite(pos[0], where + ".position");
+    jl.q_max = r.finite(pos[1], where + ".position");
+    jl.velocity = r.positive(r.require(lim[k], "velocity", where), where + ".velocity");
+    jl.effort = r.positive(r.require(lim[k], "effort", where), where + ".effort");
+    const JointLimits& u = model.limits[k];
+    if (!(jl.q_min < jl.q_max)) r.fail(where + ".position", "min must be below max");
+    if (jl.q_min < u.q_min - 1e-12 || jl.q_max > u.q_max + 1e-12) {
+      std::ostringstream s;
+      s << "[" << jl.q_min << ", " << jl.q_max << "] is outside the URDF's [" << u.q_min << ", " << u.q_max << "]";
+      r.fail(where + ".position", s.str());
+    }
+    if (jl.velocity > u.velocity + 1e-12) r.fail(where + ".velocity", "exceeds the URDF's limit");
+    if (jl.effort > u.effort + 1e-12) r.fail(where + ".effort", "exceeds the URDF's limit");
+    cfg.joint_limits.push_back(jl);
+  }
+
+  // Nominal stance.
+  const YAML::Node stance = r.require(root, "nominal_stance", "");
+  r.onlyKeys(stance, "nominal_stance", {"base_height", "joint_positions"});
+  cfg.nominal_base_height =
+      r.positive(r.require(stance, "base_height", "nominal_stance"), "nominal_stance.base_height");
+  const YAML::Node jp = r.require(stance, "joint_positions", "nominal_stance");
+  if (!jp.IsMap()) r.fail("nominal_stance.joint_positions", "must map each leg name to its joint angles");
+  cfg.nominal_joints = Eigen::VectorXd::Zero(model.nj);
+  for (const Leg& leg : cfg.legs) {
+    const std::string where = "nominal_stance.joint_positions." + leg.name;
+    const YAML::Node angles = jp[leg.name];
+    if (!angles || !angles.IsSequence() || angles.size() != leg.joints.size()) {
+      r.fail(where, "must list " + std::to_string(leg.joints.size()) + " joint angles");
+    }
+    for (std::size_t k = 0; k < leg.joints.size(); ++k) {
+      const int j = leg.joints[k];
+      const double a = r.finite(angles[k], where);
+      if (a < cfg.joint_limits[j].q_min || a > cfg.joint_limits[j].q_max) {
+        r.fail(where, "angle of '" + model.joint_names[j] + "' is outside its joint limits");
+      }
+      cfg.nominal_joints[j] = a;
+    }
+  }
+  for (const auto& kv : jp) {
+    const std::string name = kv.first.as<std::string>();
+    if (std::none_of(cfg.legs.begin(), cfg.legs.end(), [&](const Leg& l) { return l.name == name; })) {
+      r.fail("nominal_stance.joint_positions", "'" + name + "' is not a leg");
+    }
+  }
+
+  // Motor map.
+  const std::vector<YAML::Node> mot = perJoint(r, r.require(root, "motors", ""), "motors", model);
+  std::set<std::pair<int, int>> used;
+  for (int k = 0; k < model.nj; ++k) {
+    const std::string where = "motors." + model.joint_names[k];
+    r.onlyKeys(mot[k], where, {"bus", "id", "model", "direction", "zero_offset"});
+    MotorMapEntry m;
+    m.bus = r.as<int>(r.require(mot[k], "bus", where), where + ".bus");
+    m.id = r.as<int>(r.require(mot[k], "id", where), where + ".id");
+    m.model = r.as<std::string>(r.require(mot[k], "model", where), where + ".model");
+    m.direction = r.as<int>(r.require(mot[k], "direction", where), where + ".direction");
+    m.zero_offset = mot[k]["zero_offset"] ? r.finite(mot[k]["zero_offset"], where + ".zero_offset") : 0.0;
+    if (m.bus < 0 || m.bus > 15) r.fail(where + ".bus", "must be 0..15");
+    // MIT-mode replies carry the id in one byte; ids stay inside the 11-bit range below 0x80.
+    if (m.id < 1 || m.id > 127) r.fail(where + ".id", "must be 1..127");
+    if (m.model.empty()) r.fail(where + ".model", "must name an actuator model");
+    if (m.direction != 1 && m.direction != -1) r.fail(where + ".direction", "must be 1 or -1");
+    if (!used.insert({m.bus, m.id}).second) {
+      r.fail(where, "bus " + std::to_string(m.bus) + " id " + std::to_string(m.id) + " is used by another joint");
+    }
+    cfg.motors.push_back(m);
+  }
+  return robot;
+}
+
+}  // namespace pronk::model

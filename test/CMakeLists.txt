@@ -1,0 +1,55 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# Fixtures shared by tests and benchmarks: bundled robots, random trees, random states.
+add_library(pronk_test_support STATIC support/random_robot.cpp)
+target_include_directories(pronk_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_test_support PUBLIC pronk::model GTest::gtest)
+target_compile_definitions(pronk_test_support PRIVATE PRONK_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+pronk_target_warnings(pronk_test_support)
+
+# pronk_unit_test(<name> SOURCES ... LIBS ...): a gtest program whose cases are ctest tests
+# labelled `unit`.
+function(pronk_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  pronk_target_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS unit
+                       ENVIRONMENT "PRONK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# pronk_benchmark(<name> SOURCES ... LIBS ...): a Google Benchmark program; ctest runs it once,
+# briefly, under the label `bench` so that it cannot rot. Real figures: run it by hand.
+function(pronk_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  pronk_target_warnings(${name})
+  add_test(NAME ${name}.smoke COMMAND ${name} --benchmark_min_time=0.01)
+  set_tests_properties(${name}.smoke PROPERTIES LABELS bench
+                       ENVIRONMENT "PRONK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+pronk_unit_test(test_model
+  SOURCES unit/test_model_dynamics.cpp unit/test_model_kinematics.cpp unit/test_model_loading.cpp
+  LIBS pronk_test_support)
+pronk_unit_test(test_model_no_alloc
+  SOURCES unit/test_model_no_alloc.cpp support/alloc_counter.cpp
+  LIBS pronk_test_support)
+pronk_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS pronk_test_support)
+
+# The bundled URDFs pass urdfdom's own checker.
+find_program(CHECK_URDF check_urdf REQUIRED)
+foreach(robot a30 m9)
+  add_test(NAME check_urdf.${robot} COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/config/robots/${robot}.urdf)
+  set_tests_properties(check_urdf.${robot} PROPERTIES LABELS unit)
+endforeach()
+
+# pronk-model's JSON checked by an independent reader.
+add_test(NAME pronk_model_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronk_model_cli.py
+                                      $<TARGET_FILE:pronk-model> ${PROJECT_SOURCE_DIR}/config/robots)
+set_tests_properties(pronk_model_cli PROPERTIES LABELS unit)

@@ -1,0 +1,193 @@
+// Dynamics of the floating-base model, each checked against a computation that does not share
+// its code path: finite differences along the exponential map, energy and power identities,
+// closed forms.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "core/model/algorithms.hpp"
+#include "core/model/configuration.hpp"
+#include "core/model/urdf_loader.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::model {
+namespace {
+
+using test::propertyTestModels;
+using test::randomConfiguration;
+using test::randomVelocity;
+
+constexpr int kStates = 12;
+
+class Dynamics : public ::testing::TestWithParam<int> {
+ protected:
+  static const std::vector<test::NamedModel>& models() {
+    static const std::vector<test::NamedModel> m = propertyTestModels();
+    return m;
+  }
+  const Model& model() const { return models()[GetParam()].model; }
+};
+
+TEST_P(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
+  std::mt19937 rng(1);
+  Data data(model());
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::MatrixXd M = crba(model(), data, randomConfiguration(model(), rng));
+    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::LLT<Eigen::MatrixXd> llt(M);
+    ASSERT_EQ(llt.info(), Eigen::Success);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 0.0);
+    // Top-left block is the total mass times identity, whatever the state.
+    EXPECT_LT((M.topLeftCorner<3, 3>() - model().total_mass * Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  }
+}
+
+TEST_P(Dynamics, InverseDynamicsEqualsMassMatrixTimesAccelerationPlusNonlinearEffects) {
+  std::mt19937 rng(2);
+  Data data(model());
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(model(), rng);
+    const Eigen::VectorXd u = randomVelocity(model(), rng);
+    const Eigen::VectorXd u_dot = randomVelocity(model(), rng) * 3.0;
+    const Eigen::VectorXd tau = rnea(model(), data, q, u, u_dot);
+    computeAll(model(), data, q, u);
+    const Eigen::VectorXd expected = data.M * u_dot + data.h;
+    EXPECT_LT((tau - expected).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));
+    // nonlinearEffects alone agrees with the h of computeAll, and rnea with u̇ = 0 with both.
+    EXPECT_LT((nonlinearEffects(model(), data, q, u) - expected + data.M * u_dot).norm(), 1e-9);
+  }
+}
+
+// uᵀ(Ṁ − 2C)u = 0, with Cu = h − g (the part of h that is not gravity) and Ṁ from central
+// differences of M along q(t) = q ⊕ u t.
+TEST_P(Dynamics, MassMatrixDerivativeIdentity) {
+  std::mt19937 rng(3);
+  Data data(model());
+  Eigen::VectorXd qp(model().nq), qm(model().nq);
+  const double dt = 1e-6;
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(model(), rng);
+    const Eigen::VectorXd u = randomVelocity(model(), rng);
+    integrate(model(), q, u, dt, qp);
+    integrate(model(), q, u, -dt, qm);
+    const Eigen::MatrixXd Mp = crba(model(), data, qp);
+    const Eigen::MatrixXd Mm = crba(model(), data, qm);
+    const Eigen::MatrixXd M_dot = (Mp - Mm) / (2 * dt);
+    computeAll(model(), data, q, u);
+    const Eigen::VectorXd Cu = data.h - data.g;
+    const double lhs = u.dot(M_dot * u);
+    const double rhs = 2.0 * u.dot(Cu);
+    EXPECT_NEAR(lhs, rhs, 1e-5 * (1.0 + std::abs(rhs))) << "state " << s;
+  }
+}
+
+// The gravity term is the gradient of the potential: g = −m J_CoMᵀ g_W, and J_CoM is checked
+// against finite differences of the CoM in the kinematics tests.
+TEST_P(Dynamics, GravityTermIsGradientOfPotentialEnergy) {
+  std::mt19937 rng(4);
+  Data data(model());
+  for (int s = 0; s < kStates; ++s) {
+    crba(model(), data, randomConfiguration(model(), rng));
+    const Eigen::VectorXd expected = -model().total_mass * data.J_CoM.transpose() * model().gravity_W;
+    EXPECT_LT((data.g - expected).cwiseAbs().maxCoeff(), 1e-9);
+    // At zero velocity h is gravity alone.
+  }
+  const Eigen::VectorXd q = randomConfiguration(model(), rng);
+  computeAll(model(), data, q, Eigen::VectorXd::Zero(model().nu));
+  EXPECT_LT((data.h - data.g).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_P(Dynamics, KineticEnergyBodyByBodyEqualsHalfUMU) {
+  std::mt19937 rng(5);
+  Data data(model());
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(model(), rng);
+    const Eigen::VectorXd u = randomVelocity(model(), rng);
+    computeAll(model(), data, q, u);
+    EXPECT_NEAR(kineticEnergy(model(), data), 0.5 * u.dot(data.M * u), 1e-9);
+  }
+}
+
+// A_G u against the momentum summed over bodies, with each body's CoM velocity and angular
+// velocity taken from finite differences of its pose: no spatial algebra on this side.
+TEST_P(Dynamics, CentroidalMomentumMatchesSumOverBodies) {
+  std::mt19937 rng(6);
+  const Model& m = model();
+  Data data(m), dp(m), dm(m);
+  Eigen::VectorXd qp(m.nq), qm(m.nq);
+  const double dt = 1e-6;
+  for (int s = 0; s < 4; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(m, rng);
+    const Eigen::VectorXd u = randomVelocity(m, rng);
+    integrate(m, q, u, dt, qp);
+    integrate(m, q, u, -dt, qm);
+    forwardKinematics(m, dp, qp);
+    forwardKinematics(m, dm, qm);
+    computeAll(m, data, q, u);
+    Eigen::Vector3d P = Eigen::Vector3d::Zero(), L = Eigen::Vector3d::Zero();
+    for (int i = 0; i < m.nbodies(); ++i) {
+      const Inertia& in = m.inertia[i];
+      auto com = [&](const Data& d) { return Eigen::Vector3d(d.p_WA + d.p_AB[i] + d.R_WB[i] * in.p_BC); };
+      const Eigen::Vector3d v_c = (com(dp) - com(dm)) / (2 * dt);
+      const Eigen::AngleAxisd aa(dp.R_WB[i] * dm.R_WB[i].transpose());
+      const Eigen::Vector3d w = aa.angle() * aa.axis() / (2 * dt);
+      const Eigen::Matrix3d& R = data.R_WB[i];
+      P += in.mass * v_c;
+      L += R * in.I_C * R.transpose() * w + in.mass * (com(data) - data.p_WCoM).cross(v_c);
+    }
+    const Vector6d h_G = data.A_G * u;
+    EXPECT_LT((h_G.head<3>() - P).norm(), 1e-6 * (1.0 + P.norm()));
+    EXPECT_LT((h_G.tail<3>() - L).norm(), 1e-6 * (1.0 + L.norm()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, Dynamics, ::testing::Range(0, 4), test::propertyTestModelName);
+
+// A single free rigid body: h is gravity plus Euler's ω × Iω, M is blockdiag(m I, I_B).
+TEST(DynamicsClosedForm, FreeRigidBodyFollowsNewtonEuler) {
+  const std::string urdf =
+      "<robot name=\"brick\"><link name=\"brick\"><inertial><origin xyz=\"0 0 0\"/><mass value=\"2.5\"/>"
+      "<inertia ixx=\"0.3\" ixy=\"0.02\" ixz=\"-0.01\" iyy=\"0.5\" iyz=\"0.03\" "
+      "izz=\"0.6\"/></inertial></link></robot>";
+  const Model model = loadUrdfString(urdf, "brick");
+  ASSERT_EQ(model.nu, 6);
+  Eigen::Matrix3d I;
+  I << 0.3, 0.02, -0.01, 0.02, 0.5, 0.03, -0.01, 0.03, 0.6;
+  Data data(model);
+  Eigen::VectorXd q(7), u(6);
+  q << 1, 2, 3, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).coeffs();
+  u << 0.4, -0.3, 0.2, 1.5, -2.0, 0.7;
+  computeAll(model, data, q, u);
+  const Eigen::Vector3d w = u.tail<3>();
+  Eigen::VectorXd h(6);
+  h << 0, 0, 2.5 * 9.81, w.cross(I * w);
+  EXPECT_LT((data.h - h).norm(), 1e-12);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(6, 6);
+  M.topLeftCorner<3, 3>() = 2.5 * Eigen::Matrix3d::Identity();
+  M.bottomRightCorner<3, 3>() = I;
+  EXPECT_LT((data.M - M).norm(), 1e-12);
+}
+
+// A pendulum on a base held by the base's rows: M_jj about a hinge is I_axis + m d².
+TEST(DynamicsClosedForm, PendulumInertiaAboutHinge) {
+  const std::string urdf =
+      "<robot name=\"pendulum\"><link name=\"base\"><inertial><mass value=\"10\"/>"
+      "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"
+      "<link name=\"bob\"><inertial><origin xyz=\"0 0 -0.5\"/><mass value=\"2\"/>"
+      "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\" iyz=\"0\" izz=\"0.01\"/></inertial></link>"
+      "<joint name=\"hinge\" type=\"continuous\"><parent link=\"base\"/><child link=\"bob\"/>"
+      "<origin xyz=\"0.1 0 0\"/><axis xyz=\"0 1 0\"/></joint></robot>";
+  const Model model = loadUrdfString(urdf, "pendulum");
+  Data data(model);
+  Eigen::VectorXd q = model.neutralConfiguration();
+  q[7] = 0.3;
+  computeAll(model, data, q, Eigen::VectorXd::Zero(model.nu));
+  EXPECT_NEAR(data.M(6, 6), 0.02 + 2 * 0.25, 1e-12);
+  // Gravity torque about the hinge: m g d sin θ (positive rotation about y swings the bob to −x).
+  EXPECT_NEAR(data.g[6], 2 * 9.81 * 0.5 * std::sin(0.3), 1e-12);
+}
+
+}  // namespace
+}  // namespace pronk::model

@@ -1,0 +1,255 @@
+// Building models from URDF and robot configs: what is merged and ordered how, the bundled
+// robots' physical figures, and every error path (one InputError naming the file and the fault).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "core/common/error.hpp"
+#include "core/model/algorithms.hpp"
+#include "core/model/robot_config.hpp"
+#include "core/model/urdf_loader.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::model {
+namespace {
+
+// Runs f, expects an InputError whose message contains every fragment.
+template <typename F>
+void expectInputError(F&& f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no error raised";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const std::string& frag : fragments) EXPECT_NE(msg.find(frag), std::string::npos) << msg;
+  }
+}
+
+const char* kLinkBase =
+    "<link name=\"base\"><inertial><mass value=\"5\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+    "iyz=\"0\" izz=\"0.1\"/></inertial></link>";
+
+std::string robotWith(const std::string& body) {
+  return std::string("<robot name=\"r\">") + kLinkBase + body + "</robot>";
+}
+
+std::string inertial(const std::string& mass, const std::string& diag) {
+  return "<inertial><mass value=\"" + mass + "\"/><inertia ixx=\"" + diag + "\" ixy=\"0\" ixz=\"0\" iyy=\"" + diag +
+         "\" iyz=\"0\" izz=\"" + diag + "\"/></inertial>";
+}
+
+std::string hinge(const std::string& name, const std::string& child, const std::string& axis = "0 1 0",
+                  const std::string& type = "revolute") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"base\"/><child link=\"" + child +
+         "\"/><axis xyz=\"" + axis + "\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"5\"/></joint>";
+}
+
+TEST(UrdfLoading, BundledRobotsHaveTheirPublishedSizes) {
+  const Robot a30 = loadRobot(test::robotConfigPath("a30"));
+  const Robot m9 = loadRobot(test::robotConfigPath("m9"));
+  EXPECT_EQ(a30.model.nj, 12);
+  EXPECT_EQ(m9.model.nj, 12);
+  EXPECT_NEAR(a30.model.total_mass, 30.0, 1.0);
+  EXPECT_NEAR(m9.model.total_mass, 9.0, 0.5);
+  EXPECT_DOUBLE_EQ(a30.config.joint_limits[a30.model.jointIndex("LF_KFE")].effort, 40.0);
+  EXPECT_DOUBLE_EQ(m9.config.joint_limits[m9.model.jointIndex("LF_HFE")].effort, 17.0);
+  EXPECT_DOUBLE_EQ(m9.config.joint_limits[m9.model.jointIndex("LF_KFE")].effort, 26.0);
+  EXPECT_EQ(a30.config.legs.size(), 4u);
+  // Merged bodies: base + 3 per leg; the feet are frames on the shanks.
+  EXPECT_EQ(a30.model.nbodies(), 13);
+  EXPECT_EQ(a30.model.frames[a30.config.legs[0].foot_frame].body, a30.model.joint_body[2]);
+  for (const Robot* r : {&a30, &m9}) {
+    for (const Inertia& in : r->model.inertia) {
+      const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.I_C).eigenvalues();
+      EXPECT_GT(l.minCoeff(), 0.0);
+      EXPECT_GE(l[0] + l[1], l[2]);
+    }
+    // Joint order = legs in order, hip to foot.
+    EXPECT_EQ(r->model.joint_names[0], "LF_HAA");
+    EXPECT_EQ(r->model.joint_names[5], "RF_KFE");
+    EXPECT_EQ(r->config.motors[3].bus, 1);
+  }
+  EXPECT_DOUBLE_EQ(a30.config.foot_radius, 0.03);
+  EXPECT_DOUBLE_EQ(m9.config.foot_radius, 0.02);
+}
+
+// A link split in two through a fixed joint is the same body as the link with the summed
+// mass properties, computed here by hand (parallel axis theorem).
+TEST(UrdfLoading, FixedJointsMergeMassProperties) {
+  const std::string split = robotWith(
+      "<link name=\"arm\"><inertial><origin xyz=\"0 0 -0.1\"/><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" "
+      "ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>"
+      "<link name=\"tip\"><inertial><mass value=\"3\"/><inertia ixx=\"0.02\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\" "
+      "iyz=\"0\" izz=\"0.02\"/></inertial></link>" +
+      hinge("j", "arm") +
+      "<joint name=\"tip_fixed\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip\"/>"
+      "<origin xyz=\"0 0 -0.5\" rpy=\"0 0.3 0\"/></joint>");
+  const Model m = loadUrdfString(split, "split");
+  ASSERT_EQ(m.nbodies(), 2);
+  const Inertia& in = m.inertia[1];
+  EXPECT_DOUBLE_EQ(in.mass, 4.0);
+  EXPECT_NEAR(in.p_BC.z(), (1 * -0.1 + 3 * -0.5) / 4.0, 1e-14);
+  // About the merged CoM at z = −0.4: arm 0.3 below... arm at −0.1 (d = 0.3), tip at −0.5 (d = 0.1).
+  EXPECT_NEAR(in.I_C(0, 0), 0.01 + 1 * 0.09 + 0.02 + 3 * 0.01, 1e-14);
+  EXPECT_NEAR(in.I_C(2, 2), 0.03, 1e-14);
+  const int tip = m.frameIndex("tip");
+  ASSERT_GE(tip, 0);
+  EXPECT_EQ(m.frames[tip].body, 1);
+  EXPECT_NEAR(m.frames[tip].p_BF.z(), -0.5, 1e-15);
+}
+
+// Reordering the joints permutes M and nothing else.
+TEST(UrdfLoading, JointOrderPermutesCoordinates) {
+  std::mt19937 rng(3);
+  const std::string urdf = test::randomTreeUrdf(rng, 6);
+  const Model tree = loadUrdfString(urdf, "tree");
+  std::vector<std::string> reversed(tree.joint_names.rbegin(), tree.joint_names.rend());
+  const Model rev = loadUrdfString(urdf, "tree", reversed);
+  Data dt(tree), dr(rev);
+  Eigen::VectorXd q = test::randomConfiguration(tree, rng);
+  Eigen::VectorXd q_rev = q;
+  q_rev.tail(6) = q.tail(6).reverse();
+  crba(tree, dt, q);
+  crba(rev, dr, q_rev);
+  Eigen::PermutationMatrix<Eigen::Dynamic> P(12);
+  for (int i = 0; i < 6; ++i) P.indices()[i] = i;
+  for (int k = 0; k < 6; ++k) P.indices()[6 + k] = 6 + (5 - k);
+  const Eigen::MatrixXd expected = P * dt.M * P.transpose();
+  EXPECT_LT((dr.M - expected).norm(), 1e-12);
+}
+
+TEST(UrdfLoading, ErrorsNameTheSourceAndTheFault) {
+  expectInputError([] { loadUrdfFile("/nonexistent/robot.urdf"); }, {"/nonexistent/robot.urdf", "cannot open"});
+  expectInputError([] { loadUrdfString("<robot name=\"r\"><link name=\"a\">", "broken.urdf"); },
+                   {"broken.urdf", "not a valid URDF"});
+  expectInputError([] { loadUrdfString("not xml at all", "junk.urdf"); }, {"junk.urdf", "not a valid URDF"});
+  expectInputError(
+      [] {
+        loadUrdfString(robotWith("<link name=\"a\">" + inertial("1", "0.01") + "</link>" + hinge("j", "a", "0 0 0")),
+                       "zero_axis.urdf");
+      },
+      {"zero_axis.urdf", "joint 'j'", "zero or invalid axis"});
+  expectInputError(
+      [] {
+        loadUrdfString(
+            robotWith("<link name=\"a\">" + inertial("1", "0.01") + "</link>" +
+                      "<joint name=\"free\" type=\"floating\"><parent link=\"base\"/><child link=\"a\"/></joint>"),
+            "float.urdf");
+      },
+      {"float.urdf", "joint 'free'", "only the root may float"});
+  expectInputError(
+      [] {
+        loadUrdfString(
+            robotWith("<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" "
+                      "iyy=\"0.01\" iyz=\"0\" izz=\"0.05\"/></inertial></link>" +
+                      hinge("j", "a")),
+            "triangle.urdf");
+      },
+      {"triangle.urdf", "link 'a'", "triangle inequality"});
+  expectInputError(
+      [] {
+        loadUrdfString(robotWith("<link name=\"a\">" + inertial("-1", "0.01") + "</link>" + hinge("j", "a")),
+                       "neg.urdf");
+      },
+      {"neg.urdf", "link 'a'", "mass"});
+  expectInputError([] { loadUrdfString(robotWith("<link name=\"a\"/>" + hinge("j", "a")), "massless.urdf"); },
+                   {"massless.urdf", "joint 'j'", "moves no mass"});
+  expectInputError(
+      [] {
+        loadUrdfString(robotWith("<link name=\"a\">" + inertial("0", "0.01") + "</link>" + hinge("j", "a")),
+                       "inertia_no_mass.urdf");
+      },
+      {"inertia_no_mass.urdf", "no mass"});
+  const std::string two = robotWith("<link name=\"a\">" + inertial("1", "0.01") + "</link><link name=\"b\">" +
+                                    inertial("1", "0.01") + "</link>" + hinge("ja", "a") + hinge("jb", "b", "1 0 0"));
+  expectInputError(
+      [&] {
+        loadUrdfString(two, "order.urdf", {"ja", "nope"});
+      },
+      {"order.urdf", "'nope'", "not a movable joint"});
+  expectInputError([&] { loadUrdfString(two, "order.urdf", {"ja"}); }, {"order.urdf", "leaves out", "jb"});
+  expectInputError([&] { loadUrdfString(two, "order.urdf", {"ja", "ja"}); }, {"order.urdf", "twice"});
+  EXPECT_NO_THROW(loadUrdfString(two, "order.urdf", {"jb", "ja"}));
+}
+
+// Robot config errors: each case edits one line of the bundled a30 config.
+class RobotConfigErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::ifstream in(test::robotConfigPath("a30"));
+    original_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    original_ = std::regex_replace(original_, std::regex("urdf: a30.urdf"),
+                                   "urdf: " + test::sourceDir() + "/config/robots/a30.urdf");
+    path_ = (std::filesystem::temp_directory_path() / ("pronk_cfg_" + std::to_string(::getpid()) + ".yaml")).string();
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+
+  // Writes the config with `from` replaced by `to` (which must occur) and loads it.
+  void loadEdited(const std::string& from, const std::string& to) {
+    const auto pos = original_.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    std::string text = original_;
+    text.replace(pos, from.size(), to);
+    std::ofstream(path_) << text;
+    loadRobot(path_);
+  }
+  void expectError(const std::string& from, const std::string& to, std::initializer_list<std::string> fragments) {
+    SCOPED_TRACE(from + " -> " + to);
+    std::vector<std::string> all(fragments);
+    all.push_back(path_);
+    try {
+      loadEdited(from, to);
+      ADD_FAILURE() << "no error raised";
+    } catch (const InputError& e) {
+      for (const std::string& frag : all) EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
+    }
+  }
+
+  std::string original_;
+  std::string path_;
+};
+
+TEST_F(RobotConfigErrors, UneditedCopyLoads) {
+  EXPECT_NO_THROW(loadEdited("name: pronk-a30", "name: copy"));
+}
+
+TEST_F(RobotConfigErrors, EachFaultIsNamed) {
+  expectError("name: pronk-a30", "nmae: pronk-a30", {"unknown key 'nmae'"});
+  expectError("name: pronk-a30", "", {"missing key 'name'"});
+  expectError("foot: LF_FOOT", "foot: LF_TOE", {"legs.LF", "'LF_TOE' is not a link"});
+  expectError("foot: LF_FOOT", "foot: RF_FOOT", {"legs.LF", "does not move foot"});
+  expectError("joints: [LF_HAA, LF_HFE, LF_KFE]", "joints: [LF_HAA, LF_HFE, LF_KNEE]",
+              {"'LF_KNEE'", "not a movable joint"});
+  expectError("joints: [LF_HAA, LF_HFE, LF_KFE]", "joints: [LF_HAA, LF_HFE]", {"leaves out", "LF_KFE"});
+  expectError("LF_HAA: {position: [-0.7, 0.7]", "LF_HAA: {position: [-0.7, 0.9]",
+              {"joint_limits.LF_HAA.position", "outside the URDF"});
+  expectError("LF_HAA: {position: [-0.7, 0.7], velocity: 12.0", "LF_HAA: {position: [-0.7, 0.7], velocity: 13.0",
+              {"joint_limits.LF_HAA.velocity", "exceeds"});
+  expectError("LF_HAA: {position: [-0.7, 0.7], velocity: 12.0", "LF_HAA: {position: [-0.7, 0.7], velocity: fast",
+              {"joint_limits.LF_HAA.velocity", "as a number"});
+  expectError("LF_HAA: {position: [-0.7, 0.7], velocity: 12.0", "LF_HAA: {position: [-0.7, 0.7], velocity: .nan",
+              {"joint_limits.LF_HAA.velocity", "finite"});
+  expectError("  LF_HAA: {position", "  LF_HAX: {position", {"joint_limits", "'LF_HAX' is not a joint"});
+  expectError("LF: [0.0, 0.6, -1.2]", "LF: [0.0, 0.6]", {"nominal_stance.joint_positions.LF", "3 joint angles"});
+  expectError("LF: [0.0, 0.6, -1.2]", "LF: [0.0, 0.6, 1.2]",
+              {"nominal_stance.joint_positions.LF", "outside its joint limits"});
+  expectError("base_height: 0.484", "base_height: -0.1", {"nominal_stance.base_height", "> 0"});
+  expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 1", {"motors.LF_HFE", "used by another joint"});
+  expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 200", {"motors.LF_HFE.id", "1..127"});
+  expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40, direction: 1",
+              "LF_HFE: {bus: 0, id: 2, model: pronk-d40, direction: 2", {"motors.LF_HFE.direction"});
+  expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40,", "LF_HFE: {bus: 0, id: 2, model: pronk-d40, gear: 2,",
+              {"motors.LF_HFE", "unknown key 'gear'"});
+  expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
+  expectError("config/robots/a30.urdf", "config/robots/a31.urdf", {"urdf: no file", "a31.urdf"});
+}
+
+TEST(RobotConfigFiles, MissingFilesAreNamed) {
+  expectInputError([] { loadRobot("/nonexistent/robot.yaml"); }, {"/nonexistent/robot.yaml", "cannot open"});
+}
+
+}  // namespace
+}  // namespace pronk::model
