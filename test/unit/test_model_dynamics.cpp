@@ -143,6 +143,51 @@ TEST_P(Dynamics, CentroidalMomentumMatchesSumOverBodies) {
   }
 }
 
+// Torque-free flight without gravity, integrated with u̇ = −M⁻¹h (RK4 over q ⊕ u t): kinetic
+// energy, linear momentum and angular momentum about the CoM stay constant. That only holds if
+// the Coriolis terms in h are the ones M implies.
+TEST_P(Dynamics, TorqueFreeMotionConservesEnergyAndMomentum) {
+  Model m = model();
+  m.gravity_W.setZero();
+  std::mt19937 rng(7);
+  Data data(m);
+  Eigen::VectorXd q = randomConfiguration(m, rng);
+  Eigen::VectorXd u = randomVelocity(m, rng);
+  auto accel = [&](const Eigen::VectorXd& qs, const Eigen::VectorXd& us) -> Eigen::VectorXd {
+    computeAll(m, data, qs, us);
+    return data.M.llt().solve(-data.h);
+  };
+  auto invariants = [&](const Eigen::VectorXd& qs, const Eigen::VectorXd& us) {
+    computeAll(m, data, qs, us);
+    Eigen::Matrix<double, 7, 1> r;
+    r << 0.5 * us.dot(data.M * us), data.A_G * us;
+    return r;
+  };
+  const Eigen::Matrix<double, 7, 1> start = invariants(q, u);
+  const double dt = 2e-4;
+  Eigen::VectorXd q2(m.nq), q3(m.nq), q4(m.nq);
+  for (int step = 0; step < 2500; ++step) {
+    const Eigen::VectorXd a1 = accel(q, u);
+    integrate(m, q, u, dt / 2, q2);
+    const Eigen::VectorXd u2 = u + dt / 2 * a1;
+    const Eigen::VectorXd a2 = accel(q2, u2);
+    integrate(m, q, u2, dt / 2, q3);
+    const Eigen::VectorXd u3 = u + dt / 2 * a2;
+    const Eigen::VectorXd a3 = accel(q3, u3);
+    integrate(m, q, u3, dt, q4);
+    const Eigen::VectorXd u4 = u + dt * a3;
+    const Eigen::VectorXd a4 = accel(q4, u4);
+    integrate(m, q, (u + 2 * u2 + 2 * u3 + u4) / 6, dt, q2);
+    q = q2;
+    u += dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+  }
+  const Eigen::Matrix<double, 7, 1> end = invariants(q, u);
+  EXPECT_NEAR(end[0], start[0], 1e-5 * start[0]) << "kinetic energy";
+  EXPECT_LT((end.tail<6>() - start.tail<6>()).norm(), 1e-5 * (1.0 + start.tail<6>().norm())) << "momentum";
+  // The motion was not trivial: the joints moved.
+  EXPECT_GT(u.tail(m.nj).norm(), 0.1);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModels, Dynamics, ::testing::Range(0, 4), test::propertyTestModelName);
 
 // A single free rigid body: h is gravity plus Euler's ω × Iω, M is blockdiag(m I, I_B).
