@@ -17,6 +17,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 include(CTest)
 
+add_subdirectory(firmware_if)
 add_subdirectory(core)
 add_subdirectory(tools)
 if(PRONK_BUILD_TESTS AND BUILD_TESTING)

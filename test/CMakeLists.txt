@@ -53,3 +53,9 @@ endforeach()
 add_test(NAME pronk_model_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronk_model_cli.py
                                       $<TARGET_FILE:pronk-model> ${PROJECT_SOURCE_DIR}/config/robots)
 set_tests_properties(pronk_model_cli PROPERTIES LABELS unit)
+
+# firmware_if: codecs and bus budget.
+pronk_unit_test(test_firmware_if
+  SOURCES unit/test_mit_protocol.cpp unit/test_imu_protocol.cpp unit/test_bus_budget.cpp
+          unit/test_udp_frame_codec.cpp
+  LIBS pronk::firmware_if pronk_test_support)

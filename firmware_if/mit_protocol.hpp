@@ -1,0 +1,83 @@
+// The MIT-mode actuator protocol of the Mini Cheetah and CubeMars AK-series drivers.
+//
+// Command (8 bytes, CAN id = motor id), MSB first:
+//   p_des 16 bit | v_des 12 | kp 12 | kd 12 | t_ff 12
+//   byte 0-1 p, 2 v[11:4], 3 v[3:0]<<4 | kp[11:8], 4 kp[7:0], 5 kd[11:4], 6 kd[3:0]<<4 | t[11:8], 7 t[7:0]
+// Reply (CAN id = the master's id, 0 by default; byte 0 = motor id), MSB first:
+//   6 bytes: id | p 16 | v 12 | τ 12        7 bytes: + temperature        8 bytes: + error code
+// Each field maps linearly [min, max] -> [0, 2^bits − 1]. Values are clamped into range before
+// encoding and rounded to the nearest step (the drivers' firmware truncates; rounding halves the
+// worst error and decodes identically). NaN and Inf are refused.
+// Special frames: FF×7 then FC enter motor mode, FD exit, FE set the current position as zero.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "firmware_if/can_bus.hpp"
+
+namespace pronk::can::mit {
+
+struct Range {
+  double min;
+  double max;
+};
+
+// The per-model ranges both sides must agree on.
+struct ActuatorRanges {
+  std::string_view model;
+  Range p;   // rad
+  Range v;   // rad/s
+  Range kp;  // N·m/rad
+  Range kd;  // N·m·s/rad
+  Range t;   // N·m
+};
+
+// nullptr for an unknown model. Known: mini-cheetah, mini-cheetah-knee, ak80-9, ak70-10, pronk-d40.
+const ActuatorRanges* findActuator(std::string_view model);
+std::span<const ActuatorRanges> actuatorTable();
+
+struct Command {
+  double p_des = 0.0;
+  double v_des = 0.0;
+  double kp = 0.0;
+  double kd = 0.0;
+  double t_ff = 0.0;
+};
+
+struct Reply {
+  std::uint8_t motor_id = 0;
+  double p = 0.0;
+  double v = 0.0;
+  double t = 0.0;
+  std::optional<int> temperature_c;   // 7- and 8-byte replies: byte 6 is °C + 40
+  std::optional<std::uint8_t> error;  // 8-byte replies
+};
+
+enum class Special : std::uint8_t { kEnterMotorMode = 0xFC, kExitMotorMode = 0xFD, kSetZero = 0xFE };
+
+enum class EncodeStatus { kOk, kClamped, kRefusedNonFinite };
+
+// Quantization: value <-> unsigned integer of `bits` bits over a range.
+std::uint32_t toUint(double x, Range r, int bits);
+double fromUint(std::uint32_t x, Range r, int bits);
+// Half a quantization step of a field: the worst round-trip error.
+inline double halfStep(Range r, int bits) {
+  return 0.5 * (r.max - r.min) / static_cast<double>((1u << bits) - 1);
+}
+
+// Fills frame (id, len 8, data). Refuses (frame untouched) if any value is NaN or Inf.
+EncodeStatus encodeCommand(const Command& c, const ActuatorRanges& r, std::uint32_t motor_id, CanFrame& frame);
+// A command frame back to values; nullopt if it is not an 8-byte command or is a special frame.
+std::optional<Command> decodeCommand(const CanFrame& frame, const ActuatorRanges& r);
+
+CanFrame specialFrame(Special s, std::uint32_t motor_id);
+std::optional<Special> decodeSpecial(const CanFrame& frame);
+
+// len 6, 7 or 8. Temperature is clamped to −40..215 °C.
+EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint32_t master_id, int len,
+                         CanFrame& frame);
+std::optional<Reply> decodeReply(const CanFrame& frame, const ActuatorRanges& r);
+
+}  // namespace pronk::can::mit
