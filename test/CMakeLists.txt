@@ -59,3 +59,27 @@ pronk_unit_test(test_firmware_if
   SOURCES unit/test_mit_protocol.cpp unit/test_imu_protocol.cpp unit/test_bus_budget.cpp
           unit/test_udp_frame_codec.cpp
   LIBS pronk::firmware_if pronk_test_support)
+
+# CAN transports: the same conformance cases over the userspace bus (in a network namespace of
+# its own, label `bus`) and over SocketCAN on real vcan (natively or in a VM, label `vcan`).
+add_executable(can_echo_node support/can_echo_node.cpp)
+target_link_libraries(can_echo_node PRIVATE pronk::firmware_if)
+pronk_target_warnings(can_echo_node)
+add_library(pronk_test_process STATIC support/child_process.cpp)
+target_include_directories(pronk_test_process PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(test_can_transport bus/test_can_transport.cpp)
+target_link_libraries(test_can_transport PRIVATE pronk::firmware_if pronk_test_process GTest::gtest_main)
+pronk_target_warnings(test_can_transport)
+add_dependencies(test_can_transport can_echo_node)
+set(PRONK_TEST_ENV "PRONK_SOURCE_DIR=${PROJECT_SOURCE_DIR};PRONK_TEST_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME can_transport.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_can_transport>)
+set_tests_properties(can_transport.udp PROPERTIES LABELS bus
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:43200")
+add_test(NAME can_transport.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_can_transport>)
+set_tests_properties(can_transport.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
+
+# python-can on the userspace bus, talking to a Pronk node both ways.
+add_test(NAME python_can_interop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_python_can_interop.py $<TARGET_FILE:can_echo_node>)
+set_tests_properties(python_can_interop PROPERTIES LABELS bus)
