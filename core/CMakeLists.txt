@@ -11,5 +11,5 @@ add_library(pronk_model
 add_library(pronk::model ALIAS pronk_model)
 target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} yaml-cpp)
+target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::firmware_if ${urdfdom_LIBRARIES} yaml-cpp)
 pronk_target_warnings(pronk_model)

@@ -83,3 +83,11 @@ set_tests_properties(can_transport.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 
 add_test(NAME python_can_interop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_python_can_interop.py $<TARGET_FILE:can_echo_node>)
 set_tests_properties(python_can_interop PROPERTIES LABELS bus)
+
+# The DBC files: current with the codec tables, and read by cantools exactly as Pronk encodes.
+add_executable(can_vectors support/can_vectors.cpp)
+target_link_libraries(can_vectors PRIVATE pronk::model pronk::firmware_if)
+pronk_target_warnings(can_vectors)
+add_test(NAME dbc_cantools COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_dbc_cantools.py
+         $<TARGET_FILE:pronk-dbc> $<TARGET_FILE:can_vectors> ${PROJECT_SOURCE_DIR})
+set_tests_properties(dbc_cantools PROPERTIES LABELS unit)

@@ -10,6 +10,7 @@
 
 #include "core/common/error.hpp"
 #include "core/model/urdf_loader.hpp"
+#include "firmware_if/mit_protocol.hpp"
 
 namespace pronk::model {
 namespace {
@@ -245,7 +246,11 @@ Robot loadRobot(const std::string& config_path) {
     if (m.bus < 0 || m.bus > 15) r.fail(where + ".bus", "must be 0..15");
     // MIT-mode replies carry the id in one byte; ids stay inside the 11-bit range below 0x80.
     if (m.id < 1 || m.id > 127) r.fail(where + ".id", "must be 1..127");
-    if (m.model.empty()) r.fail(where + ".model", "must name an actuator model");
+    if (can::mit::findActuator(m.model) == nullptr) {
+      std::string known;
+      for (const auto& a : can::mit::actuatorTable()) known += (known.empty() ? "" : ", ") + std::string(a.model);
+      r.fail(where + ".model", "unknown actuator model '" + m.model + "' (known: " + known + ")");
+    }
     if (m.direction != 1 && m.direction != -1) r.fail(where + ".direction", "must be 1 or -1");
     if (!used.insert({m.bus, m.id}).second) {
       r.fail(where, "bus " + std::to_string(m.bus) + " id " + std::to_string(m.id) + " is used by another joint");

@@ -243,6 +243,8 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
               "LF_HFE: {bus: 0, id: 2, model: pronk-d40, direction: 2", {"motors.LF_HFE.direction"});
   expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40,", "LF_HFE: {bus: 0, id: 2, model: pronk-d40, gear: 2,",
               {"motors.LF_HFE", "unknown key 'gear'"});
+  expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40", "LF_HFE: {bus: 0, id: 2, model: ak99",
+              {"motors.LF_HFE.model", "unknown actuator model 'ak99'", "ak80-9"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
   expectError("config/robots/a30.urdf", "config/robots/a31.urdf", {"urdf: no file", "a31.urdf"});
 }
