@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PRONK_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 set(PRONK_PYTHON "python3" CACHE FILEPATH "Python for tools and tests (tools/pronk sets the venv's)")
 option(PRONK_BUILD_TESTS "Build tests and benchmarks" ON)
+option(PRONK_FUZZ "Build only firmware_if and its libFuzzer targets (clang; the fuzz preset)" OFF)
 
 include(cmake/PronkWarnings.cmake)
 
@@ -18,6 +19,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(CTest)
 
 add_subdirectory(firmware_if)
+if(PRONK_FUZZ)
+  # The fuzz build instruments the decoders with the sanitizers; firmware_if alone suffices.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_subdirectory(test/fuzz)
+  return()
+endif()
 add_subdirectory(core)
 add_subdirectory(tools)
 if(PRONK_BUILD_TESTS AND BUILD_TESTING)

@@ -1,6 +1,7 @@
 #include "firmware_if/imu_protocol.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 
 namespace pronk::can::imu {
@@ -103,7 +104,15 @@ bool Assembler::add(const CanFrame& frame) {
     quat_bits_ = 0;
     for (int i = 0; i < 6; ++i) quat_bits_ |= static_cast<std::uint64_t>(frame.data[i]) << (8 * i);
   } else {
-    for (int i = 0; i < 3; ++i) v_[3 * (k - 1) + i] = get(frame, i);
+    for (int i = 0; i < 3; ++i) {
+      const std::int16_t x = get(frame, i);
+      if (x == INT16_MIN) {  // never encoded (the range is symmetric): a corrupted frame
+        ++malformed_;
+        seq_[k] = -1;
+        return true;
+      }
+      v_[3 * (k - 1) + i] = x;
+    }
   }
   seq_[k] = frame.data[6];
   status_ = static_cast<std::uint8_t>(k == 0 ? frame.data[7] : status_ | frame.data[7]);

@@ -48,7 +48,8 @@ const ActuatorRanges* findActuator(std::string_view model) {
 std::uint32_t toUint(double x, Range r, int bits) {
   const double top = static_cast<double>((1u << bits) - 1);
   const double clamped = std::clamp(x, r.min, r.max);
-  return static_cast<std::uint32_t>(std::lround((clamped - r.min) * top / (r.max - r.min)));
+  // Non-negative, so adding ½ and truncating rounds half away from zero, as lround does.
+  return static_cast<std::uint32_t>((clamped - r.min) * top / (r.max - r.min) + 0.5);
 }
 
 double fromUint(std::uint32_t x, Range r, int bits) {
@@ -113,8 +114,8 @@ std::optional<Special> decodeSpecial(const CanFrame& frame) {
   return static_cast<Special>(last);
 }
 
-EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint32_t master_id, int len,
-                         CanFrame& frame) {
+EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint32_t master_id, CanFrame& frame) {
+  const int len = reply.length;
   if (!std::isfinite(reply.p) || !std::isfinite(reply.v) || !std::isfinite(reply.t) || len < 6 || len > 8) {
     return EncodeStatus::kRefusedNonFinite;
   }
@@ -132,8 +133,8 @@ EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint3
   d[3] = static_cast<std::uint8_t>(v >> 4);
   d[4] = static_cast<std::uint8_t>(((v & 0xF) << 4) | (t >> 8));
   d[5] = static_cast<std::uint8_t>(t & 0xFF);
-  if (len >= 7) d[6] = static_cast<std::uint8_t>(std::clamp(reply.temperature_c.value_or(0), -40, 215) + 40);
-  if (len == 8) d[7] = reply.error.value_or(0);
+  if (len >= 7) d[6] = static_cast<std::uint8_t>(std::clamp(reply.temperature_c, -40, 215) + 40);
+  if (len == 8) d[7] = reply.error;
   return clamped ? EncodeStatus::kClamped : EncodeStatus::kOk;
 }
 
@@ -142,6 +143,7 @@ std::optional<Reply> decodeReply(const CanFrame& frame, const ActuatorRanges& r)
   const auto& d = frame.data;
   Reply out;
   out.motor_id = d[0];
+  out.length = frame.len;
   out.p = fromUint((std::uint32_t{d[1]} << 8) | d[2], r.p, 16);
   out.v = fromUint((std::uint32_t{d[3]} << 4) | (d[4] >> 4), r.v, 12);
   out.t = fromUint(((std::uint32_t{d[4]} & 0xF) << 8) | d[5], r.t, 12);

@@ -48,11 +48,12 @@ struct Command {
 
 struct Reply {
   std::uint8_t motor_id = 0;
+  std::uint8_t length = 6;  // 6, 7 or 8 bytes: which of the fields below are present
   double p = 0.0;
   double v = 0.0;
   double t = 0.0;
-  std::optional<int> temperature_c;   // 7- and 8-byte replies: byte 6 is °C + 40
-  std::optional<std::uint8_t> error;  // 8-byte replies
+  int temperature_c = 0;   // length ≥ 7: byte 6 is °C + 40
+  std::uint8_t error = 0;  // length 8: the driver's error code (0 = none)
 };
 
 enum class Special : std::uint8_t { kEnterMotorMode = 0xFC, kExitMotorMode = 0xFD, kSetZero = 0xFE };
@@ -75,9 +76,8 @@ std::optional<Command> decodeCommand(const CanFrame& frame, const ActuatorRanges
 CanFrame specialFrame(Special s, std::uint32_t motor_id);
 std::optional<Special> decodeSpecial(const CanFrame& frame);
 
-// len 6, 7 or 8. Temperature is clamped to −40..215 °C.
-EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint32_t master_id, int len,
-                         CanFrame& frame);
+// reply.length 6, 7 or 8. Temperature is clamped to −40..215 °C.
+EncodeStatus encodeReply(const Reply& reply, const ActuatorRanges& r, std::uint32_t master_id, CanFrame& frame);
 std::optional<Reply> decodeReply(const CanFrame& frame, const ActuatorRanges& r);
 
 }  // namespace pronk::can::mit

@@ -35,7 +35,6 @@ class UdpMulticastBus final : public CanBus {
   int rx_ = -1;
   int tx_ = -1;
   std::uint16_t tx_port_ = 0;  // our datagrams come from this port: ignored on receive
-  std::uint32_t tx_addr_ = 0;
   std::uint32_t group_ = 0;
   std::uint16_t port_ = 0;
   std::array<std::uint8_t, udp::kMaxDatagram> buf_{};

@@ -108,6 +108,10 @@ void printSummary(const Robot& robot) {
     std::printf("  %-4s %-10s (%7.3f, %7.3f, %7.3f) m, sole %+.4f m above ground\n", leg.name.c_str(),
                 model.frames[leg.foot_frame].name.c_str(), p.x(), p.y(), p.z(), p.z() - cfg.foot_radius);
   }
+  const BusBudget budget = busBudget(cfg, 1000.0);
+  std::printf("\nCAN load at 1 kHz (worst case, 1 Mbit/s; IMU on bus %d):", cfg.imu_bus);
+  for (const auto& l : budget.loads) std::printf("  bus %d %.1f %%", l.bus, 100.0 * l.utilization);
+  std::printf("%s\n", budget.ok ? "" : ("\n  OVER BUDGET: " + budget.message).c_str());
   const double weight = model.total_mass * -model.gravity_W.z();
   std::printf("\nweight %.1f N (h_z at rest %.1f N), %.1f N per foot in four-leg stance\n", weight, data.g[2],
               weight / static_cast<double>(cfg.legs.size()));

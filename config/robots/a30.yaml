@@ -47,3 +47,6 @@ motors:
   RH_HAA: {bus: 3, id: 1, model: pronk-d40, direction: -1, zero_offset: 0.0}
   RH_HFE: {bus: 3, id: 2, model: pronk-d40, direction: 1, zero_offset: 0.0}
   RH_KFE: {bus: 3, id: 3, model: pronk-d40, direction: 1, zero_offset: 0.0}
+
+# The IMU has a bus of its own: a leg bus carries its three motors at 75 % of 1 Mbit/s at 1 kHz.
+imu: {bus: 4}

@@ -10,6 +10,7 @@
 
 #include "core/common/error.hpp"
 #include "core/model/urdf_loader.hpp"
+#include "firmware_if/bus_budget.hpp"
 #include "firmware_if/mit_protocol.hpp"
 
 namespace pronk::model {
@@ -121,7 +122,7 @@ Robot loadRobot(const std::string& config_path) {
   } catch (const YAML::Exception& e) {
     throw InputError(config_path, std::string("not valid YAML: ") + e.what());
   }
-  r.onlyKeys(root, "", {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors"});
+  r.onlyKeys(root, "", {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu"});
 
   Robot robot;
   RobotConfig& cfg = robot.config;
@@ -257,7 +258,32 @@ Robot loadRobot(const std::string& config_path) {
     }
     cfg.motors.push_back(m);
   }
+
+  if (const YAML::Node imu = root["imu"]) {
+    r.onlyKeys(imu, "imu", {"bus"});
+    cfg.imu_bus = r.as<int>(r.require(imu, "bus", "imu"), "imu.bus");
+    if (cfg.imu_bus < 0 || cfg.imu_bus > 15) r.fail("imu.bus", "must be 0..15");
+  }
   return robot;
+}
+
+BusBudget busBudget(const RobotConfig& config, double rate_hz, int reply_bytes, double limit) {
+  std::vector<int> buses;
+  for (const MotorMapEntry& m : config.motors) buses.push_back(m.bus);
+  std::vector<can::BusTraffic> traffic = can::motorTraffic(buses, reply_bytes);
+  auto imu =
+      std::find_if(traffic.begin(), traffic.end(), [&](const can::BusTraffic& t) { return t.bus == config.imu_bus; });
+  if (imu == traffic.end()) {
+    traffic.push_back(can::BusTraffic{config.imu_bus, {}});
+    imu = traffic.end() - 1;
+  }
+  imu->frames_per_period[8] += 3;
+  const can::BudgetResult b = can::checkBudget(traffic, rate_hz, 1e6, limit);
+  BusBudget out;
+  out.ok = b.ok;
+  out.message = b.message;
+  for (const can::BusLoad& l : b.loads) out.loads.push_back({l.bus, l.utilization});
+  return out;
 }
 
 }  // namespace pronk::model

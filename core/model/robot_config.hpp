@@ -37,6 +37,7 @@ struct RobotConfig {
   Eigen::VectorXd nominal_joints;         // q_j order
   std::vector<JointLimits> joint_limits;  // q_j order; inside the URDF's limits
   std::vector<MotorMapEntry> motors;      // q_j order
+  int imu_bus = 4;                        // the IMU's bus: its own, a leg bus has no room at 1 kHz
 };
 
 struct Robot {
@@ -47,5 +48,18 @@ struct Robot {
 };
 
 Robot loadRobot(const std::string& config_path);
+
+// Worst-case load of every bus (motor commands, replies of reply_bytes, the IMU's three frames)
+// at a control rate, against `limit` of a 1 Mbit/s bitrate; result.ok false = refuse to run.
+struct BusBudget {
+  struct Load {
+    int bus;
+    double utilization;
+  };
+  std::vector<Load> loads;
+  bool ok = true;
+  std::string message;
+};
+BusBudget busBudget(const RobotConfig& config, double rate_hz, int reply_bytes = 6, double limit = 0.8);
 
 }  // namespace pronk::model

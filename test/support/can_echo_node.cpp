@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       } else if (!mit::decodeSpecial(f)) {
         continue;
       }
-      if (mit::encodeReply(r, *ranges, 0, 6, reply) == mit::EncodeStatus::kOk) bus->send(reply);
+      if (mit::encodeReply(r, *ranges, 0, reply) == mit::EncodeStatus::kOk) bus->send(reply);
       ++handled;
     }
     std::fprintf(stderr, "can_echo_node: %ld frames answered, rx %llu, malformed %llu\n", handled,

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     r.p = draw(a.p);
     r.v = draw(a.v);
     r.t = draw(a.t);
-    mit::encodeReply(r, a, 0, 6, f);
+    mit::encodeReply(r, a, 0, f);
     std::snprintf(v, sizeof v, "\"motor_id\": %d, \"p\": %.17g, \"v\": %.17g, \"t\": %.17g", m.id, r.p, r.v, r.t);
     print("reply", f, v);
     imu::Sample s;

@@ -92,6 +92,13 @@ TEST(ImuProtocol, MixedSequencesSaturationFaultsAndForeignFrames) {
   short_frame.len = 4;
   EXPECT_TRUE(a.add(short_frame));
   EXPECT_EQ(a.malformed(), 1u);
+  // −32768 is outside the symmetric range: a corrupted frame, found by fuzz_imu_protocol.
+  auto low = encode(s1);
+  low[1].data[0] = 0x00;
+  low[1].data[1] = 0x80;
+  for (const CanFrame& fr : low) a.add(fr);
+  EXPECT_FALSE(a.take());
+  EXPECT_EQ(a.malformed(), 2u);
   // Three components at full scale square to 1.5 > 1: no unit quaternion, refused.
   auto bad = encode(s1);
   const std::uint64_t full = 0x3FFFull;  // +16383 in each 15-bit field
@@ -99,7 +106,7 @@ TEST(ImuProtocol, MixedSequencesSaturationFaultsAndForeignFrames) {
   for (int i = 0; i < 6; ++i) bad[0].data[i] = static_cast<std::uint8_t>(bits >> (8 * i));
   for (const CanFrame& fr : bad) a.add(fr);
   EXPECT_FALSE(a.take());
-  EXPECT_EQ(a.malformed(), 2u);
+  EXPECT_EQ(a.malformed(), 3u);
 }
 
 }  // namespace

@@ -115,19 +115,20 @@ TEST(MitReply, HandComputedVectorAndVariants) {
   r.t = 18.0;
   r.temperature_c = 35;
   r.error = 3;
-  ASSERT_EQ(encodeReply(r, mc(), 0, 6, f), EncodeStatus::kOk);
+  ASSERT_EQ(encodeReply(r, mc(), 0, f), EncodeStatus::kOk);
   EXPECT_EQ(f.id, 0u);
   EXPECT_EQ(bytes(f), (std::vector<std::uint8_t>{0x02, 0x80, 0x00, 0x80, 0x0F, 0xFF}));
   auto d = decodeReply(f, mc());
   ASSERT_TRUE(d);
-  EXPECT_FALSE(d->temperature_c);
-  EXPECT_FALSE(d->error);
-  ASSERT_EQ(encodeReply(r, mc(), 0, 7, f), EncodeStatus::kOk);
+  EXPECT_EQ(d->length, 6);
+  r.length = 7;
+  ASSERT_EQ(encodeReply(r, mc(), 0, f), EncodeStatus::kOk);
   EXPECT_EQ(f.data[6], 35 + 40);
   d = decodeReply(f, mc());
+  EXPECT_EQ(d->length, 7);
   EXPECT_EQ(d->temperature_c, 35);
-  EXPECT_FALSE(d->error);
-  ASSERT_EQ(encodeReply(r, mc(), 0, 8, f), EncodeStatus::kOk);
+  r.length = 8;
+  ASSERT_EQ(encodeReply(r, mc(), 0, f), EncodeStatus::kOk);
   d = decodeReply(f, mc());
   EXPECT_EQ(d->temperature_c, 35);
   EXPECT_EQ(d->error, 3);
@@ -135,8 +136,11 @@ TEST(MitReply, HandComputedVectorAndVariants) {
   EXPECT_NEAR(d->t, 18.0, 1e-12);
   f.len = 5;
   EXPECT_FALSE(decodeReply(f, mc()));
+  r.length = 9;
+  EXPECT_EQ(encodeReply(r, mc(), 0, f), EncodeStatus::kRefusedNonFinite);
+  r.length = 6;
   r.v = std::nan("");
-  EXPECT_EQ(encodeReply(r, mc(), 0, 6, f), EncodeStatus::kRefusedNonFinite);
+  EXPECT_EQ(encodeReply(r, mc(), 0, f), EncodeStatus::kRefusedNonFinite);
 }
 
 TEST(MitReply, RoundTripWithinHalfAStep) {
@@ -149,8 +153,9 @@ TEST(MitReply, RoundTripWithinHalfAStep) {
       r.p = draw(a.p);
       r.v = draw(a.v);
       r.t = draw(a.t);
+      r.length = static_cast<std::uint8_t>(6 + k % 3);
       CanFrame f;
-      ASSERT_EQ(encodeReply(r, a, 0, 6 + k % 3, f), EncodeStatus::kOk);
+      ASSERT_EQ(encodeReply(r, a, 0, f), EncodeStatus::kOk);
       const auto d = decodeReply(f, a);
       ASSERT_TRUE(d);
       EXPECT_EQ(d->motor_id, r.motor_id);

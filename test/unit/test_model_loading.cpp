@@ -245,6 +245,8 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
               {"motors.LF_HFE", "unknown key 'gear'"});
   expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40", "LF_HFE: {bus: 0, id: 2, model: ak99",
               {"motors.LF_HFE.model", "unknown actuator model 'ak99'", "ak80-9"});
+  expectError("imu: {bus: 4}", "imu: {bus: 99}", {"imu.bus", "0..15"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4, rate: 5}", {"imu", "unknown key 'rate'"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
   expectError("config/robots/a30.urdf", "config/robots/a31.urdf", {"urdf: no file", "a31.urdf"});
 }
