@@ -190,6 +190,18 @@ TEST(UdpBus, BadSpecsGiveOneClearError) {
 
 // --- SocketCAN only. ---
 
+// Where the kernel has no AF_CAN (this project's build machines), one error says what to do.
+TEST(SocketCan, NoKernelSupportIsOneClearError) {
+  if (SocketCanBus::kernelHasCan()) GTEST_SKIP() << "this kernel has SocketCAN";
+  try {
+    SocketCanBus bus("vcan0");
+    FAIL();
+  } catch (const BusError& e) {
+    EXPECT_NE(std::string(e.what()).find("this kernel has no SocketCAN"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--bus udp"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SocketCan, MissingInterfaceSaysHowToCreateOne) {
   if (isUdp()) GTEST_SKIP() << "SocketCAN only";
   try {
@@ -210,6 +222,7 @@ TEST(SocketCan, KernelDropsAreCountedExactly) {
   setsockopt(rx.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   for (int k = 0; k < 3000; ++k) tx.send(frame(0x10, {static_cast<std::uint8_t>(k)}));
   const std::uint64_t sent = tx.stats().tx;
+  EXPECT_EQ(sent + tx.stats().tx_dropped, 3000u);  // a full queue is a counted drop, not a retry
   CanFrame got;
   std::uint64_t read = 0;
   while (rx.receive(got, in(0.2))) ++read;
