@@ -1,6 +1,13 @@
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# core/common: the input-error type, strict YAML reading, a JSON writer.
+add_library(pronk_common common/config_reader.cpp)
+add_library(pronk::common ALIAS pronk_common)
+target_include_directories(pronk_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_common PUBLIC Eigen3::Eigen yaml-cpp)
+pronk_target_warnings(pronk_common)
+
 # core/model: URDF + robot config -> floating-base model, kinematics and dynamics.
 add_library(pronk_model
   model/algorithms.cpp
@@ -11,5 +18,5 @@ add_library(pronk_model
 add_library(pronk::model ALIAS pronk_model)
 target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::firmware_if ${urdfdom_LIBRARIES} yaml-cpp)
+target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES})
 pronk_target_warnings(pronk_model)

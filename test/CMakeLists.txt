@@ -93,3 +93,8 @@ pronk_target_warnings(can_vectors)
 add_test(NAME dbc_cantools COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_dbc_cantools.py
          $<TARGET_FILE:pronk-dbc> $<TARGET_FILE:can_vectors> ${PROJECT_SOURCE_DIR})
 set_tests_properties(dbc_cantools PROPERTIES LABELS unit)
+
+# sim: the ODE world against the model and physics.
+pronk_unit_test(test_sim
+  SOURCES unit/test_sim_world.cpp
+  LIBS pronk::sim pronk_test_support)

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/config_reader.hpp"
 #include "core/common/error.hpp"
 #include "core/model/urdf_loader.hpp"
 #include "firmware_if/bus_budget.hpp"
@@ -16,67 +17,7 @@
 namespace pronk::model {
 namespace {
 
-class ConfigReader {
- public:
-  explicit ConfigReader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw InputError(path_, (where.empty() ? "" : where + ": ") + what);
-  }
-
-  // Refuses keys the schema does not know, so a typo is an error and not a silent default.
-  void onlyKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> keys) const {
-    if (!node.IsMap()) fail(where, "must be a mapping");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
-        std::string known;
-        for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
-        fail(where, "unknown key '" + key + "' (known: " + known + ")");
-      }
-    }
-  }
-
-  YAML::Node require(const YAML::Node& node, const char* key, const std::string& where) const {
-    const YAML::Node child = node[key];
-    if (!child) fail(where, std::string("missing key '") + key + "'");
-    return child;
-  }
-
-  template <typename T>
-  T as(const YAML::Node& node, const std::string& where) const {
-    try {
-      return node.as<T>();
-    } catch (const YAML::Exception&) {
-      std::ostringstream s;
-      s << "line " << node.Mark().line + 1 << ": cannot read this value as " << typeName<T>();
-      fail(where, s.str());
-    }
-  }
-
-  double finite(const YAML::Node& node, const std::string& where) const {
-    const double v = as<double>(node, where);
-    if (!std::isfinite(v)) fail(where, "must be a finite number");
-    return v;
-  }
-
-  double positive(const YAML::Node& node, const std::string& where) const {
-    const double v = finite(node, where);
-    if (!(v > 0.0)) fail(where, "must be > 0");
-    return v;
-  }
-
- private:
-  template <typename T>
-  static const char* typeName() {
-    if constexpr (std::is_same_v<T, double>) return "a number";
-    if constexpr (std::is_same_v<T, int>) return "an integer";
-    if constexpr (std::is_same_v<T, std::string>) return "a string";
-    return "the expected type";
-  }
-
-  std::string path_;
-};
+using pronk::ConfigReader;
 
 // Every joint of the model named once, as keys of a mapping; returns the nodes in q_j order.
 std::vector<YAML::Node> perJoint(const ConfigReader& r, const YAML::Node& map, const std::string& where,
@@ -114,14 +55,7 @@ Eigen::VectorXd Robot::nominalConfiguration() const {
 
 Robot loadRobot(const std::string& config_path) {
   const ConfigReader r(config_path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(config_path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(config_path, "cannot open robot config");
-  } catch (const YAML::Exception& e) {
-    throw InputError(config_path, std::string("not valid YAML: ") + e.what());
-  }
+  const YAML::Node root = r.load("robot config");
   r.onlyKeys(root, "", {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu"});
 
   Robot robot;
