@@ -96,5 +96,5 @@ set_tests_properties(dbc_cantools PROPERTIES LABELS unit)
 
 # sim: the ODE world against the model and physics.
 pronk_unit_test(test_sim
-  SOURCES unit/test_sim_world.cpp
+  SOURCES unit/test_sim_world.cpp unit/test_sim_drivers.cpp
   LIBS pronk::sim pronk_test_support)

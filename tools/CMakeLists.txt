@@ -7,3 +7,7 @@ pronk_target_warnings(pronk-model)
 add_executable(pronk-dbc pronk_dbc_main.cpp)
 target_link_libraries(pronk-dbc PRIVATE pronk::model pronk::firmware_if CLI11::CLI11)
 pronk_target_warnings(pronk-dbc)
+
+add_executable(pronk-emulator pronk_emulator_main.cpp)
+target_link_libraries(pronk-emulator PRIVATE pronk::sim pronk::model CLI11::CLI11)
+pronk_target_warnings(pronk-emulator)

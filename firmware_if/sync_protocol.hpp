@@ -1,0 +1,41 @@
+// Lockstep SYNC (DESIGN.md §9): in lockstep mode the controller ends each control period's
+// commands with this frame on the IMU bus; the emulator then advances one period of physics and
+// answers with that period's state. id 0x07F, 6 bytes little-endian: the period counter (u32) and
+// the number of frames the controller sent this period before the SYNC, on all buses (u16), so
+// the emulator waits for every one of them whatever order the buses deliver in.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "firmware_if/can_bus.hpp"
+
+namespace pronk::can::sync {
+
+inline constexpr std::uint32_t kId = 0x07F;
+
+struct Sync {
+  std::uint32_t period = 0;
+  std::uint16_t frames = 0;
+};
+
+inline CanFrame encode(const Sync& s) {
+  CanFrame f;
+  f.id = kId;
+  f.len = 6;
+  for (int i = 0; i < 4; ++i) f.data[i] = static_cast<std::uint8_t>(s.period >> (8 * i));
+  f.data[4] = static_cast<std::uint8_t>(s.frames & 0xFF);
+  f.data[5] = static_cast<std::uint8_t>(s.frames >> 8);
+  return f;
+}
+
+inline std::optional<Sync> decode(const CanFrame& f) {
+  if (f.id != kId || f.extended || f.remote || f.len != 6) return std::nullopt;
+  Sync s;
+  s.period = std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8) | (std::uint32_t{f.data[2]} << 16) |
+             (std::uint32_t{f.data[3]} << 24);
+  s.frames = static_cast<std::uint16_t>(f.data[4] | (f.data[5] << 8));
+  return s;
+}
+
+}  // namespace pronk::can::sync

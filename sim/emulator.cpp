@@ -1,0 +1,398 @@
+#include "sim/emulator.hpp"
+
+#include <poll.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "core/model/algorithms.hpp"
+#include "firmware_if/bus_factory.hpp"
+#include "firmware_if/sync_protocol.hpp"
+#include "pronk_lcm/ground_truth_t.hpp"
+#include "pronk_lcm/sim_command_t.hpp"
+
+namespace pronk::sim {
+namespace {
+
+std::vector<int> footFrames(const model::Robot& robot) {
+  std::vector<int> f;
+  for (const model::Leg& leg : robot.config.legs) f.push_back(leg.foot_frame);
+  return f;
+}
+
+// The start pose: the robot's nominal stance at the world's start position (z < 0: nominal height),
+// or lying: knees folded, hips level, resting 1 cm above the ground.
+Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig& w) {
+  const model::Model& m = robot.model;
+  Eigen::VectorXd q = robot.nominalConfiguration();
+  q.head<2>() = w.start_position.head<2>();
+  q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(w.start_yaw, Eigen::Vector3d::UnitZ())).coeffs();
+  if (w.start_lying) {
+    for (const model::Leg& leg : robot.config.legs) {
+      const int knee = leg.joints.back();
+      const int hip = leg.joints[leg.joints.size() - 2];
+      q[7 + knee] = robot.config.joint_limits[knee].q_min + 0.05;
+      q[7 + hip] = std::min(robot.config.joint_limits[hip].q_max, -0.5 * q[7 + knee]);
+    }
+    q[2] = 0.0;
+    model::Data data(m);
+    model::forwardKinematics(m, data, q);
+    double lowest = 1e9;
+    for (const model::Collision& c : m.collisions) {
+      const Eigen::Vector3d p = data.p_WA + data.p_AB[c.body] + data.R_WB[c.body] * c.p_BG;
+      const double reach = c.shape == model::Collision::Shape::kSphere ? c.size.x() : 0.5 * c.size.norm();
+      lowest = std::min(lowest, p.z() - reach);
+    }
+    q[2] = 0.01 - lowest;
+  } else {
+    q[2] = w.start_position.z() < 0 ? robot.config.nominal_base_height + 0.002 : w.start_position.z();
+  }
+  return q;
+}
+
+}  // namespace
+
+Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const EmulatorOptions& options)
+    : robot_(robot),
+      config_(world),
+      options_(options),
+      world_(robot.model, world, footFrames(robot)),
+      imu_(world.imu, world.faults.seed + 17),
+      fault_rng_(world.faults.seed),
+      frame_loss_(world.faults.frame_loss),
+      extra_delay_(world.faults.extra_delay_s) {
+  const model::Model& m = robot.model;
+  if (!(options.control_period >= 1e-3 - 1e-12 && options.control_period <= 2.5e-3 + 1e-12)) {
+    throw std::invalid_argument("control period must be 1..2.5 ms (400 Hz to 1 kHz)");
+  }
+  // Drivers, from the motor map and the joints' limits.
+  for (int k = 0; k < m.nj; ++k) {
+    const model::MotorMapEntry& e = robot.config.motors[k];
+    DriverSpec s;
+    s.joint = m.joint_names[k];
+    s.bus = e.bus;
+    s.id = static_cast<std::uint32_t>(e.id);
+    s.ranges = can::mit::findActuator(e.model);
+    s.direction = e.direction;
+    s.zero_offset = e.zero_offset;
+    s.torque_limit = m.limits[k].effort;
+    s.speed_limit = m.limits[k].velocity;
+    drivers_.emplace_back(s, world.drivers);
+  }
+  // One bus object per logical bus in use.
+  auto slot = [&](int bus) {
+    const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
+    if (it != bus_index_.end()) return static_cast<std::size_t>(it - bus_index_.begin());
+    bus_index_.push_back(bus);
+    buses_.push_back(can::openBus(can::busSpec(options.bus, bus)));
+    return buses_.size() - 1;
+  };
+  for (const VirtualMotorDriver& d : drivers_) slot(d.spec().bus);
+  imu_slot_ = slot(robot.config.imu_bus);
+
+  for (const Disturbance& d : world.disturbances) {
+    pushes_.push_back({d.start_s, d.start_s + d.duration_s, d.force_W, d.torque_W});
+  }
+  q0_ = startConfiguration(robot, world);
+  q_ = q0_;
+  u_ = Eigen::VectorXd::Zero(m.nu);
+  tau_ = Eigen::VectorXd::Zero(m.nj);
+  world_.setState(q_, u_);
+
+  if (!options.lcm_url.empty()) {
+    lcm_ = std::make_unique<lcm::LCM>(options.lcm_url);
+    if (!lcm_->good()) {
+      throw std::runtime_error("LCM: cannot open '" + options.lcm_url +
+                               "' (is there a multicast route? e.g. ip route add 224.0.0.0/4 dev lo)");
+    }
+    struct Handler {
+      Emulator* self;
+      void on(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::sim_command_t* c) { self->command(*c); }
+    };
+    static thread_local Handler handler{nullptr};
+    handler.self = this;
+    lcm_->subscribe("PRONK_SIM_COMMAND", &Handler::on, &handler);
+  }
+}
+
+Emulator::~Emulator() = default;
+
+bool Emulator::busUp(int bus) const {
+  return std::find(unplugged_.begin(), unplugged_.end(), bus) == unplugged_.end();
+}
+
+bool Emulator::lost() {
+  if (frame_loss_ <= 0.0) return false;
+  return std::uniform_real_distribution<double>(0.0, 1.0)(fault_rng_) < frame_loss_;
+}
+
+void Emulator::onFrame(std::size_t slot, const can::CanFrame& f) {
+  const int bus = bus_index_[slot];
+  if (!busUp(bus) || f.extended) return;
+  for (std::size_t k = 0; k < drivers_.size(); ++k) {
+    VirtualMotorDriver& d = drivers_[k];
+    if (d.spec().bus != bus || d.spec().id != f.id) continue;
+    ++stats_.frames_in;
+    if (lost()) {
+      ++stats_.frames_lost;
+      return;
+    }
+    d.onFrame(f, world_.time());
+    if (!options_.lockstep && d.replyDue()) {
+      pending_.push_back({world_.time() + config_.drivers.latency_s + extra_delay_, k});
+    }
+    return;
+  }
+  ++stats_.unknown_frames;
+}
+
+void Emulator::deliver(int bus, const can::CanFrame& frame) {
+  const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
+  if (it != bus_index_.end()) onFrame(static_cast<std::size_t>(it - bus_index_.begin()), frame);
+}
+
+void Emulator::applyScheduledFaults() {
+  const Faults& f = config_.faults;
+  const double t = world_.time();
+  if (!scheduled_silence_done_ && t >= f.silent_after_s) {
+    scheduled_silence_done_ = true;
+    for (VirtualMotorDriver& d : drivers_) {
+      if (std::count(f.silent_joints.begin(), f.silent_joints.end(), d.spec().joint)) d.setSilent(true);
+      if (std::count(f.garbage_joints.begin(), f.garbage_joints.end(), d.spec().joint)) d.setGarbage(true);
+    }
+  }
+  if (f.imu_dropout && !scheduled_imu_done_ && t >= f.imu_dropout_after_s) {
+    scheduled_imu_done_ = true;
+    imu_dropped_ = true;
+  }
+  if (!f.unplugged_buses.empty() && !scheduled_unplug_done_ && t >= f.unplugged_after_s) {
+    scheduled_unplug_done_ = true;
+    for (int b : f.unplugged_buses) unplugged_.push_back(b);
+  }
+}
+
+// Physics for `seconds`: at every step each driver's torque from the present joint state.
+void Emulator::physics(double seconds) {
+  const int steps = std::max(1, static_cast<int>(std::lround(seconds / world_.dt())));
+  const model::Model& m = robot_.model;
+  for (int s = 0; s < steps; ++s) {
+    world_.getState(q_, u_);
+    const double t = world_.time();
+    for (int k = 0; k < m.nj; ++k) tau_[k] = drivers_[k].jointTorque(q_[7 + k], u_[6 + k], t);
+    world_.setJointTorques(tau_);
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), T = Eigen::Vector3d::Zero();
+    for (const Push& p : pushes_) {
+      if (t >= p.start && t < p.end) {
+        F += p.force;
+        T += p.torque;
+      }
+    }
+    world_.setBaseWrench(F, T);
+    world_.step();
+  }
+  world_.getState(q_, u_);
+  applyScheduledFaults();
+}
+
+void Emulator::sendReply(VirtualMotorDriver& d, std::size_t k) {
+  const can::CanFrame f = d.reply(q_[7 + static_cast<int>(k)], u_[6 + static_cast<int>(k)]);
+  if (d.silent() || !busUp(d.spec().bus) || lost()) return;
+  const auto slot =
+      static_cast<std::size_t>(std::find(bus_index_.begin(), bus_index_.end(), d.spec().bus) - bus_index_.begin());
+  if (buses_[slot]->send(f)) ++stats_.replies;
+}
+
+void Emulator::sendImu() {
+  if (imu_dropped_ || !busUp(robot_.config.imu_bus)) return;
+  const Eigen::Quaterniond q(q_[6], q_[3], q_[4], q_[5]);
+  for (const can::CanFrame& f : imu_.sample(q, u_.segment<3>(3), world_.baseAcceleration(), config_.gravity)) {
+    buses_[imu_slot_]->send(f);
+  }
+  ++stats_.imu_samples;
+}
+
+void Emulator::publishGroundTruth() {
+  if (!lcm_) return;
+  const model::Model& m = robot_.model;
+  pronk_lcm::ground_truth_t g;
+  g.utime = static_cast<std::int64_t>(std::llround(world_.time() * 1e6));
+  for (int i = 0; i < 3; ++i) {
+    g.position[i] = q_[i];
+    g.linear_velocity[i] = u_[i];
+    g.angular_velocity[i] = u_[3 + i];
+  }
+  for (int i = 0; i < 4; ++i) g.quaternion[i] = q_[3 + i];
+  g.num_joints = m.nj;
+  g.q.assign(q_.data() + 7, q_.data() + 7 + m.nj);
+  g.qd.assign(u_.data() + 6, u_.data() + 6 + m.nj);
+  g.tau.assign(tau_.data(), tau_.data() + m.nj);
+  model::Data data(m);
+  model::forwardKinematics(m, data, q_);
+  g.num_feet = static_cast<int>(robot_.config.legs.size());
+  for (std::size_t l = 0; l < robot_.config.legs.size(); ++l) {
+    const Eigen::Vector3d& p = data.p_WF[robot_.config.legs[l].foot_frame];
+    const FootContact& c = world_.feet()[l];
+    g.foot_position.push_back({p.x(), p.y(), p.z()});
+    g.foot_force.push_back({c.force_W.x(), c.force_W.y(), c.force_W.z()});
+    g.foot_contact.push_back(c.in_contact);
+  }
+  g.kinetic_energy = world_.kineticEnergy();
+  g.potential_energy = world_.potentialEnergy();
+  g.drivers_enabled = static_cast<int>(
+      std::count_if(drivers_.begin(), drivers_.end(), [](const VirtualMotorDriver& d) { return d.enabled(); }));
+  g.periods = static_cast<std::int64_t>(periods_);
+  lcm_->publish("PRONK_GROUND_TRUTH", &g);
+}
+
+void Emulator::command(const pronk_lcm::sim_command_t& c) {
+  auto driver = [&](auto f) {
+    for (VirtualMotorDriver& d : drivers_) {
+      if (d.spec().joint == c.joint) f(d);
+    }
+  };
+  if (c.action == "silence")
+    driver([](VirtualMotorDriver& d) { d.setSilent(true); });
+  else if (c.action == "garbage")
+    driver([](VirtualMotorDriver& d) { d.setGarbage(true); });
+  else if (c.action == "revive")
+    driver([](VirtualMotorDriver& d) { d.setSilent(false), d.setGarbage(false); });
+  else if (c.action == "imu_dropout")
+    imu_dropped_ = true;
+  else if (c.action == "imu_restore")
+    imu_dropped_ = false;
+  else if (c.action == "unplug")
+    unplugged_.push_back(c.bus);
+  else if (c.action == "replug")
+    unplugged_.erase(std::remove(unplugged_.begin(), unplugged_.end(), c.bus), unplugged_.end());
+  else if (c.action == "frame_loss")
+    frame_loss_ = std::clamp(c.value, 0.0, 1.0);
+  else if (c.action == "extra_delay")
+    extra_delay_ = std::max(0.0, c.value);
+  else if (c.action == "push") {
+    pushes_.push_back({world_.time(), world_.time() + std::max(0.0, c.duration),
+                       Eigen::Vector3d(c.force[0], c.force[1], c.force[2]),
+                       Eigen::Vector3d(c.torque[0], c.torque[1], c.torque[2])});
+  } else {
+    std::fprintf(stderr, "pronk-emulator: ignored sim command with unknown action '%s'\n", c.action.c_str());
+  }
+}
+
+void Emulator::pollLcm() {
+  if (lcm_) lcm_->handleTimeout(0);
+}
+
+void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
+  // Every frame the controller sent before its SYNC arrives before the period is simulated,
+  // whatever order the sockets deliver in; a frame that never comes ends the wait.
+  const std::int64_t give_up = can::monotonicNs() + static_cast<std::int64_t>(options_.sync_wait * 1e9);
+  can::CanFrame f;
+  while (frames_this_period_ < frames_expected && can::monotonicNs() < give_up) {
+    bool any = false;
+    for (std::size_t s = 0; s < buses_.size(); ++s) {
+      while (buses_[s]->receive(f, 0)) {
+        any = true;
+        ++frames_this_period_;
+        onFrame(s, f);
+      }
+    }
+    if (!any) {
+      std::vector<pollfd> fds;
+      for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
+      poll(fds.data(), fds.size(), 10);
+    }
+  }
+  if (frames_this_period_ < frames_expected) ++stats_.incomplete_periods;
+  frames_this_period_ = 0;
+  physics(options_.control_period);
+  ++periods_;
+  for (std::size_t k = 0; k < drivers_.size(); ++k) {
+    if (drivers_[k].replyDue()) sendReply(drivers_[k], k);
+  }
+  sendImu();
+  if (periods_ % static_cast<std::uint64_t>(std::max(1, options_.ground_truth_decimation)) == 0) publishGroundTruth();
+}
+
+void Emulator::runLockstep(const std::atomic<bool>& stop) {
+  std::vector<pollfd> fds;
+  for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
+  if (lcm_) fds.push_back({lcm_->getFileno(), POLLIN, 0});
+  std::int64_t last_sync = can::monotonicNs();
+  can::CanFrame f;
+  while (!stop.load()) {
+    if (options_.duration > 0 && world_.time() >= options_.duration - 1e-9) break;
+    if (options_.idle_timeout > 0 && can::monotonicNs() - last_sync > options_.idle_timeout * 1e9) break;
+    poll(fds.data(), fds.size(), 50);
+    pollLcm();
+    for (std::size_t s = 0; s < buses_.size(); ++s) {
+      while (buses_[s]->receive(f, 0)) {
+        if (s == imu_slot_) {
+          if (const auto sy = can::sync::decode(f)) {
+            ++stats_.syncs;
+            last_sync = can::monotonicNs();
+            lockstepPeriod(sy->frames);
+            continue;
+          }
+        }
+        ++frames_this_period_;
+        onFrame(s, f);
+      }
+    }
+  }
+}
+
+void Emulator::runRealTime(const std::atomic<bool>& stop) {
+  const std::int64_t t0 = can::monotonicNs();
+  const double dt = world_.dt();
+  double next_imu = 0.0;
+  std::vector<pollfd> fds;
+  for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
+  can::CanFrame f;
+  std::uint64_t step = 0;
+  while (!stop.load()) {
+    if (options_.duration > 0 && world_.time() >= options_.duration - 1e-9) break;
+    // Frames until this step is due on the wall clock.
+    const std::int64_t due = t0 + static_cast<std::int64_t>((step + 1) * dt * 1e9);
+    for (;;) {
+      for (std::size_t s = 0; s < buses_.size(); ++s) {
+        while (buses_[s]->receive(f, 0)) onFrame(s, f);
+      }
+      const std::int64_t left = due - can::monotonicNs();
+      if (left <= 0) break;
+      poll(fds.data(), fds.size(), static_cast<int>(std::max<std::int64_t>(0, left / 1000000)));
+      if (left < 1000000) break;
+    }
+    pollLcm();
+    physics(dt);
+    ++step;
+    // Replies whose latency has passed, with the state now.
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->due <= world_.time() + 1e-12) {
+        sendReply(drivers_[it->driver], it->driver);
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (world_.time() + 1e-12 >= next_imu) {
+      next_imu += options_.control_period;
+      sendImu();
+      ++periods_;
+      if (periods_ % static_cast<std::uint64_t>(std::max(1, options_.ground_truth_decimation)) == 0) {
+        publishGroundTruth();
+      }
+    }
+  }
+}
+
+void Emulator::run(const std::atomic<bool>& stop) {
+  if (options_.lockstep) {
+    runLockstep(stop);
+  } else {
+    runRealTime(stop);
+  }
+}
+
+}  // namespace pronk::sim

@@ -1,0 +1,66 @@
+// A virtual MIT-mode motor driver: one CAN node, behaving like the Mini Cheetah / CubeMars
+// firmware. Limp at power-up; a reply to every frame addressed to it; enter/exit motor mode and
+// set zero; in motor mode τ = kp(p_des − θ) + kd(v_des − ω) + t_ff evaluated at the physics rate,
+// then the torque limit and the torque–speed limit; Coulomb and viscous friction always; encoder
+// resolution; direction and zero offset; a watchdog that goes limp without valid commands.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "firmware_if/mit_protocol.hpp"
+#include "sim/world_config.hpp"
+
+namespace pronk::sim {
+
+struct DriverSpec {
+  std::string joint;
+  int bus = 0;
+  std::uint32_t id = 1;
+  const can::mit::ActuatorRanges* ranges = nullptr;
+  int direction = 1;
+  double zero_offset = 0.0;   // motor angle = direction · joint angle + zero_offset
+  double torque_limit = 0.0;  // N·m, the joint's effort limit
+  double speed_limit = 0.0;   // rad/s, the joint's velocity limit: full torque up to here
+};
+
+class VirtualMotorDriver {
+ public:
+  VirtualMotorDriver(const DriverSpec& spec, const DriverModel& model);
+
+  const DriverSpec& spec() const { return spec_; }
+  bool enabled() const { return enabled_; }
+  bool replyDue() const { return reply_due_; }
+  std::uint64_t watchdogTrips() const { return watchdog_trips_; }
+  std::uint64_t commandsRefused() const { return refused_; }
+
+  // A frame with this driver's id arrived at simulated time t.
+  void onFrame(const can::CanFrame& frame, double t);
+  // The torque on the joint for one physics step at joint angle q and rate qd (joint side).
+  double jointTorque(double q, double qd, double t);
+  // The reply a real driver sends: its state now. Clears replyDue.
+  can::CanFrame reply(double q, double qd);
+
+  // Faults.
+  void setSilent(bool s) { silent_ = s; }
+  bool silent() const { return silent_; }
+  void setGarbage(bool g) { garbage_ = g; }
+
+ private:
+  DriverSpec spec_;
+  DriverModel model_;
+  bool enabled_ = false;
+  bool reply_due_ = false;
+  bool silent_ = false;
+  bool garbage_ = false;
+  bool zero_pending_ = false;
+  can::mit::Command cmd_{};
+  double last_command_t_ = 0.0;
+  double last_motor_torque_ = 0.0;
+  std::uint64_t watchdog_trips_ = 0;
+  std::uint64_t refused_ = 0;
+  std::mt19937 garbage_rng_{7};
+};
+
+}  // namespace pronk::sim

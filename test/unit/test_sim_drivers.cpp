@@ -1,0 +1,143 @@
+// The virtual MIT-mode driver behaves like the firmware it stands for.
+#include <gtest/gtest.h>
+
+#include "sim/motor_driver.hpp"
+
+namespace pronk::sim {
+namespace {
+
+using can::CanFrame;
+namespace mit = can::mit;
+
+DriverSpec spec(int direction = 1, double zero = 0.0) {
+  DriverSpec s{.joint = std::string("J")};  // (assigning a literal trips GCC 12's -Wrestrict bug)
+  s.id = 5;
+  s.ranges = mit::findActuator("ak80-9");
+  s.direction = direction;
+  s.zero_offset = zero;
+  s.torque_limit = 17.0;
+  s.speed_limit = 20.0;
+  return s;
+}
+
+CanFrame command(const mit::Command& c) {
+  CanFrame f;
+  mit::encodeCommand(c, *mit::findActuator("ak80-9"), 5, f);
+  return f;
+}
+
+const double kTorqueStep = 36.0 / 4095;  // ak80-9 t_ff quantization
+
+TEST(VirtualDriver, LimpUntilMotorModeAndAnswersEveryFrame) {
+  VirtualMotorDriver d(spec(), DriverModel{});
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 5.0}), 0.0);
+  EXPECT_TRUE(d.replyDue());
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.001), 0.0);
+  d.reply(0.0, 0.0);
+  EXPECT_FALSE(d.replyDue());
+  CanFrame junk;
+  junk.id = 5;
+  junk.len = 3;
+  d.onFrame(junk, 0.001);
+  EXPECT_TRUE(d.replyDue());
+  EXPECT_EQ(d.commandsRefused(), 1u);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.002);
+  EXPECT_TRUE(d.enabled());
+  // Entering motor mode clears the last command: no torque until one arrives.
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.003), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 5.0}), 0.003);
+  EXPECT_NEAR(d.jointTorque(0.0, 0.0, 0.004), 5.0, kTorqueStep);
+  d.onFrame(mit::specialFrame(mit::Special::kExitMotorMode, 5), 0.005);
+  EXPECT_FALSE(d.enabled());
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.006), 0.0);
+}
+
+// τ = kp (p_des − θ) + kd (v_des − ω) + t_ff on the motor side; direction −1 mirrors it.
+TEST(VirtualDriver, ImpedanceLawWithDirectionAndZeroOffset) {
+  for (int dir : {1, -1}) {
+    VirtualMotorDriver d(spec(dir, 0.3), DriverModel{});
+    d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+    d.onFrame(command({1.0, 0.5, 5.0, 0.5, 1.0}), 0.0);
+    const double q = 0.2, qd = -0.4;                       // joint side
+    const double theta = dir * q + 0.3, omega = dir * qd;  // motor side
+    const mit::Command c = *mit::decodeCommand(command({1.0, 0.5, 5.0, 0.5, 1.0}), *mit::findActuator("ak80-9"));
+    const double tau_m = c.kp * (c.p_des - theta) + c.kd * (c.v_des - omega) + c.t_ff;
+    EXPECT_NEAR(d.jointTorque(q, qd, 0.001), dir * tau_m, 1e-12) << dir;
+  }
+}
+
+TEST(VirtualDriver, TorqueAndTorqueSpeedLimits) {
+  VirtualMotorDriver d(spec(), DriverModel{});
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  d.onFrame(command({0.0, 0.0, 500.0, 0.0, 0.0}), 0.0);
+  EXPECT_NEAR(d.jointTorque(-1.0, 0.0, 0.001), 17.0, 1e-12);  // 500 N·m asked, 17 allowed
+  EXPECT_NEAR(d.jointTorque(1.0, 0.0, 0.001), -17.0, 1e-12);
+  // Motoring at 25 rad/s: between the 20 rad/s limit and 30 no-load, half torque.
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 10.0}), 0.001);
+  EXPECT_NEAR(d.jointTorque(0.0, 25.0, 0.002), 0.5 * 10.0, 0.5 * kTorqueStep);
+  EXPECT_NEAR(d.jointTorque(0.0, 31.0, 0.002), 0.0, 1e-12);
+  // Braking is not limited.
+  EXPECT_NEAR(d.jointTorque(0.0, -25.0, 0.002), 10.0, kTorqueStep);
+}
+
+TEST(VirtualDriver, FrictionOpposesMotionEvenWhenLimp) {
+  DriverModel m;
+  m.coulomb_friction = 0.2;
+  m.viscous_friction = 0.05;
+  VirtualMotorDriver d(spec(-1), m);
+  EXPECT_NEAR(d.jointTorque(0.0, 2.0, 0.0), -(0.2 + 0.1), 1e-6);
+  EXPECT_NEAR(d.jointTorque(0.0, -2.0, 0.0), 0.2 + 0.1, 1e-6);
+}
+
+TEST(VirtualDriver, WatchdogGoesLimpWithoutCommands) {
+  DriverModel m;
+  m.watchdog_s = 0.05;
+  VirtualMotorDriver d(spec(), m);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.0);
+  EXPECT_GT(d.jointTorque(0.0, 0.0, 0.04), 2.9);
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.051), 0.0);
+  EXPECT_FALSE(d.enabled());
+  EXPECT_EQ(d.watchdogTrips(), 1u);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.06);  // a command alone does not re-enable
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.061), 0.0);
+}
+
+TEST(VirtualDriver, RepliesEncodeTheTrueStateAndSetZeroWorks) {
+  DriverModel m;
+  m.encoder_bits = 14;
+  const double step = 2 * M_PI / 16384;
+  VirtualMotorDriver d(spec(-1, 0.5), m);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 2.0}), 0.0);
+  const double tau = d.jointTorque(0.7, 1.5, 0.001);
+  const auto r = mit::decodeReply(d.reply(0.7, 1.5), *mit::findActuator("ak80-9"));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->motor_id, 5);
+  EXPECT_NEAR(r->p, -0.7 + 0.5, step / 2 + 25.0 / 65535);
+  EXPECT_NEAR(r->v, -1.5, 100.0 / 4095);
+  EXPECT_NEAR(r->t, -tau, 36.0 / 4095);  // motor side torque
+  d.onFrame(mit::specialFrame(mit::Special::kSetZero, 5), 0.002);
+  d.jointTorque(0.7, 0.0, 0.003);
+  EXPECT_NEAR(mit::decodeReply(d.reply(0.7, 0.0), *mit::findActuator("ak80-9"))->p, 0.0, 25.0 / 65535);
+}
+
+TEST(VirtualDriver, SilentAndGarbageFaults) {
+  VirtualMotorDriver d(spec(), DriverModel{});
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.0);
+  d.setSilent(true);
+  d.reply(0, 0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.001);
+  EXPECT_FALSE(d.replyDue());
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.002), 0.0);
+  d.setSilent(false);
+  d.setGarbage(true);
+  const CanFrame a = d.reply(0, 0), b = d.reply(0, 0);
+  EXPECT_EQ(a.len, 6);
+  EXPECT_NE(std::vector<std::uint8_t>(a.data.begin(), a.data.end()),
+            std::vector<std::uint8_t>(b.data.begin(), b.data.end()));
+}
+
+}  // namespace
+}  // namespace pronk::sim
