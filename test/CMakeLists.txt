@@ -98,3 +98,20 @@ set_tests_properties(dbc_cantools PROPERTIES LABELS unit)
 pronk_unit_test(test_sim
   SOURCES unit/test_sim_world.cpp unit/test_sim_drivers.cpp
   LIBS pronk::sim pronk_test_support)
+
+# The emulator closed over CAN in lockstep: over the userspace bus (netns, with LCM) and over
+# real vcan (natively or in the VM).
+add_library(pronk_lockstep_client STATIC support/lockstep_client.cpp)
+target_include_directories(pronk_lockstep_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_lockstep_client PUBLIC pronk::model pronk::firmware_if)
+add_executable(test_emulator bus/test_emulator.cpp)
+target_link_libraries(test_emulator PRIVATE pronk::sim pronk::lcm pronk_lockstep_client pronk_test_process
+                      pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_emulator)
+add_dependencies(test_emulator pronk-emulator)
+add_test(NAME emulator.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_emulator>)
+set_tests_properties(emulator.udp PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
+  "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:43400;PRONK_TEST_LCM=udpm://239.255.76.67:7667?ttl=0")
+add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>)
+set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")

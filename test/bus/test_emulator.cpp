@@ -1,0 +1,221 @@
+// The emulator closed over CAN in lockstep, on the bus kind named by PRONK_TEST_BUS (`udp:...`
+// inside test/support/in-netns, or `vcan0` where vcan exists). PRONK_TEST_LCM names an LCM URL
+// for the ground-truth checks ("" to skip them).
+#include <gtest/gtest.h>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+
+#include "core/model/robot_config.hpp"
+#include "pronk_lcm/ground_truth_t.hpp"
+#include "sim/emulator.hpp"
+#include "test/support/child_process.hpp"
+#include "test/support/lockstep_client.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::sim {
+namespace {
+
+std::string busBase(int offset) {
+  const char* s = std::getenv("PRONK_TEST_BUS");
+  const std::string base = s != nullptr ? s : "udp:239.74.163.2:43400";
+  if (base.rfind("udp", 0) == 0) {  // a port range of its own per test
+    return "udp:239.74.163.2:" + std::to_string(std::stoi(base.substr(base.rfind(':') + 1)) + 10 * offset);
+  }
+  return base;
+}
+std::string lcmUrl() {
+  const char* s = std::getenv("PRONK_TEST_LCM");
+  return s != nullptr ? s : "";
+}
+
+// The emulator in a thread of this process, stopped and joined when the object goes.
+class Running {
+ public:
+  Running(const model::Robot& robot, const WorldConfig& world, const EmulatorOptions& o)
+      : emulator(robot, world, o), thread([this] { emulator.run(stop); }) {}
+  ~Running() { halt(); }
+  void halt() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+  std::atomic<bool> stop{false};
+  Emulator emulator;
+  std::thread thread;
+};
+
+struct Gains {
+  double kp, kd;
+};
+// Joint PD stiff and damped enough that the stance settles (a softly damped stance sways at ~2 Hz).
+Gains gainsFor(const model::Robot& r) {
+  return r.model.total_mass > 20 ? Gains{200.0, 10.0} : Gains{50.0, 2.5};
+}
+
+// PD on the nominal stance through the drivers' impedance law, for n periods.
+bool hold(test::LockstepClient& c, const model::Robot& r, int n) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(r.model.nj);
+  const Gains g = gainsFor(r);
+  for (int k = 0; k < n; ++k) {
+    if (!c.command(r.config.nominal_joints, zero, g.kp, g.kd, zero)) return false;
+  }
+  return true;
+}
+
+TEST(Emulator, HoldsTheStanceAndAnswersEveryPeriod) {
+  for (const char* name : {"a30", "m9"}) {
+    SCOPED_TRACE(name);
+    const model::Robot robot = model::loadRobot(test::robotConfigPath(name));
+    EmulatorOptions o;
+    o.bus = busBase(name[0] == 'a' ? 0 : 1);
+    o.lcm_url = "";
+    Running run(robot, flatWorld(), o);
+    test::LockstepClient client(robot, o.bus);
+    ASSERT_TRUE(client.enterMotorMode());
+    ASSERT_TRUE(hold(client, robot, 2500));
+    run.halt();
+    Eigen::VectorXd q, u;
+    run.emulator.world().getState(q, u);
+    EXPECT_NEAR(q[2], robot.config.nominal_base_height, 0.03);
+    EXPECT_LT(u.norm(), 0.05);
+    // Replies carry the true joint state (to the encoder's and codec's resolution).
+    EXPECT_LT((client.q - q.tail(robot.model.nj)).cwiseAbs().maxCoeff(), 1e-3);
+    // At rest the IMU feels gravity as an upward specific force in its own axes.
+    ASSERT_TRUE(client.imu);
+    EXPECT_LT((client.imu->f_B - Eigen::Vector3d(0, 0, 9.81)).norm(), 0.1);
+    EXPECT_LT(client.imu->omega_B.norm(), 0.01);
+    EXPECT_EQ(run.emulator.periods(), 2501u);
+    EXPECT_EQ(run.emulator.stats().incomplete_periods, 0u);
+    EXPECT_EQ(client.malformed_replies, 0u);
+  }
+}
+
+TEST(Emulator, NoTorqueBeforeMotorMode) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(2);
+  o.lcm_url = "";
+  Running run(robot, flatWorld(), o);
+  test::LockstepClient client(robot, o.bus);
+  ASSERT_TRUE(hold(client, robot, 1000));  // commands, but never "enter motor mode"
+  run.halt();
+  Eigen::VectorXd q, u;
+  run.emulator.world().getState(q, u);
+  EXPECT_LT(q[2], robot.config.nominal_base_height - 0.1) << "the limp robot should have collapsed";
+}
+
+// Closed loop (commands computed from the replies) twice: the same trajectory, bit for bit.
+TEST(Emulator, LockstepIsDeterministic) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  auto run_once = [&](int offset) {
+    EmulatorOptions o;
+    o.bus = busBase(3 + offset);
+    o.lcm_url = "";
+    WorldConfig w = flatWorld();
+    w.start_lying = true;
+    Running run(robot, w, o);
+    test::LockstepClient client(robot, o.bus);
+    EXPECT_TRUE(client.enterMotorMode());
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot.model.nj);
+    for (int k = 0; k < 800; ++k) {
+      // Move a fraction of the way from the measured pose towards the stance: depends on replies.
+      const Eigen::VectorXd target = client.q + 0.02 * (robot.config.nominal_joints - client.q);
+      EXPECT_TRUE(client.command(target, zero, 30.0, 0.8, zero));
+    }
+    run.halt();
+    Eigen::VectorXd q, u;
+    run.emulator.world().getState(q, u);
+    Eigen::VectorXd s(q.size() + u.size());
+    s << q, u;
+    return s;
+  };
+  const Eigen::VectorXd a = run_once(0), b = run_once(1);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())), 0) << (a - b).norm();
+}
+
+TEST(Emulator, FaultsFromTheWorldFile) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(5);
+  o.lcm_url = "";
+  WorldConfig w = flatWorld();
+  w.faults.frame_loss = 0.05;
+  w.faults.silent_joints = {"RH_KFE"};
+  w.faults.silent_after_s = 0.2;
+  Running run(robot, w, o);
+  test::LockstepClient client(robot, o.bus);
+  client.enterMotorMode(0.2);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot.model.nj);
+  int missing_before = 0, rh_kfe_after = 0;
+  const int rh_kfe = robot.model.jointIndex("RH_KFE");
+  for (int k = 0; k < 400; ++k) {
+    client.command(robot.config.nominal_joints, zero, 150, 4, zero, 0.2);
+    const int answered = static_cast<int>(std::count(client.answered.begin(), client.answered.end(), true));
+    if (k < 150) missing_before += 12 - answered;
+    if (k > 250 && client.answered[rh_kfe]) ++rh_kfe_after;
+  }
+  run.halt();
+  const EmulatorStats& s = run.emulator.stats();
+  // 5 % loss each way: about 1 − 0.95² ≈ 9.75 % of replies missing.
+  EXPECT_GT(missing_before, 0.05 * 150 * 12);
+  EXPECT_LT(missing_before, 0.15 * 150 * 12);
+  EXPECT_NEAR(static_cast<double>(s.frames_lost) / static_cast<double>(s.frames_in), 0.05, 0.015);
+  EXPECT_EQ(rh_kfe_after, 0) << "a silenced driver answered";
+}
+
+TEST(Emulator, GroundTruthOnLcm) {
+  if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(6);
+  o.lcm_url = lcmUrl();
+  o.ground_truth_decimation = 10;
+  lcm::LCM listener(lcmUrl());
+  ASSERT_TRUE(listener.good());
+  struct Sink {
+    std::vector<pronk_lcm::ground_truth_t> got;
+    void on(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::ground_truth_t* m) { got.push_back(*m); }
+  } sink;
+  listener.subscribe("PRONK_GROUND_TRUTH", &Sink::on, &sink);
+  Running run(robot, flatWorld(), o);
+  test::LockstepClient client(robot, o.bus);
+  ASSERT_TRUE(client.enterMotorMode());
+  ASSERT_TRUE(hold(client, robot, 99));
+  run.halt();
+  while (listener.handleTimeout(200) > 0) {
+  }
+  ASSERT_EQ(sink.got.size(), 10u);
+  const auto& g = sink.got.back();
+  EXPECT_EQ(g.periods, 100);
+  EXPECT_EQ(g.utime, 100000);
+  EXPECT_EQ(g.num_joints, 12);
+  EXPECT_EQ(g.drivers_enabled, 12);
+  Eigen::VectorXd q, u;
+  run.emulator.world().getState(q, u);
+  EXPECT_NEAR(g.position[2], q[2], 1e-12);
+  for (int f = 0; f < g.num_feet; ++f) {
+    EXPECT_EQ(g.foot_contact[f], run.emulator.world().feet()[f].in_contact);
+    EXPECT_NEAR(g.foot_force[f][2], run.emulator.world().feet()[f].force_W.z(), 1e-9);
+  }
+}
+
+// The emulator as its own process, driven over the bus: what the HIL tests do.
+TEST(Emulator, SeparateProcessInLockstep) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  const std::string bus = busBase(7);
+  test::ChildProcess emulator({test::helperPath("../tools/pronk-emulator"), test::robotConfigPath("m9"), "--bus", bus,
+                               "--lcm", "none", "--idle-timeout", "30"});
+  ASSERT_EQ(emulator.readLine(30).rfind("pronk-emulator: ready", 0), 0u);
+  test::LockstepClient client(robot, bus);
+  ASSERT_TRUE(client.enterMotorMode(30));
+  ASSERT_TRUE(hold(client, robot, 500));
+  EXPECT_NEAR(client.q[2], robot.config.nominal_joints[2], 0.1);  // PD sag under the load
+  EXPECT_EQ(emulator.stop(), 0);
+}
+
+}  // namespace
+}  // namespace pronk::sim
