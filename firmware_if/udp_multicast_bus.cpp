@@ -66,6 +66,12 @@ UdpMulticastBus::UdpMulticastBus(const UdpBusOptions& o)
   socklen_t len = sizeof local;
   getsockname(tx_, reinterpret_cast<sockaddr*>(&local), &len);
   tx_port_ = ntohs(local.sin_port);
+  // Connected to the group: each send skips the route lookup.
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(port_);
+  to.sin_addr.s_addr = group_;
+  if (connect(tx_, reinterpret_cast<sockaddr*>(&to), sizeof to) != 0) fail(name_, "cannot reach the multicast group");
 }
 
 UdpMulticastBus::~UdpMulticastBus() {
@@ -79,11 +85,7 @@ bool UdpMulticastBus::send(const CanFrame& frame) {
     return false;
   }
   const std::size_t n = udp::encodeFrame(frame, static_cast<double>(realtimeNs()) * 1e-9, buf_);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(port_);
-  to.sin_addr.s_addr = group_;
-  const ssize_t r = sendto(tx_, buf_.data(), n, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  const ssize_t r = ::send(tx_, buf_.data(), n, MSG_DONTWAIT);
   if (r == static_cast<ssize_t>(n)) {
     ++stats_.tx;
     return true;

@@ -45,7 +45,9 @@ struct OdeWorld::Impl {
   const model::Model& model;
   model::Data data;
   dWorldID world = nullptr;
-  dSpaceID space = nullptr;
+  dSpaceID space = nullptr;          // holds the two below
+  dSpaceID robot_space = nullptr;    // the robot's geoms: few, a simple space
+  dSpaceID terrain_space = nullptr;  // static terrain: maybe thousands of boxes, hashed
   dJointGroupID contact_group = nullptr;
   std::vector<dBodyID> bodies;
   std::vector<dJointID> joints;  // per body; null for the base
@@ -96,7 +98,15 @@ struct OdeWorld::Impl {
     }
   }
 
-  static void nearCallback(void* self, dGeomID a, dGeomID b) { static_cast<Impl*>(self)->collide(a, b); }
+  // The parent space hands over its two sub-spaces (robot, terrain); they are collided against
+  // each other, never within themselves, so the legs do not collide with each other.
+  static void nearCallback(void* self, dGeomID a, dGeomID b) {
+    if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+      dSpaceCollide2(a, b, self, &Impl::nearCallback);
+      return;
+    }
+    static_cast<Impl*>(self)->collide(a, b);
+  }
 };
 
 OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const std::vector<int>& foot_frames)
@@ -106,7 +116,9 @@ OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const st
   Impl& w = *impl_;
   w.contact = world.contact;
   w.world = dWorldCreate();
-  w.space = dHashSpaceCreate(nullptr);
+  w.space = dSimpleSpaceCreate(nullptr);
+  w.robot_space = dSimpleSpaceCreate(w.space);
+  w.terrain_space = dHashSpaceCreate(w.space);
   w.contact_group = dJointGroupCreate(0);
   dRandSetSeed(1);
   setGravity(world.gravity);
@@ -190,9 +202,9 @@ OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const st
   for (const TerrainPatch& p : world.terrain) {
     dGeomID g;
     if (p.kind == TerrainPatch::Kind::kPlane) {
-      g = dCreatePlane(w.space, -std::sin(p.slope_rad), 0.0, std::cos(p.slope_rad), 0.0);
+      g = dCreatePlane(w.terrain_space, -std::sin(p.slope_rad), 0.0, std::cos(p.slope_rad), 0.0);
     } else {
-      g = dCreateBox(w.space, p.size.x(), p.size.y(), p.size.z());
+      g = dCreateBox(w.terrain_space, p.size.x(), p.size.y(), p.size.z());
       dGeomSetPosition(g, p.center.x(), p.center.y(), p.center.z());
     }
     w.terrain_geoms.push_back(g);
@@ -204,7 +216,8 @@ OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const st
 OdeWorld::~OdeWorld() {
   Impl& w = *impl_;
   dJointGroupDestroy(w.contact_group);
-  dSpaceDestroy(w.space);  // destroys its geoms
+  dSpaceSetCleanup(w.space, 1);
+  dSpaceDestroy(w.space);  // destroys the two spaces inside and their geoms
   dWorldDestroy(w.world);  // and the bodies and joints
 }
 

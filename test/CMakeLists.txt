@@ -96,7 +96,7 @@ set_tests_properties(dbc_cantools PROPERTIES LABELS unit)
 
 # sim: the ODE world against the model and physics.
 pronk_unit_test(test_sim
-  SOURCES unit/test_sim_world.cpp unit/test_sim_drivers.cpp
+  SOURCES unit/test_sim_world.cpp unit/test_sim_drivers.cpp unit/test_sim_world_config.cpp
   LIBS pronk::sim pronk_test_support)
 
 # The emulator closed over CAN in lockstep: over the userspace bus (netns, with LCM) and over
@@ -115,3 +115,11 @@ set_tests_properties(emulator.udp PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
 add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>)
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
+
+# bench_sim needs the userspace bus, so it runs in a namespace of its own.
+add_executable(bench_sim bench/bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE pronk::sim pronk_test_support benchmark::benchmark)
+pronk_target_warnings(bench_sim)
+add_test(NAME bench_sim.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:bench_sim>
+         --benchmark_min_time=0.05)
+set_tests_properties(bench_sim.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRONK_TEST_ENV}")

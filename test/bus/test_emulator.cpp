@@ -10,8 +10,12 @@
 #include <cstring>
 #include <thread>
 
+#include "core/model/algorithms.hpp"
 #include "core/model/robot_config.hpp"
+#include "firmware_if/bus_factory.hpp"
+#include "firmware_if/mit_protocol.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
+#include "pronk_lcm/sim_command_t.hpp"
 #include "sim/emulator.hpp"
 #include "test/support/child_process.hpp"
 #include "test/support/lockstep_client.hpp"
@@ -201,6 +205,108 @@ TEST(Emulator, GroundTruthOnLcm) {
     EXPECT_EQ(g.foot_contact[f], run.emulator.world().feet()[f].in_contact);
     EXPECT_NEAR(g.foot_force[f][2], run.emulator.world().feet()[f].force_W.z(), 1e-9);
   }
+}
+
+// A push of F for Δt changes the robot's momentum by F·Δt (free fall without gravity).
+TEST(Emulator, PushChangesMomentumByTheImpulse) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(8);
+  o.lcm_url = "";
+  WorldConfig w = flatWorld();
+  w.gravity.setZero();
+  w.start_position = {0, 0, 5.0};
+  w.disturbances.push_back({0.1, 0.2, Eigen::Vector3d(50, -20, 0), Eigen::Vector3d::Zero()});
+  Emulator e(robot, w, o);
+  for (int k = 0; k < 400; ++k) e.stepPeriod();
+  Eigen::VectorXd q, u;
+  e.world().getState(q, u);
+  model::Data data(robot.model);
+  model::crba(robot.model, data, q);
+  const Eigen::Vector3d momentum = robot.model.total_mass * data.J_CoM * u;
+  EXPECT_LT((momentum - Eigen::Vector3d(50 * 0.2, -20 * 0.2, 0)).norm(), 0.02);
+}
+
+// Floating still (no gravity, no contact, no torque) the true rate is zero: the samples are the
+// configured bias plus white noise of the configured deviation.
+TEST(Emulator, ImuBiasAndNoiseShowInTheSamples) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  EmulatorOptions o;
+  o.bus = busBase(9);
+  o.lcm_url = "";
+  WorldConfig w = flatWorld();
+  w.gravity.setZero();
+  w.start_position = {0, 0, 5.0};
+  w.imu.gyro_bias = {0.01, -0.02, 0.005};
+  w.imu.gyro_noise = 0.002;
+  Running run(robot, w, o);
+  test::LockstepClient client(robot, o.bus);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot.model.nj);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+  const int n = 2000;
+  for (int k = 0; k < n; ++k) {
+    ASSERT_TRUE(client.command(zero, zero, 0.0, 0.0, zero));
+    sum += client.imu->omega_B;
+    sq += client.imu->omega_B.cwiseProduct(client.imu->omega_B);
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d sd = (sq / n - mean.cwiseProduct(mean)).cwiseSqrt();
+  EXPECT_LT((mean - w.imu.gyro_bias).cwiseAbs().maxCoeff(), 0.0003);
+  // 0.002 rad/s of noise and the protocol's 0.001 rad/s steps: √(0.002² + 0.001²/12).
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sd[i], std::sqrt(0.002 * 0.002 + 1e-6 / 12), 0.0002);
+}
+
+// Faults injected at run time over LCM.
+TEST(Emulator, RunTimeFaultsOverLcm) {
+  if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(10);
+  o.lcm_url = lcmUrl();
+  Running run(robot, flatWorld(), o);
+  test::LockstepClient client(robot, o.bus);
+  ASSERT_TRUE(client.enterMotorMode());
+  ASSERT_TRUE(hold(client, robot, 20));
+  lcm::LCM sender(lcmUrl());
+  pronk_lcm::sim_command_t c{};
+  c.action = "silence";
+  c.joint = "LF_HFE";
+  sender.publish("PRONK_SIM_COMMAND", &c);
+  const int lf_hfe = robot.model.jointIndex("LF_HFE");
+  int answered_late = 0;
+  for (int k = 0; k < 100; ++k) {
+    hold(client, robot, 1);
+    if (k > 50 && client.answered[lf_hfe]) ++answered_late;
+  }
+  EXPECT_EQ(answered_late, 0);
+  c.action = "revive";
+  sender.publish("PRONK_SIM_COMMAND", &c);
+  int answered_again = 0;
+  for (int k = 0; k < 100; ++k) {
+    hold(client, robot, 1);
+    if (k > 50 && client.answered[lf_hfe]) ++answered_again;
+  }
+  EXPECT_GT(answered_again, 40);
+}
+
+// Real time: physics runs on the wall clock and each frame gets its reply without a SYNC.
+TEST(Emulator, RealTimeModeRepliesToEachFrame) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  EmulatorOptions o;
+  o.bus = busBase(11);
+  o.lcm_url = "";
+  o.lockstep = false;
+  Running run(robot, flatWorld(), o);
+  auto bus = can::openBus(can::busSpec(o.bus, 0));
+  can::CanFrame reply;
+  int replies = 0;
+  for (int k = 0; k < 20; ++k) {
+    bus->send(can::mit::specialFrame(can::mit::Special::kEnterMotorMode, 2));
+    if (bus->receive(reply, can::monotonicNs() + 1000000000) && reply.data[0] == 2) ++replies;
+  }
+  run.halt();
+  EXPECT_EQ(replies, 20);
+  EXPECT_GT(run.emulator.time(), 0.0);
 }
 
 // The emulator as its own process, driven over the bus: what the HIL tests do.
