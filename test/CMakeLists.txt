@@ -123,3 +123,6 @@ pronk_target_warnings(bench_sim)
 add_test(NAME bench_sim.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:bench_sim>
          --benchmark_min_time=0.05)
 set_tests_properties(bench_sim.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRONK_TEST_ENV}")
+add_test(NAME pronk_emulator_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronk_emulator_cli.py
+         $<TARGET_FILE:pronk-emulator> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pronk_emulator_cli PROPERTIES LABELS unit)

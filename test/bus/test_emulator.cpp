@@ -171,6 +171,33 @@ TEST(Emulator, FaultsFromTheWorldFile) {
   EXPECT_EQ(rh_kfe_after, 0) << "a silenced driver answered";
 }
 
+TEST(Emulator, ImuDropoutAndUnpluggedBus) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  EmulatorOptions o;
+  o.bus = busBase(12);
+  o.lcm_url = "";
+  WorldConfig w = flatWorld();
+  w.faults.imu_dropout = true;
+  w.faults.imu_dropout_after_s = 0.1;
+  w.faults.unplugged_buses = {1};
+  w.faults.unplugged_after_s = 0.05;
+  Running run(robot, w, o);
+  test::LockstepClient client(robot, o.bus);
+  client.enterMotorMode(1.0);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot.model.nj);
+  int imu_after = 0, bus1_after = 0, bus0_after = 0;
+  for (int k = 0; k < 200; ++k) {
+    client.command(robot.config.nominal_joints, zero, 200, 10, zero, 0.05);
+    if (k > 120 && client.imu) ++imu_after;
+    for (int j = 0; j < robot.model.nj; ++j) {
+      if (k > 60 && client.answered[j]) ++(robot.config.motors[j].bus == 1 ? bus1_after : bus0_after);
+    }
+  }
+  EXPECT_EQ(imu_after, 0);
+  EXPECT_EQ(bus1_after, 0);
+  EXPECT_EQ(bus0_after, 139 * 9);  // the other three buses answer every period
+}
+
 TEST(Emulator, GroundTruthOnLcm) {
   if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
