@@ -20,3 +20,11 @@ target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES})
 pronk_target_warnings(pronk_model)
+
+# core/wbc: whole-body control by hierarchical optimization (QPs on eiquadprog).
+find_package(eiquadprog CONFIG REQUIRED)
+add_library(pronk_wbc wbc/hierarchical_qp.cpp)
+add_library(pronk::wbc ALIAS pronk_wbc)
+target_include_directories(pronk_wbc PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_wbc PUBLIC pronk::model Eigen3::Eigen PRIVATE eiquadprog::eiquadprog)
+pronk_target_warnings(pronk_wbc)

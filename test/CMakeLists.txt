@@ -126,3 +126,8 @@ set_tests_properties(bench_sim.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRON
 add_test(NAME pronk_emulator_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronk_emulator_cli.py
          $<TARGET_FILE:pronk-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(pronk_emulator_cli PROPERTIES LABELS unit)
+
+# core/wbc
+pronk_unit_test(test_wbc
+  SOURCES unit/test_hierarchical_qp.cpp support/alloc_counter.cpp
+  LIBS pronk::wbc pronk_test_support)

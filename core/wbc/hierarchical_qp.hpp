@@ -1,0 +1,83 @@
+// Hierarchical optimization with strict priorities (DESIGN.md §7; Bellicoso et al.). A level is
+// a task (A, b, D, f): A x = b in the least-squares sense and D x ≤ f. Level k is solved in the
+// null space of every equality above it and subject to every inequality above it (their slacks
+// frozen); its own inequalities get slacks only if they cannot be met. Each level is one convex
+// QP on eiquadprog.
+//
+// Every buffer is sized at construction for the shape given (variables, rows per level), so a
+// solve allocates nothing: the null-space basis is an n × n matrix whose first nz columns are
+// orthonormal and the rest exactly zero, so no size depends on a rank.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace eiquadprog::solvers {
+class EiquadprogFast;
+}
+
+namespace pronk::wbc {
+
+struct LevelShape {
+  int equalities = 0;
+  int inequalities = 0;
+};
+
+struct Level {
+  Eigen::MatrixXd A;  // equalities × n
+  Eigen::VectorXd b;
+  Eigen::MatrixXd D;  // inequalities × n
+  Eigen::VectorXd f;
+};
+
+enum class QpStatus { kOk, kSlackUsed, kFailed };
+
+class HierarchicalQp {
+ public:
+  HierarchicalQp(int n, const std::vector<LevelShape>& levels);
+  ~HierarchicalQp();
+  HierarchicalQp(const HierarchicalQp&) = delete;
+  HierarchicalQp& operator=(const HierarchicalQp&) = delete;
+
+  int variables() const { return n_; }
+  std::vector<Level>& levels() { return levels_; }
+  const std::vector<Level>& levels() const { return levels_; }
+
+  // Solves levels 0..count−1 (all by default). kFailed: some level's QP failed; that level then
+  // changed nothing (the levels above keep what they achieved) and the levels below still ran.
+  QpStatus solve(int count = -1);
+  // Level QPs that failed since construction (each is also in levelStatus()).
+  std::uint64_t failures() const { return failures_; }
+  const Eigen::VectorXd& x() const { return x_; }
+  // Slacks of level k's inequalities (zero where they hold), and each level's QP status.
+  const Eigen::VectorXd& slack(int k) const { return slack_[k]; }
+  QpStatus levelStatus(int k) const { return status_[k]; }
+
+  // Regularization of the null-space coordinates: keeps every QP strictly convex; the solution
+  // is the one of least norm among the optimal ones, to this weight.
+  double regularization = 1e-9;
+  // Directions below this (relative to the largest row of a level) count as zero for the null space.
+  double rank_tolerance = 1e-9;
+  // Inequalities of levels above hold to this much, so that roundoff in x never makes a lower
+  // level's QP look infeasible; to 100 times this after a retry at a degenerate vertex.
+  double feasibility_tolerance = 1e-9;
+
+ private:
+  struct Work;
+  bool solveLevel(int k);
+  void shrinkNullSpace(Work& w);
+
+  int n_;
+  std::vector<Level> levels_;
+  std::vector<std::unique_ptr<Work>> work_;
+  std::vector<Eigen::VectorXd> slack_;
+  std::vector<QpStatus> status_;
+  std::uint64_t failures_ = 0;
+  int nz_;  // columns of Z_ spanning the null space so far; the rest are zero
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd Z_;
+};
+
+}  // namespace pronk::wbc
