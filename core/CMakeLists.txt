@@ -23,7 +23,7 @@ pronk_target_warnings(pronk_model)
 
 # core/wbc: whole-body control by hierarchical optimization (QPs on eiquadprog).
 find_package(eiquadprog CONFIG REQUIRED)
-add_library(pronk_wbc wbc/hierarchical_qp.cpp)
+add_library(pronk_wbc wbc/hierarchical_qp.cpp wbc/whole_body_controller.cpp)
 add_library(pronk::wbc ALIAS pronk_wbc)
 target_include_directories(pronk_wbc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_wbc PUBLIC pronk::model Eigen3::Eigen PRIVATE eiquadprog::eiquadprog)

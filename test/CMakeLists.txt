@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(eiquadprog CONFIG REQUIRED)  # the weighted-QP comparison in test_wbc
 include(GoogleTest)
 
 # Fixtures shared by tests and benchmarks: bundled robots, random trees, random states.
@@ -129,5 +130,5 @@ set_tests_properties(pronk_emulator_cli PROPERTIES LABELS unit)
 
 # core/wbc
 pronk_unit_test(test_wbc
-  SOURCES unit/test_hierarchical_qp.cpp support/alloc_counter.cpp
-  LIBS pronk::wbc pronk_test_support)
+  SOURCES unit/test_hierarchical_qp.cpp unit/test_whole_body_controller.cpp support/alloc_counter.cpp
+  LIBS pronk::wbc pronk_test_support eiquadprog::eiquadprog)

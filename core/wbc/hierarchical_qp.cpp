@@ -2,6 +2,7 @@
 
 #include <eiquadprog/eiquadprog-fast.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Householder>
 #include <algorithm>
 #include <stdexcept>
@@ -22,6 +23,8 @@ struct HierarchicalQp::Work {
   Eigen::VectorXd tau, work;
   Eigen::MatrixXd H, CI, CE;
   Eigen::VectorXd g, ci0, ce0, z;
+  Eigen::LLT<Eigen::MatrixXd> llt;  // for levels without any inequality: plain least squares
+  Eigen::VectorXd step, Mz;
   Eigen::MatrixXd Hs, CIs;
   Eigen::VectorXd gs, ci0s, zs;
   EiquadprogFast hard, soft;
@@ -43,6 +46,9 @@ struct HierarchicalQp::Work {
         ci0(prev + in),
         ce0(0),
         z(n),
+        llt(n),
+        step(n),
+        Mz(eq),
         Hs(n + in, n + in),
         CIs(prev + in, n + in),
         gs(n + in),
@@ -136,6 +142,25 @@ bool HierarchicalQp::solveLevel(int k) {
     row += m;
   }
   w.z.setZero();
+  if (row == 0) {
+    // No inequality anywhere above or here: least squares, refined so that the regularization
+    // leaves no bias (each refinement shrinks it by ε/σ²).
+    w.llt.compute(w.H);
+    w.z = -w.g;
+    w.llt.solveInPlace(w.z);
+    for (int it = 0; it < 3 && w.m_eq > 0; ++it) {
+      w.Mz.noalias() = w.M * w.z;
+      w.step = -w.g;
+      w.step.noalias() -= w.M.transpose() * w.Mz;
+      w.llt.solveInPlace(w.step);
+      w.z += w.step;
+    }
+    slack_[k].setZero();
+    status_[k] = QpStatus::kOk;
+    x_.noalias() += Z_ * w.z;
+    if (w.m_eq > 0) shrinkNullSpace(w);
+    return true;
+  }
   bool solved = w.hard.solve_quadprog(w.H, w.g, w.CE, w.ce0, w.CI, w.ci0, w.z) == EIQUADPROG_FAST_OPTIMAL;
   if (!solved && row > w.m_in) {
     // Many inherited constraints active at once (a degenerate vertex) can stall the dual active

@@ -1,0 +1,101 @@
+// Whole-body control by hierarchical optimization (DESIGN.md §7). Decision ξ = [u̇; λ] with
+// λ the stance feet's contact forces. Levels, highest priority first:
+//   1. floating-base equations of motion   [M_fb  −J_s,fbᵀ] ξ = −h_fb
+//   2. no motion at the stance feet        [J_s  0] ξ = −J̇_s u
+//   3. friction pyramid and normal-force bounds per stance foot (the bounds ramp with the foot's
+//      load, so forces rise and fall smoothly at touch-down and lift-off), joint torque limits
+//   4. base linear and angular motion and swing feet, tracked in the control frame C (terrain-
+//      and heading-aligned): PD plus feed-forward
+//   5. contact force minimization          [0  I] ξ = 0
+// Torques τ = [M_j  −J_s,jᵀ] ξ + h_j, and per joint an MIT-mode command with τ as feed-forward
+// and low joint gains as a damping backup.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/model/data.hpp"
+#include "core/model/robot_config.hpp"
+#include "core/wbc/hierarchical_qp.hpp"
+
+namespace pronk::wbc {
+
+inline constexpr int kMaxFeet = 4;
+
+struct WbcGains {
+  Eigen::Vector3d base_kp{100.0, 100.0, 150.0};  // control frame axes, 1/s²
+  Eigen::Vector3d base_kd{20.0, 20.0, 25.0};     // 1/s
+  Eigen::Vector3d orientation_kp{150.0, 150.0, 80.0};
+  Eigen::Vector3d orientation_kd{25.0, 25.0, 18.0};
+  double swing_kp = 600.0;
+  double swing_kd = 50.0;
+  double friction = 0.6;                 // μ of the pyramid (a little inside the true cone)
+  double min_normal_force = 2.0;         // N at full load
+  double max_normal_force_factor = 3.0;  // × the robot's weight, at full load
+  double joint_kp = 5.0;                 // the drivers' backup PD, N·m/rad
+  double joint_kd = 0.5;                 // N·m·s/rad
+  double command_lookahead = 0.001;      // s: p_des, v_des = the state integrated this far ahead
+};
+
+struct WbcReference {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // base origin, world
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();   // angular velocity, world
+  Eigen::Vector3d dw_WB = Eigen::Vector3d::Zero();  // angular acceleration, world
+  double yaw = 0.0;                                 // heading of the control frame C
+  Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
+  std::array<bool, kMaxFeet> stance{true, true, true, true};
+  std::array<double, kMaxFeet> load{1.0, 1.0, 1.0, 1.0};  // stance feet: 0..1 of the force bounds
+  std::array<Eigen::Vector3d, kMaxFeet> p_foot{};         // swing feet: position, velocity, acceleration
+  std::array<Eigen::Vector3d, kMaxFeet> v_foot{};
+  std::array<Eigen::Vector3d, kMaxFeet> a_foot{};
+};
+
+struct JointCommand {
+  double q_des = 0.0, qd_des = 0.0, tau_ff = 0.0, kp = 0.0, kd = 0.0;
+};
+
+struct WbcOutput {
+  QpStatus status = QpStatus::kFailed;
+  Eigen::VectorXd u_dot;                          // nu
+  Eigen::VectorXd tau;                            // nj, joint torques (joint side)
+  std::array<Eigen::Vector3d, kMaxFeet> force{};  // contact forces on the feet, world (zero in swing)
+  std::vector<JointCommand> commands;             // nj
+};
+
+class WholeBodyController {
+ public:
+  WholeBodyController(const model::Robot& robot, const WbcGains& gains);
+  ~WholeBodyController();
+
+  // One control tick at state (q, u). Allocates nothing.
+  const WbcOutput& update(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const WbcReference& ref);
+  const WbcOutput& output() const { return out_; }
+  // The solver of the last tick (levels, slacks, statuses), for tests and telemetry.
+  const HierarchicalQp& solver() const { return *solvers_[last_nc_]; }
+  const model::Data& data() const { return data_; }
+  int variables(int stance_feet) const { return robot_.model.nu + 3 * stance_feet; }
+
+ private:
+  void fill(HierarchicalQp& qp, const Eigen::VectorXd& u, const WbcReference& ref, int nc);
+
+  const model::Robot& robot_;
+  WbcGains gains_;
+  model::Data data_;
+  int base_frame_;
+  int feet_;
+  std::vector<std::unique_ptr<HierarchicalQp>> solvers_;  // by number of stance feet
+  std::array<int, kMaxFeet> stance_index_{};              // foot -> its λ block, or −1
+  Eigen::MatrixXd J_foot_;                                // 3 × nu per foot, stacked
+  Eigen::MatrixXd J_base_;                                // 6 × nu
+  Eigen::Matrix<double, 3 * kMaxFeet, 1> drift_foot_;
+  WbcOutput out_;
+  int last_nc_ = 0;
+};
+
+}  // namespace pronk::wbc
