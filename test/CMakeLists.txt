@@ -42,6 +42,7 @@ pronk_unit_test(test_model_no_alloc
   SOURCES unit/test_model_no_alloc.cpp support/alloc_counter.cpp
   LIBS pronk_test_support)
 pronk_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS pronk_test_support)
+pronk_benchmark(bench_wbc SOURCES bench/bench_wbc.cpp LIBS pronk::wbc pronk_test_support)
 
 # The bundled URDFs pass urdfdom's own checker.
 find_program(CHECK_URDF check_urdf REQUIRED)

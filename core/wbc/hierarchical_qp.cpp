@@ -114,28 +114,34 @@ bool HierarchicalQp::solveLevel(int k) {
   Work& w = *work_[k];
   const Level& L = levels_[k];
   const int n = n_;
-  // Least squares on this level's equalities, in the null space of those above.
+  // Least squares on this level's equalities, in the null space of those above. Only the first
+  // nz columns of Z are live; products skip the zero ones.
+  const int nz = nz_;
   if (w.m_eq > 0) {
-    w.M.noalias() = L.A * Z_;
+    w.M.leftCols(nz).noalias() = L.A * Z_.leftCols(nz);
+    w.M.rightCols(n - nz).setZero();
     w.r = L.b;
     w.r.noalias() -= L.A * x_;
-    w.H.noalias() = w.M.transpose() * w.M;
-    w.g.noalias() = -w.M.transpose() * w.r;
+    w.H.setZero();
+    w.H.topLeftCorner(nz, nz).noalias() = w.M.leftCols(nz).transpose() * w.M.leftCols(nz);
     w.H.diagonal().array() += regularization;
-    // Coordinates outside the null space (zero columns of Z) move nothing: keep them well scaled.
-    for (int j = nz_; j < n; ++j) w.H(j, j) = 1.0;
+    w.g.setZero();
+    w.g.head(nz).noalias() = -w.M.leftCols(nz).transpose() * w.r;
   } else {
     // Inequalities alone: the least change that meets them (a well-conditioned Hessian).
     w.H.setIdentity();
     w.g.setZero();
   }
+  // Coordinates outside the null space (zero columns of Z) move nothing: keep them well scaled.
+  for (int j = nz; j < n; ++j) w.H(j, j) = 1.0;
   // Inequalities above (their slacks frozen), then this level's: −D Z z + (f + v* − D x) ≥ 0.
   int row = 0;
   for (int j = 0; j <= k; ++j) {
     const Level& P = levels_[j];
     const int m = P.D.rows();
     if (m == 0) continue;
-    w.CI.middleRows(row, m).noalias() = -P.D * Z_;
+    w.CI.block(row, 0, m, nz).noalias() = -P.D * Z_.leftCols(nz);
+    w.CI.block(row, nz, m, n - nz).setZero();
     w.ci0.segment(row, m) = P.f;
     w.ci0.segment(row, m).noalias() -= P.D * x_;
     if (j < k) w.ci0.segment(row, m).array() += slack_[j].array() + feasibility_tolerance;
@@ -157,7 +163,7 @@ bool HierarchicalQp::solveLevel(int k) {
     }
     slack_[k].setZero();
     status_[k] = QpStatus::kOk;
-    x_.noalias() += Z_ * w.z;
+    x_.noalias() += Z_.leftCols(nz) * w.z.head(nz);
     if (w.m_eq > 0) shrinkNullSpace(w);
     return true;
   }
@@ -202,7 +208,7 @@ bool HierarchicalQp::solveLevel(int k) {
       return false;
     }
   }
-  x_.noalias() += Z_ * w.z;
+  x_.noalias() += Z_.leftCols(nz) * w.z.head(nz);
   // Shrink the null space by this level's equalities.
   if (w.m_eq > 0) shrinkNullSpace(w);
   return true;
