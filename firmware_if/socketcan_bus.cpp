@@ -130,23 +130,15 @@ bool SocketCanBus::receive(CanFrame& frame, std::int64_t deadline_ns) {
     msg.msg_iovlen = 1;
     msg.msg_control = control;
     msg.msg_controllen = sizeof control;
-    const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
-        if (!waitReadable(fd_, deadline_ns)) return false;
-        continue;
-      }
+    const ssize_t n = receiveUntil(fd_, msg, deadline_ns);
+    if (n == kTimedOut) return false;
+    if (n == kFailed) {
       ++stats_.errors;
       return false;
     }
-    std::int64_t stamp = 0;
+    const std::int64_t stamp = kernelTimestampNs(msg);
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec ts;
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        stamp = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-      } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
         std::uint32_t drops;
         std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
         stats_.rx_dropped += drops - kernel_drops_;  // the kernel's count is cumulative

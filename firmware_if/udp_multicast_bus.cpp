@@ -110,12 +110,9 @@ bool UdpMulticastBus::receive(CanFrame& frame, std::int64_t deadline_ns) {
     msg.msg_iovlen = 1;
     msg.msg_control = control;
     msg.msg_controllen = sizeof control;
-    const ssize_t n = recvmsg(rx_, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
-        if (!waitReadable(rx_, deadline_ns)) return false;
-        continue;
-      }
+    const ssize_t n = receiveUntil(rx_, msg, deadline_ns);
+    if (n == kTimedOut) return false;
+    if (n == kFailed) {
       ++stats_.errors;
       return false;
     }
@@ -126,15 +123,8 @@ bool UdpMulticastBus::receive(CanFrame& frame, std::int64_t deadline_ns) {
       continue;
     }
     if (!passes(frame)) continue;
-    frame.timestamp_ns = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec ts;
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        frame.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-      }
-    }
-    if (frame.timestamp_ns == 0) frame.timestamp_ns = realtimeNs();
+    const std::int64_t stamp = kernelTimestampNs(msg);
+    frame.timestamp_ns = stamp != 0 ? stamp : realtimeNs();
     ++stats_.rx;
     return true;
   }
