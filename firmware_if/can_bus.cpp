@@ -1,6 +1,7 @@
 #include "firmware_if/can_bus.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <ctime>
 
 namespace pronk::can {
@@ -31,6 +32,19 @@ void CanBus::storeFilters(std::span<const CanFilter> filters) {
   if (filters.size() > filters_.size()) throw BusError(name() + ": at most 32 receive filters");
   n_filters_ = filters.size();
   std::copy(filters.begin(), filters.end(), filters_.begin());
+}
+
+bool CanBus::countSend(long written, std::size_t expected) {
+  if (written == static_cast<long>(expected)) {
+    ++stats_.tx;
+    return true;
+  }
+  if (written < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
+    ++stats_.tx_dropped;
+  } else {
+    ++stats_.errors;
+  }
+  return false;
 }
 
 static std::int64_t clockNs(clockid_t c) {

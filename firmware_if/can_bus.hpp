@@ -91,6 +91,9 @@ class CanBus {
  protected:
   bool passes(const CanFrame& f) const;
   void storeFilters(std::span<const CanFilter> filters);
+  // Books a send of `expected` bytes that returned `written` (errno set when negative): a full
+  // queue is a drop, anything else short an error. True if the frame went out.
+  bool countSend(long written, std::size_t expected);
 
   BusStats stats_;
   BusState state_ = BusState::kActive;

@@ -88,17 +88,7 @@ bool SocketCanBus::send(const CanFrame& f) {
   k.can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0) | (f.remote ? CAN_RTR_FLAG : 0);
   k.can_dlc = f.len;
   std::memcpy(k.data, f.data.data(), 8);
-  const ssize_t r = write(fd_, &k, sizeof k);
-  if (r == static_cast<ssize_t>(sizeof k)) {
-    ++stats_.tx;
-    return true;
-  }
-  if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
-    ++stats_.tx_dropped;
-  } else {
-    ++stats_.errors;
-  }
-  return false;
+  return countSend(write(fd_, &k, sizeof k), sizeof k);
 }
 
 void SocketCanBus::handleErrorFrame(std::uint32_t can_id, const std::uint8_t* data) {

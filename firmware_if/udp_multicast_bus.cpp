@@ -85,17 +85,7 @@ bool UdpMulticastBus::send(const CanFrame& frame) {
     return false;
   }
   const std::size_t n = udp::encodeFrame(frame, static_cast<double>(realtimeNs()) * 1e-9, buf_);
-  const ssize_t r = ::send(tx_, buf_.data(), n, MSG_DONTWAIT);
-  if (r == static_cast<ssize_t>(n)) {
-    ++stats_.tx;
-    return true;
-  }
-  if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
-    ++stats_.tx_dropped;
-  } else {
-    ++stats_.errors;
-  }
-  return false;
+  return countSend(::send(tx_, buf_.data(), n, MSG_DONTWAIT), n);
 }
 
 bool UdpMulticastBus::receive(CanFrame& frame, std::int64_t deadline_ns) {
