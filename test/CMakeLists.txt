@@ -133,3 +133,8 @@ set_tests_properties(pronk_emulator_cli PROPERTIES LABELS unit)
 pronk_unit_test(test_wbc
   SOURCES unit/test_hierarchical_qp.cpp unit/test_whole_body_controller.cpp support/alloc_counter.cpp
   LIBS pronk::wbc pronk_test_support eiquadprog::eiquadprog)
+
+# core/planning
+pronk_unit_test(test_planning
+  SOURCES unit/test_gait_and_polygons.cpp
+  LIBS pronk::planning pronk_test_support)

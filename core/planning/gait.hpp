@@ -1,0 +1,51 @@
+// Gaits as data and the contact schedule they give over a horizon (DESIGN.md §6). A gait is a
+// cycle duration and, per leg, the cycle phases of lift-off and touch-down; static walk, trots,
+// pace, bound and pronk are parameter sets in config/gaits.yaml, not code.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace pronk::planning {
+
+inline constexpr int kLegs = 4;
+using ContactState = std::array<bool, kLegs>;
+
+struct Gait {
+  std::string name;
+  double cycle = 1.0;                      // s
+  std::array<bool, kLegs> swings{};        // legs that ever leave the ground
+  std::array<double, kLegs> lift_off{};    // phase in [0, 1)
+  std::array<double, kLegs> touch_down{};  // phase in [0, 1)
+
+  bool inStance(int leg, double phase) const;  // phase taken modulo 1
+  ContactState contacts(double phase) const;
+  // Duration of the longest all-feet-down phase in one cycle, s.
+  double fullStance() const;
+};
+
+struct GaitLibrary {
+  std::vector<Gait> gaits;
+  double full_stance_min = 0.15;
+  const Gait* find(const std::string& name) const;
+};
+
+// Leg names give the order of legs in the robot config (LF, RF, LH, RH for the bundled robots).
+GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& leg_names);
+
+// An interval of constant contacts, in time from now.
+struct ContactPhase {
+  double start = 0.0;
+  double end = 0.0;
+  ContactState stance{};
+};
+
+// The contact schedule over [0, horizon) running `gait` from `phase` (its position in the cycle).
+// With `next` given, the current gait finishes its cycle, all feet stay down for the longer of
+// the two gaits' full-stance phases (at least library.full_stance_min), then `next` starts at
+// phase 0. Intervals shorter than `min_duration` are merged into their neighbours.
+std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double horizon, const Gait* next = nullptr,
+                                          double full_stance_min = 0.15, double min_duration = 0.05);
+
+}  // namespace pronk::planning
