@@ -30,8 +30,8 @@ target_link_libraries(pronk_wbc PUBLIC pronk::model Eigen3::Eigen PRIVATE eiquad
 pronk_target_warnings(pronk_wbc)
 
 # core/planning: gaits, contact schedules, support polygons (CoM and foothold optimization to come).
-add_library(pronk_planning planning/com_spline.cpp planning/gait.cpp planning/support_polygon.cpp)
+add_library(pronk_planning planning/com_spline.cpp planning/foothold_qp.cpp planning/gait.cpp planning/support_polygon.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_planning PUBLIC Eigen3::Eigen PRIVATE pronk::common)
+target_link_libraries(pronk_planning PUBLIC Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog)
 pronk_target_warnings(pronk_planning)

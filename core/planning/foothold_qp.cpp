@@ -1,0 +1,93 @@
+#include "core/planning/foothold_qp.hpp"
+
+#include <eiquadprog/eiquadprog-fast.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pronk::planning {
+
+FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
+  const FootholdLeg& l = p.legs[leg];
+  FootholdReferences r;
+  r.default_foothold = l.hip_xy;
+  // Symmetric about the hip over the stance: the foot lands half a stance ahead.
+  r.velocity = l.hip_xy + 0.5 * l.stance_duration * p.v_ref;
+  // Capture-point style: faster than asked, step further.
+  r.pendulum = l.hip_xy + p.pendulum_gain * (l.hip_velocity - p.v_ref) * std::sqrt(l.hip_height / p.gravity);
+  return r;
+}
+
+FootholdOptimizer::FootholdOptimizer(int polygon_vertices, const FootholdWeights& weights)
+    : np_(polygon_vertices),
+      w_(weights),
+      H_(Eigen::MatrixXd::Zero(8, 8)),
+      CE_(0, 8),
+      CI_(Eigen::MatrixXd::Zero(4 * polygon_vertices, 8)),
+      g_(8),
+      ce0_(0),
+      ci0_(4 * polygon_vertices),
+      x_(8),
+      qp_(std::make_unique<eiquadprog::solvers::EiquadprogFast>()) {
+  if (polygon_vertices < 3) throw std::invalid_argument("FootholdOptimizer: a polygon needs 3 vertices or more");
+  qp_->reset(8, 0, static_cast<std::size_t>(4 * polygon_vertices));
+}
+
+FootholdOptimizer::~FootholdOptimizer() = default;
+
+double FootholdOptimizer::reachRadius(const FootholdProblem& p, int leg) {
+  const double h = p.legs[leg].hip_height, l = p.max_leg_length;
+  return std::max(0.01, std::sqrt(std::max(0.0, l * l - h * h)));
+}
+
+// Edge k of the polygon with vertices at angles 2πk/np on the circle: inward normal −(cos θ, sin θ)
+// with θ the edge's middle angle, at the apothem R cos(π/np) from the hip.
+double FootholdOptimizer::reachMargin(const FootholdProblem& p, int leg, const Eigen::Vector2d& x) const {
+  const double apothem = reachRadius(p, leg) * std::cos(M_PI / np_);
+  double m = 1e9;
+  for (int k = 0; k < np_; ++k) {
+    const double th = 2 * M_PI * (k + 0.5) / np_;
+    const Eigen::Vector2d out(std::cos(th), std::sin(th));
+    m = std::min(m, apothem - out.dot(x - p.legs[leg].hip_xy));
+  }
+  return m;
+}
+
+bool FootholdOptimizer::solve(const FootholdProblem& p) {
+  H_.setZero();
+  for (int leg = 0; leg < 4; ++leg) {
+    const FootholdReferences r = footholdReferences(p, leg);
+    double w = w_.default_foothold + w_.velocity + w_.pendulum;
+    Eigen::Vector2d target =
+        w_.default_foothold * r.default_foothold + w_.velocity * r.velocity + w_.pendulum * r.pendulum;
+    if (p.legs[leg].previous) {
+      w += w_.previous;
+      target += w_.previous * *p.legs[leg].previous;
+    }
+    // ½ Σ w_i ‖x − p_i‖² = ½ w ‖x‖² − (Σ w_i p_i)ᵀ x + const.
+    H_.block<2, 2>(2 * leg, 2 * leg) = w * Eigen::Matrix2d::Identity();
+    g_.segment<2>(2 * leg) = -target;
+    const double apothem = reachRadius(p, leg) * std::cos(M_PI / np_);
+    for (int k = 0; k < np_; ++k) {
+      const double th = 2 * M_PI * (k + 0.5) / np_;
+      const Eigen::Vector2d out(std::cos(th), std::sin(th));
+      // out·(x − hip) ≤ apothem  ⇔  −out·x + (apothem + out·hip) ≥ 0.
+      const int row = leg * np_ + k;
+      CI_.row(row).setZero();
+      CI_.block<1, 2>(row, 2 * leg) = -out.transpose();
+      ci0_[row] = apothem + out.dot(p.legs[leg].hip_xy);
+    }
+  }
+  x_.setZero();
+  const bool ok = qp_->solve_quadprog(H_, g_, CE_, ce0_, CI_, ci0_, x_) == eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
+  for (int leg = 0; leg < 4; ++leg) {
+    if (ok) {
+      footholds_[leg] = x_.segment<2>(2 * leg);
+    } else {  // fall back to the default foothold, which is always reachable
+      footholds_[leg] = p.legs[leg].hip_xy;
+    }
+  }
+  return ok;
+}
+
+}  // namespace pronk::planning

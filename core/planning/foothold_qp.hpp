@@ -1,0 +1,73 @@
+// Foothold optimization (DESIGN.md §5): one QP per re-plan over the next foothold (x, y) of every
+// leg. Cost: weighted squared distances to the default foothold (the hip projected on the
+// ground at touch-down), to the foothold the reference velocity implies, to the previous
+// solution, and to the inverted-pendulum stabilizer p_hip + k (v_hip − v_ref) √(h/g). Constraint:
+// each foothold inside the leg's reachability polygon, n_p vertices on a circle of radius
+// √(l_max² − h²) around the projected hip.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <optional>
+
+namespace eiquadprog::solvers {
+class EiquadprogFast;
+}
+
+namespace pronk::planning {
+
+struct FootholdWeights {
+  double default_foothold = 1.0;
+  double velocity = 1.0;
+  double previous = 0.5;
+  double pendulum = 2.0;
+};
+
+struct FootholdLeg {
+  Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();        // hip projected on the ground at touch-down
+  Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();  // of the hip, ground plane
+  double hip_height = 0.45;                                // above the ground
+  double stance_duration = 0.3;                            // s
+  std::optional<Eigen::Vector2d> previous;                 // the last plan's foothold, if any
+};
+
+struct FootholdProblem {
+  std::array<FootholdLeg, 4> legs;
+  Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
+  double pendulum_gain = 1.0;    // k
+  double max_leg_length = 0.58;  // l_max
+  double gravity = 9.81;
+};
+
+// The four reference points of one leg (for tests and plots).
+struct FootholdReferences {
+  Eigen::Vector2d default_foothold, velocity, pendulum;
+};
+FootholdReferences footholdReferences(const FootholdProblem& p, int leg);
+
+class FootholdOptimizer {
+ public:
+  explicit FootholdOptimizer(int polygon_vertices = 8, const FootholdWeights& weights = {});
+  ~FootholdOptimizer();
+  FootholdOptimizer(const FootholdOptimizer&) = delete;
+  FootholdOptimizer& operator=(const FootholdOptimizer&) = delete;
+
+  // False if the QP failed (then the footholds are the references projected into reach).
+  bool solve(const FootholdProblem& problem);
+  const std::array<Eigen::Vector2d, 4>& footholds() const { return footholds_; }
+  // Reachability radius of a leg: √(l_max² − h²), at least 1 cm (a leg at full stretch).
+  static double reachRadius(const FootholdProblem& p, int leg);
+  // Inscribed-polygon margin of a point for a leg (positive inside).
+  double reachMargin(const FootholdProblem& p, int leg, const Eigen::Vector2d& x) const;
+
+ private:
+  int np_;
+  FootholdWeights w_;
+  Eigen::MatrixXd H_, CE_, CI_;
+  Eigen::VectorXd g_, ce0_, ci0_, x_;
+  std::unique_ptr<eiquadprog::solvers::EiquadprogFast> qp_;
+  std::array<Eigen::Vector2d, 4> footholds_{};
+};
+
+}  // namespace pronk::planning

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/planning/foothold_qp.hpp"
+
+namespace pronk::planning {
+namespace {
+
+FootholdProblem standing() {
+  FootholdProblem p;
+  const double x[4] = {0.34, 0.34, -0.34, -0.34}, y[4] = {0.27, -0.27, 0.27, -0.27};
+  for (int l = 0; l < 4; ++l) {
+    p.legs[l].hip_xy = {x[l], y[l]};
+    p.legs[l].hip_height = 0.45;
+  }
+  return p;
+}
+
+// Within reach the optimum is the weighted mean of the references (a closed form).
+TEST(FootholdQp, InReachItIsTheWeightedMeanOfTheReferences) {
+  FootholdProblem p = standing();
+  p.v_ref = {0.4, 0.1};
+  for (auto& l : p.legs) l.hip_velocity = {0.5, 0.0};
+  p.legs[2].previous = Eigen::Vector2d(-0.30, 0.29);
+  const FootholdWeights w;
+  FootholdOptimizer opt(8, w);
+  ASSERT_TRUE(opt.solve(p));
+  for (int leg = 0; leg < 4; ++leg) {
+    const FootholdReferences r = footholdReferences(p, leg);
+    Eigen::Vector2d sum = w.default_foothold * r.default_foothold + w.velocity * r.velocity + w.pendulum * r.pendulum;
+    double total = w.default_foothold + w.velocity + w.pendulum;
+    if (p.legs[leg].previous) {
+      sum += w.previous * *p.legs[leg].previous;
+      total += w.previous;
+    }
+    EXPECT_LT((opt.footholds()[leg] - sum / total).norm(), 1e-9) << leg;
+    EXPECT_GT(opt.reachMargin(p, leg, opt.footholds()[leg]), 0.0);
+  }
+  // Faster than asked: the pendulum term puts the foot further ahead.
+  const FootholdReferences r = footholdReferences(p, 0);
+  EXPECT_GT(r.pendulum.x(), p.legs[0].hip_xy.x());
+  EXPECT_NEAR(r.pendulum.x() - p.legs[0].hip_xy.x(), 0.1 * std::sqrt(0.45 / 9.81), 1e-12);
+}
+
+// Asked for far too much: every foothold on or inside its polygon, and it is the point of the
+// polygon nearest the unconstrained optimum (the metric is isotropic per leg).
+TEST(FootholdQp, BeyondReachGivesTheNearestReachableFoothold) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1, 1);
+  FootholdOptimizer opt(8);
+  int projected = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    FootholdProblem p = standing();
+    p.v_ref = {4.0 * u(rng), 4.0 * u(rng)};  // m/s, and the hips even faster: no leg reaches
+    for (auto& l : p.legs) l.hip_velocity = 2.0 * p.v_ref + 0.1 * Eigen::Vector2d(u(rng), u(rng));
+    ASSERT_TRUE(opt.solve(p));
+    for (int leg = 0; leg < 4; ++leg) {
+      const Eigen::Vector2d x = opt.footholds()[leg];
+      EXPECT_GE(opt.reachMargin(p, leg, x), -1e-9);
+      // The unconstrained optimum, then the nearest point of the polygon to it: on one of its
+      // edges, since the optimum lies outside.
+      const FootholdReferences r = footholdReferences(p, leg);
+      const Eigen::Vector2d free = (r.default_foothold + r.velocity + 2.0 * r.pendulum) / 4.0;
+      if (opt.reachMargin(p, leg, free) >= 0.0) {  // reachable after all: nothing to project
+        EXPECT_LT((x - free).norm(), 1e-9);
+        continue;
+      }
+      ++projected;
+      const double R = FootholdOptimizer::reachRadius(p, leg);
+      double best = 1e9;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector2d a =
+            p.legs[leg].hip_xy + R * Eigen::Vector2d(std::cos(2 * M_PI * k / 8), std::sin(2 * M_PI * k / 8));
+        const Eigen::Vector2d b = p.legs[leg].hip_xy + R * Eigen::Vector2d(std::cos(2 * M_PI * (k + 1) / 8),
+                                                                           std::sin(2 * M_PI * (k + 1) / 8));
+        const double t = std::clamp((free - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (a + t * (b - a) - free).norm());
+      }
+      EXPECT_NEAR((x - free).norm(), best, 1e-7) << "trial " << trial << " leg " << leg;
+    }
+  }
+  EXPECT_GT(projected, 40);
+}
+
+TEST(FootholdQp, ReachRadiusFollowsLegLength) {
+  FootholdProblem p = standing();
+  p.max_leg_length = 0.58;
+  p.legs[0].hip_height = 0.45;
+  EXPECT_NEAR(FootholdOptimizer::reachRadius(p, 0), std::sqrt(0.58 * 0.58 - 0.45 * 0.45), 1e-12);
+  p.legs[0].hip_height = 0.7;  // taller than the leg: a stretched leg reaches only just below
+  EXPECT_DOUBLE_EQ(FootholdOptimizer::reachRadius(p, 0), 0.01);
+  EXPECT_THROW(FootholdOptimizer(2), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pronk::planning
