@@ -61,6 +61,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
       options_(options),
       world_(robot.model, world, footFrames(robot)),
       imu_(world.imu, world.faults.seed + 17),
+      gt_data_(robot.model),
       fault_rng_(world.faults.seed),
       frame_loss_(world.faults.frame_loss),
       extra_delay_(world.faults.extra_delay_s) {
@@ -90,8 +91,9 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
     buses_.push_back(can::openBus(can::busSpec(options.bus, bus)));
     return buses_.size() - 1;
   };
-  for (const VirtualMotorDriver& d : drivers_) slot(d.spec().bus);
+  for (const VirtualMotorDriver& d : drivers_) driver_slot_.push_back(slot(d.spec().bus));
   imu_slot_ = slot(robot.config.imu_bus);
+  for (const auto& b : buses_) bus_fds_.push_back({b->fd(), POLLIN, 0});
 
   for (const Disturbance& d : world.disturbances) {
     pushes_.push_back({d.start_s, d.start_s + d.duration_s, d.force_W, d.torque_W});
@@ -200,9 +202,7 @@ void Emulator::physics(double seconds) {
 void Emulator::sendReply(VirtualMotorDriver& d, std::size_t k) {
   const can::CanFrame f = d.reply(q_[7 + static_cast<int>(k)], u_[6 + static_cast<int>(k)]);
   if (d.silent() || !busUp(d.spec().bus) || lost()) return;
-  const auto slot =
-      static_cast<std::size_t>(std::find(bus_index_.begin(), bus_index_.end(), d.spec().bus) - bus_index_.begin());
-  if (buses_[slot]->send(f)) ++stats_.replies;
+  if (buses_[driver_slot_[k]]->send(f)) ++stats_.replies;
 }
 
 void Emulator::sendImu() {
@@ -229,11 +229,10 @@ void Emulator::publishGroundTruth() {
   g.q.assign(q_.data() + 7, q_.data() + 7 + m.nj);
   g.qd.assign(u_.data() + 6, u_.data() + 6 + m.nj);
   g.tau.assign(tau_.data(), tau_.data() + m.nj);
-  model::Data data(m);
-  model::forwardKinematics(m, data, q_);
+  model::forwardKinematics(m, gt_data_, q_);
   g.num_feet = static_cast<int>(robot_.config.legs.size());
   for (std::size_t l = 0; l < robot_.config.legs.size(); ++l) {
-    const Eigen::Vector3d& p = data.p_WF[robot_.config.legs[l].foot_frame];
+    const Eigen::Vector3d& p = gt_data_.p_WF[robot_.config.legs[l].foot_frame];
     const FootContact& c = world_.feet()[l];
     g.foot_position.push_back({p.x(), p.y(), p.z()});
     g.foot_force.push_back({c.force_W.x(), c.force_W.y(), c.force_W.z()});
@@ -298,11 +297,7 @@ void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
         onFrame(s, f);
       }
     }
-    if (!any) {
-      std::vector<pollfd> fds;
-      for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
-      poll(fds.data(), fds.size(), 10);
-    }
+    if (!any) poll(bus_fds_.data(), bus_fds_.size(), 10);
   }
   if (frames_this_period_ < frames_expected) ++stats_.incomplete_periods;
   frames_this_period_ = 0;
@@ -316,8 +311,7 @@ void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
 }
 
 void Emulator::runLockstep(const std::atomic<bool>& stop) {
-  std::vector<pollfd> fds;
-  for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
+  std::vector<pollfd> fds = bus_fds_;
   if (lcm_) fds.push_back({lcm_->getFileno(), POLLIN, 0});
   std::int64_t last_sync = can::monotonicNs();
   can::CanFrame f;
@@ -347,8 +341,6 @@ void Emulator::runRealTime(const std::atomic<bool>& stop) {
   const std::int64_t t0 = can::monotonicNs();
   const double dt = world_.dt();
   double next_imu = 0.0;
-  std::vector<pollfd> fds;
-  for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
   can::CanFrame f;
   std::uint64_t step = 0;
   while (!stop.load()) {
@@ -361,7 +353,7 @@ void Emulator::runRealTime(const std::atomic<bool>& stop) {
       }
       const std::int64_t left = due - can::monotonicNs();
       if (left <= 0) break;
-      poll(fds.data(), fds.size(), static_cast<int>(std::max<std::int64_t>(0, left / 1000000)));
+      poll(bus_fds_.data(), bus_fds_.size(), static_cast<int>(std::max<std::int64_t>(0, left / 1000000)));
       if (left < 1000000) break;
     }
     pollLcm();

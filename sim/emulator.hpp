@@ -11,12 +11,15 @@
 // the true state goes out on LCM (PRONK_GROUND_TRUTH).
 #pragma once
 
+#include <poll.h>
+
 #include <atomic>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
 #include "firmware_if/can_bus.hpp"
 #include "sim/motor_driver.hpp"
@@ -102,7 +105,10 @@ class Emulator {
   VirtualImu imu_;
   std::vector<int> bus_index_;  // logical bus of each opened bus
   std::vector<std::unique_ptr<can::CanBus>> buses_;
+  std::vector<pollfd> bus_fds_;           // the buses, for poll()
+  std::vector<std::size_t> driver_slot_;  // bus of each driver, as an index into buses_
   std::size_t imu_slot_ = 0;
+  model::Data gt_data_;  // foot positions for ground truth
   Eigen::VectorXd q0_, q_, u_, tau_;
   std::uint64_t periods_ = 0;
   std::uint64_t frames_this_period_ = 0;

@@ -40,16 +40,21 @@ double FootholdOptimizer::reachRadius(const FootholdProblem& p, int leg) {
   return std::max(0.01, std::sqrt(std::max(0.0, l * l - h * h)));
 }
 
-// Edge k of the polygon with vertices at angles 2πk/np on the circle: inward normal −(cos θ, sin θ)
-// with θ the edge's middle angle, at the apothem R cos(π/np) from the hip.
+// Edge k of the polygon with vertices at angles 2πk/np on the circle: outward normal
+// (cos θ, sin θ) with θ the edge's middle angle, at the apothem R cos(π/np) from the hip; inside
+// is out·(x − hip) ≤ apothem.
+Eigen::Vector2d FootholdOptimizer::edgeNormal(int k) const {
+  const double th = 2 * M_PI * (k + 0.5) / np_;
+  return {std::cos(th), std::sin(th)};
+}
+
+double FootholdOptimizer::apothem(const FootholdProblem& p, int leg) const {
+  return reachRadius(p, leg) * std::cos(M_PI / np_);
+}
+
 double FootholdOptimizer::reachMargin(const FootholdProblem& p, int leg, const Eigen::Vector2d& x) const {
-  const double apothem = reachRadius(p, leg) * std::cos(M_PI / np_);
   double m = 1e9;
-  for (int k = 0; k < np_; ++k) {
-    const double th = 2 * M_PI * (k + 0.5) / np_;
-    const Eigen::Vector2d out(std::cos(th), std::sin(th));
-    m = std::min(m, apothem - out.dot(x - p.legs[leg].hip_xy));
-  }
+  for (int k = 0; k < np_; ++k) m = std::min(m, apothem(p, leg) - edgeNormal(k).dot(x - p.legs[leg].hip_xy));
   return m;
 }
 
@@ -67,15 +72,13 @@ bool FootholdOptimizer::solve(const FootholdProblem& p) {
     // ½ Σ w_i ‖x − p_i‖² = ½ w ‖x‖² − (Σ w_i p_i)ᵀ x + const.
     H_.block<2, 2>(2 * leg, 2 * leg) = w * Eigen::Matrix2d::Identity();
     g_.segment<2>(2 * leg) = -target;
-    const double apothem = reachRadius(p, leg) * std::cos(M_PI / np_);
     for (int k = 0; k < np_; ++k) {
-      const double th = 2 * M_PI * (k + 0.5) / np_;
-      const Eigen::Vector2d out(std::cos(th), std::sin(th));
       // out·(x − hip) ≤ apothem  ⇔  −out·x + (apothem + out·hip) ≥ 0.
+      const Eigen::Vector2d out = edgeNormal(k);
       const int row = leg * np_ + k;
       CI_.row(row).setZero();
       CI_.block<1, 2>(row, 2 * leg) = -out.transpose();
-      ci0_[row] = apothem + out.dot(p.legs[leg].hip_xy);
+      ci0_[row] = apothem(p, leg) + out.dot(p.legs[leg].hip_xy);
     }
   }
   x_.setZero();

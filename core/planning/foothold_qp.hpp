@@ -62,6 +62,9 @@ class FootholdOptimizer {
   double reachMargin(const FootholdProblem& p, int leg, const Eigen::Vector2d& x) const;
 
  private:
+  Eigen::Vector2d edgeNormal(int k) const;
+  double apothem(const FootholdProblem& p, int leg) const;
+
   int np_;
   FootholdWeights w_;
   Eigen::MatrixXd H_, CE_, CI_;

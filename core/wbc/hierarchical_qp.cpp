@@ -15,7 +15,7 @@ using eiquadprog::solvers::EiquadprogFast;
 // The workspace of one level, for both of its QPs: variables z (the null-space coordinates) with
 // its own inequalities hard, and [z; v] with them softened by slacks v.
 struct HierarchicalQp::Work {
-  int m_eq, m_in, m_prev;
+  int m_eq, m_in;
   Eigen::MatrixXd M;  // A Z
   Eigen::VectorXd r;  // b − A x
   Eigen::MatrixXd B;  // (A Z)ᵀ over the null-space columns, reduced in place by Householder QR
@@ -32,7 +32,6 @@ struct HierarchicalQp::Work {
   Work(int n, int eq, int in, int prev)
       : m_eq(eq),
         m_in(in),
-        m_prev(prev),
         M(eq, n),
         r(eq),
         B(n, eq),

@@ -52,6 +52,14 @@ class Running {
   std::thread thread;
 };
 
+// Lockstep on a port range (or vcan) of its own, without LCM.
+EmulatorOptions options(int offset) {
+  EmulatorOptions o;
+  o.bus = busBase(offset);
+  o.lcm_url = "";
+  return o;
+}
+
 struct Gains {
   double kp, kd;
 };
@@ -74,9 +82,7 @@ TEST(Emulator, HoldsTheStanceAndAnswersEveryPeriod) {
   for (const char* name : {"a30", "m9"}) {
     SCOPED_TRACE(name);
     const model::Robot robot = model::loadRobot(test::robotConfigPath(name));
-    EmulatorOptions o;
-    o.bus = busBase(name[0] == 'a' ? 0 : 1);
-    o.lcm_url = "";
+    EmulatorOptions o = options(name[0] == 'a' ? 0 : 1);
     Running run(robot, flatWorld(), o);
     test::LockstepClient client(robot, o.bus);
     ASSERT_TRUE(client.enterMotorMode());
@@ -100,9 +106,7 @@ TEST(Emulator, HoldsTheStanceAndAnswersEveryPeriod) {
 
 TEST(Emulator, NoTorqueBeforeMotorMode) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  EmulatorOptions o;
-  o.bus = busBase(2);
-  o.lcm_url = "";
+  EmulatorOptions o = options(2);
   Running run(robot, flatWorld(), o);
   test::LockstepClient client(robot, o.bus);
   ASSERT_TRUE(hold(client, robot, 1000));  // commands, but never "enter motor mode"
@@ -116,9 +120,7 @@ TEST(Emulator, NoTorqueBeforeMotorMode) {
 TEST(Emulator, LockstepIsDeterministic) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
   auto run_once = [&](int offset) {
-    EmulatorOptions o;
-    o.bus = busBase(3 + offset);
-    o.lcm_url = "";
+    EmulatorOptions o = options(3 + offset);
     WorldConfig w = flatWorld();
     w.start_lying = true;
     Running run(robot, w, o);
@@ -143,9 +145,7 @@ TEST(Emulator, LockstepIsDeterministic) {
 
 TEST(Emulator, FaultsFromTheWorldFile) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  EmulatorOptions o;
-  o.bus = busBase(5);
-  o.lcm_url = "";
+  EmulatorOptions o = options(5);
   WorldConfig w = flatWorld();
   w.faults.frame_loss = 0.05;
   w.faults.silent_joints = {"RH_KFE"};
@@ -173,9 +173,7 @@ TEST(Emulator, FaultsFromTheWorldFile) {
 
 TEST(Emulator, ImuDropoutAndUnpluggedBus) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  EmulatorOptions o;
-  o.bus = busBase(12);
-  o.lcm_url = "";
+  EmulatorOptions o = options(12);
   WorldConfig w = flatWorld();
   w.faults.imu_dropout = true;
   w.faults.imu_dropout_after_s = 0.1;
@@ -239,9 +237,7 @@ TEST(Emulator, GroundTruthOnLcm) {
 // A push of F for Δt changes the robot's momentum by F·Δt (free fall without gravity).
 TEST(Emulator, PushChangesMomentumByTheImpulse) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  EmulatorOptions o;
-  o.bus = busBase(8);
-  o.lcm_url = "";
+  EmulatorOptions o = options(8);
   WorldConfig w = flatWorld();
   w.gravity.setZero();
   w.start_position = {0, 0, 5.0};
@@ -260,9 +256,7 @@ TEST(Emulator, PushChangesMomentumByTheImpulse) {
 // configured bias plus white noise of the configured deviation.
 TEST(Emulator, ImuBiasAndNoiseShowInTheSamples) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
-  EmulatorOptions o;
-  o.bus = busBase(9);
-  o.lcm_url = "";
+  EmulatorOptions o = options(9);
   WorldConfig w = flatWorld();
   w.gravity.setZero();
   w.start_position = {0, 0, 5.0};
@@ -321,9 +315,7 @@ TEST(Emulator, RunTimeFaultsOverLcm) {
 // Real time: physics runs on the wall clock and each frame gets its reply without a SYNC.
 TEST(Emulator, RealTimeModeRepliesToEachFrame) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
-  EmulatorOptions o;
-  o.bus = busBase(11);
-  o.lcm_url = "";
+  EmulatorOptions o = options(11);
   o.lockstep = false;
   Running run(robot, flatWorld(), o);
   auto bus = can::openBus(can::busSpec(o.bus, 0));

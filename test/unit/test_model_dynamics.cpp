@@ -92,8 +92,8 @@ TEST_P(Dynamics, GravityTermIsGradientOfPotentialEnergy) {
     crba(model(), data, randomConfiguration(model(), rng));
     const Eigen::VectorXd expected = -model().total_mass * data.J_CoM.transpose() * model().gravity_W;
     EXPECT_LT((data.g - expected).cwiseAbs().maxCoeff(), 1e-9);
-    // At zero velocity h is gravity alone.
   }
+  // At zero velocity h is gravity alone.
   const Eigen::VectorXd q = randomConfiguration(model(), rng);
   computeAll(model(), data, q, Eigen::VectorXd::Zero(model().nu));
   EXPECT_LT((data.h - data.g).cwiseAbs().maxCoeff(), 1e-12);
