@@ -143,11 +143,15 @@ std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double
       out.push_back({t[i], t[i + 1], c});
     }
   }
-  // Short phases go to the longer neighbour (the first and last may be cut by the horizon).
+  // Short polygons go to the longer neighbour (the first and last may be cut by the horizon).
+  // A flight is no polygon and stays: its ballistic conditions hold however short it is.
+  auto flight = [](const ContactPhase& p) {
+    return std::none_of(p.stance.begin(), p.stance.end(), [](bool s) { return s; });
+  };
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t i = 1; i + 1 < out.size(); ++i) {
-      if (out[i].end - out[i].start >= min_duration) continue;
+      if (out[i].end - out[i].start >= min_duration - 1e-9 || flight(out[i])) continue;
       const bool to_prev = out[i - 1].end - out[i - 1].start >= out[i + 1].end - out[i + 1].start;
       if (to_prev) {
         out[i - 1].end = out[i].end;

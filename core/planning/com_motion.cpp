@@ -1,0 +1,663 @@
+#include "core/planning/com_motion.hpp"
+
+#include <eiquadprog/eiquadprog-fast.hpp>
+#include <nlopt.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/common/error.hpp"
+#include "core/planning/com_spline.hpp"
+
+namespace pronk::planning {
+namespace {
+
+constexpr int kSeg = 18;  // coefficients per segment: 3 axes × 6
+
+// Quintic Hermite basis on s ∈ [0, 1] with zero end accelerations: value, and its first two
+// derivatives with respect to s, for the start value, start slope, end value, end slope.
+struct Hermite {
+  double h[4], dh[4], ddh[4];
+};
+Hermite hermite(double s) {
+  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+  return {{1 - 10 * s3 + 15 * s4 - 6 * s5, s - 6 * s3 + 8 * s4 - 3 * s5, 10 * s3 - 15 * s4 + 6 * s5,
+           -4 * s3 + 7 * s4 - 3 * s5},
+          {-30 * s2 + 60 * s3 - 30 * s4, 1 - 18 * s2 + 32 * s3 - 15 * s4, 30 * s2 - 60 * s3 + 30 * s4,
+           -12 * s2 + 28 * s3 - 15 * s4},
+          {-60 * s + 180 * s2 - 120 * s3, -36 * s + 96 * s2 - 60 * s3, 60 * s - 180 * s2 + 120 * s3,
+           -24 * s + 84 * s2 - 60 * s3}};
+}
+
+Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+ComState ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& g, double t) {
+  return {p + v * t + 0.5 * g * t * t, v + g * t, g};
+}
+
+ComState segmentState(const ComPlanSegment& s, double t) {
+  return {s.alpha * eta(t), s.alpha * etaDot(t), s.alpha * etaDdot(t)};
+}
+
+}  // namespace
+
+double ComProblem::horizon() const {
+  double t = 0.0;
+  for (const ComSegmentSpec& s : segments) t += s.flight_before + s.duration;
+  return t;
+}
+
+void setSegments(std::span<const ContactPhase> schedule, std::span<const std::array<Eigen::Vector2d, kLegs>> feet,
+                 double max_segment, ComProblem& problem) {
+  problem.segments.clear();
+  problem.ends_in_flight = false;
+  double flight = 0.0;
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    const ContactPhase& ph = schedule[i];
+    const double d = ph.end - ph.start;
+    std::array<Eigen::Vector2d, kLegs> pts;
+    int n = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (ph.stance[leg]) pts[n++] = feet[i][leg];
+    if (n == 0) {
+      flight += d;
+      continue;
+    }
+    const SupportPolygon poly = supportPolygon(std::span<const Eigen::Vector2d>(pts.data(), n));
+    const int pieces = std::max(1, static_cast<int>(std::ceil(d / max_segment - 1e-9)));
+    for (int k = 0; k < pieces; ++k) {
+      ComSegmentSpec s;
+      s.duration = d / pieces;
+      s.flight_before = k == 0 ? flight : 0.0;
+      s.polygon = poly;
+      problem.segments.push_back(std::move(s));
+    }
+    flight = 0.0;
+  }
+  problem.ends_in_flight = flight > 0.0;
+}
+
+ComState ComPlan::at(double t) const {
+  if (segments.empty()) return ballistic(p0, v0, ends_in_flight ? g : Eigen::Vector3d::Zero(), t);
+  if (t < segments.front().start) return ballistic(p0, v0, g, t);
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const ComPlanSegment& s = segments[k];
+    const double end = s.start + s.duration;
+    const bool last = k + 1 == segments.size();
+    if (t <= end || (!last && t < segments[k + 1].start) || last) {
+      if (t <= end) return segmentState(s, std::max(0.0, t - s.start));
+      const ComState e = segmentState(s, s.duration);
+      // A flight gap, or past the end: ballistic, or on at constant velocity.
+      if (!last || ends_in_flight) return ballistic(e.p, e.v, g, t - end);
+      return {e.p + e.v * (t - end), e.v, Eigen::Vector3d::Zero()};
+    }
+  }
+  return segmentState(segments.back(), segments.back().duration);
+}
+
+double entryTime(const ComPlan& plan, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& w, double t_guess) {
+  const double t_max = plan.duration();
+  double t = std::clamp(t_guess, 0.0, t_max);
+  auto f = [&](double x) {
+    const Eigen::Vector3d e = plan.at(x).p - p_meas;
+    return e.dot(w.cwiseProduct(e));
+  };
+  for (int it = 0; it < 20; ++it) {
+    const ComState s = plan.at(t);
+    const Eigen::Vector3d e = s.p - p_meas;
+    const double d1 = 2 * s.v.dot(w.cwiseProduct(e));
+    const double d2 = 2 * (s.a.dot(w.cwiseProduct(e)) + s.v.dot(w.cwiseProduct(s.v)));
+    // Newton where the model is convex, else a gradient step; never further than 50 ms at once.
+    double step = d2 > 1e-9 ? -d1 / d2 : -0.01 * (d1 > 0 ? 1 : -1);
+    step = std::clamp(step, -0.05, 0.05);
+    double next = std::clamp(t + step, 0.0, t_max);
+    while (f(next) > f(t) && std::abs(next - t) > 1e-9) next = 0.5 * (t + next);
+    if (std::abs(next - t) < 1e-9) break;
+    t = next;
+  }
+  return t;
+}
+
+ComSolverKind comSolverKind(const std::string& name) {
+  if (name == "sqp") return ComSolverKind::kSqpEiquadprog;
+  if (name == "slsqp") return ComSolverKind::kSlsqpNlopt;
+  throw InputError("com solver", "unknown solver '" + name + "' (sqp | slsqp)");
+}
+
+Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) {
+  const double tau = std::max(pr.horizon(), 1e-3);
+  const double s = std::clamp(t / tau, 0.0, 1.0);
+  const Eigen::Vector2d x0 = pr.footprint_centre, v0 = pr.v_ref;
+  const Eigen::Vector2d x1 = x0 + rotate(tau * pr.yaw_rate, tau * pr.v_ref);
+  const Eigen::Vector2d v1 = rotate(tau * pr.yaw_rate, pr.v_ref);
+  const Hermite h = hermite(s);
+  const Eigen::Vector2d xy = h.h[0] * x0 + h.h[1] * tau * v0 + h.h[2] * x1 + h.h[3] * tau * v1;
+  return {xy.x(), xy.y(), pr.ground_height + pr.height};
+}
+
+// ---------------------------------------------------------------------------------------------
+// The transcription, shared by both solvers. Internally each axis of segment k is written in
+// normalized time s = t/Δt, x = η(s)ᵀ β (β_i = α_i Δt^(5−i)), so every coefficient is a length
+// and the Hessian stays well conditioned for short and long segments alike.
+struct ComMotionOptimizer::Impl {
+  struct Sample {
+    int seg = 0;
+    double t = 0.0;       // from the plan's start
+    Vector6d eta, etadd;  // η(s) and η̈(s)/Δt²
+    int slack = 0;        // index of its slack variable
+    double shrink = 0.0;  // the stability margin taken off every edge
+    const SupportPolygon* polygon = nullptr;
+  };
+
+  // Sizes: nb coefficients, ns slacks (ε_z, ε_hard, one per soft sample), nv = nb + ns.
+  int nb = 0, ns = 0, nv = 0;
+  std::vector<Sample> samples;
+  int zmp_rows = 0;
+  const ComProblem* problem = nullptr;
+  Eigen::Vector3d g, ground;
+
+  Eigen::MatrixXd H;  // nv × nv, ½ξᵀHξ + cᵀξ
+  Eigen::VectorXd c;
+  Eigen::MatrixXd Aeq;  // neq × nb
+  Eigen::VectorXd beq;
+  Eigen::MatrixXd Glin;  // linear inequalities Glin ξ ≤ hlin
+  Eigen::VectorXd hlin;
+
+  // Equalities eliminated: β = βp + Zb yb; y = [yb; slacks].
+  Eigen::MatrixXd Zb;
+  Eigen::VectorXd bp;
+  int nz = 0;  // yb size
+  Eigen::MatrixXd Hr, Linv_t, CI, CE;
+  Eigen::VectorXd cr, g0, ci0, ce0, y, y_qp;
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> PZ, AZ;  // per sample, rows x y z
+  std::vector<Eigen::Vector3d> Pp, Ap;
+  eiquadprog::solvers::EiquadprogFast qp;
+
+  int slackZ() const { return nb; }
+  int slackHard() const { return nb + 1; }
+
+  void build(const ComProblem& pr, const ComOptions& o) {
+    problem = &pr;
+    g = {0, 0, -pr.gravity};
+    ground = {0, 0, pr.ground_height};
+    const int n_seg = static_cast<int>(pr.segments.size());
+    nb = kSeg * n_seg;
+    const int N = std::max(2, o.samples_per_segment);
+    samples.clear();
+    zmp_rows = 0;
+    int soft = 0;
+    double t0 = 0.0;
+    for (int k = 0; k < n_seg; ++k) {
+      const ComSegmentSpec& sp = pr.segments[k];
+      t0 += sp.flight_before;
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& v : sp.polygon.vertices) centre += v;
+      if (!sp.polygon.vertices.empty()) centre /= static_cast<double>(sp.polygon.vertices.size());
+      const double shrink = std::clamp(sp.polygon.margin(centre) / 3.0, 0.0, pr.zmp_margin);
+      for (int j = 0; j < N; ++j) {
+        const double s = static_cast<double>(j) / (N - 1);
+        Sample smp;
+        smp.seg = k;
+        smp.t = t0 + s * sp.duration;
+        smp.eta = eta(s);
+        smp.etadd = etaDdot(s) / (sp.duration * sp.duration);
+        smp.polygon = &sp.polygon;
+        smp.shrink = shrink;
+        smp.slack = soft < o.soft_samples ? 2 + soft++ : 1;
+        samples.push_back(smp);
+        zmp_rows += static_cast<int>(sp.polygon.edges.size());
+      }
+      t0 += sp.duration;
+    }
+    ns = 2 + soft;
+    for (Sample& s : samples) s.slack += nb;  // slack indices in ξ
+    nv = nb + ns;
+
+    // Cost.
+    const ComWeights& w = pr.weights;
+    H.setZero(nv, nv);
+    c.setZero(nv);
+    const Matrix6d Q1 = accelerationCost(1.0);
+    for (int k = 0; k < n_seg; ++k) {
+      const double dt = pr.segments[k].duration;
+      for (int ax = 0; ax < 3; ++ax)
+        H.block<6, 6>(kSeg * k + 6 * ax, kSeg * k + 6 * ax) += 2 * w.acceleration * Q1 / (dt * dt * dt);
+    }
+    for (const Sample& s : samples) {
+      const Eigen::Vector3d pi = regularizer(pr, s.t);
+      for (int ax = 0; ax < 3; ++ax) {
+        const double wa = ax < 2 ? w.path_xy : w.path_z;
+        const int i = kSeg * s.seg + 6 * ax;
+        H.block<6, 6>(i, i) += 2 * wa * s.eta * s.eta.transpose();
+        c.segment<6>(i) -= 2 * wa * pi[ax] * s.eta;
+      }
+    }
+    H(slackZ(), slackZ()) += 2 * w.overshoot_quad;
+    c[slackZ()] += w.overshoot_lin;
+    // The shared slack of the hard ZMP rows: an exact penalty, so that a request beyond reach
+    // still has a plan (the nearest one) instead of an infeasible QP.
+    H(slackHard(), slackHard()) += 2 * w.soft_quad;
+    c[slackHard()] += 100 * w.soft_lin;
+    for (int i = slackHard() + 1; i < nv; ++i) {
+      H(i, i) += 2 * w.soft_quad;
+      c[i] += w.soft_lin;
+    }
+    H.diagonal().array() += 1e-9;
+
+    // Equalities on β.
+    std::vector<std::pair<Eigen::VectorXd, double>> rows;
+    auto row = [&](int seg, double s, int deriv, int ax) {
+      Eigen::VectorXd r = Eigen::VectorXd::Zero(nb);
+      const double dt = pr.segments[seg].duration;
+      const Vector6d b = deriv == 0 ? eta(s) : deriv == 1 ? Vector6d(etaDot(s) / dt) : Vector6d(etaDdot(s) / (dt * dt));
+      r.segment<6>(kSeg * seg + 6 * ax) = b;
+      return r;
+    };
+    for (int ax = 0; ax < 3; ++ax) {
+      const ComSegmentSpec& first = pr.segments.front();
+      if (first.flight_before > 0) {
+        const ComState land = ballistic(pr.p0, pr.v0, g, first.flight_before);
+        rows.emplace_back(row(0, 0, 0, ax), land.p[ax]);
+        rows.emplace_back(row(0, 0, 1, ax), land.v[ax]);
+        rows.emplace_back(row(0, 0, 2, ax), g[ax]);
+      } else {
+        rows.emplace_back(row(0, 0, 0, ax), pr.p0[ax]);
+        rows.emplace_back(row(0, 0, 1, ax), pr.v0[ax]);
+        if (pr.use_initial_acceleration) rows.emplace_back(row(0, 0, 2, ax), pr.a0[ax]);
+      }
+      for (int k = 0; k + 1 < n_seg; ++k) {
+        const double tf = pr.segments[k + 1].flight_before;
+        if (tf <= 0) {
+          for (int d = 0; d < (o.acceleration_continuity ? 3 : 2); ++d)
+            rows.emplace_back(row(k, 1, d, ax) - row(k + 1, 0, d, ax), 0.0);
+        } else {  // ballistic flight between lift-off (end of k) and touch-down (start of k+1)
+          rows.emplace_back(row(k, 1, 2, ax), g[ax]);
+          rows.emplace_back(row(k + 1, 0, 2, ax), g[ax]);
+          rows.emplace_back(row(k + 1, 0, 1, ax) - row(k, 1, 1, ax), g[ax] * tf);
+          rows.emplace_back(row(k + 1, 0, 0, ax) - row(k, 1, 0, ax) - tf * row(k, 1, 1, ax), 0.5 * g[ax] * tf * tf);
+        }
+      }
+      if (pr.ends_in_flight) rows.emplace_back(row(n_seg - 1, 1, 2, ax), g[ax]);
+    }
+    Aeq.resize(static_cast<Eigen::Index>(rows.size()), nb);
+    beq.resize(static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      Aeq.row(static_cast<Eigen::Index>(i)) = rows[i].first.transpose();
+      beq[static_cast<Eigen::Index>(i)] = rows[i].second;
+    }
+
+    // Linear inequalities: |p_z(t_j) − π_z(t_j)| ≤ ε_z at every sample, and slacks ≥ 0.
+    const int n_lin = 2 * static_cast<int>(samples.size()) + ns;
+    Glin.setZero(n_lin, nv);
+    hlin.setZero(n_lin);
+    int r = 0;
+    for (const Sample& s : samples) {
+      const double piz = regularizer(pr, s.t).z();
+      for (double sign : {1.0, -1.0}) {
+        Glin.block<1, 6>(r, kSeg * s.seg + 12) = sign * s.eta.transpose();
+        Glin(r, slackZ()) = -1.0;
+        hlin[r++] = sign * piz;
+      }
+    }
+    for (int i = 0; i < ns; ++i) {
+      Glin(r, nb + i) = -1.0;
+      hlin[r++] = 0.0;
+    }
+  }
+
+  // The null space of the equalities, the reduced Hessian and its factor, and the per-sample
+  // maps y → p, p̈. False if the equalities are inconsistent.
+  bool eliminate() {
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(Aeq);
+    bp = cod.solve(beq);
+    if ((Aeq * bp - beq).lpNorm<Eigen::Infinity>() > 1e-8 * (1.0 + beq.lpNorm<Eigen::Infinity>())) return false;
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Aeq.transpose());
+    const int rank = static_cast<int>(qr.rank());
+    nz = nb - rank;
+    const Eigen::MatrixXd Q = qr.householderQ();
+    Zb = Q.rightCols(nz);
+    const int n = nz + ns;
+    Hr.setZero(n, n);
+    Hr.topLeftCorner(nz, nz) = Zb.transpose() * H.topLeftCorner(nb, nb) * Zb;
+    Hr.bottomRightCorner(ns, ns) = H.bottomRightCorner(ns, ns);
+    cr.setZero(n);
+    cr.head(nz) = Zb.transpose() * (H.topLeftCorner(nb, nb) * bp + c.head(nb));
+    cr.tail(ns) = c.tail(ns);
+    const Eigen::LLT<Eigen::MatrixXd> llt(Hr);
+    if (llt.info() != Eigen::Success) return false;
+    // L⁻ᵀ, handed to the QP solver each iteration instead of factoring Hr again.
+    Linv_t = Eigen::MatrixXd::Identity(n, n);
+    llt.matrixU().solveInPlace(Linv_t);
+    PZ.resize(samples.size());
+    AZ.resize(samples.size());
+    Pp.resize(samples.size());
+    Ap.resize(samples.size());
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      const Sample& s = samples[j];
+      PZ[j].resize(3, nz);
+      AZ[j].resize(3, nz);
+      for (int ax = 0; ax < 3; ++ax) {
+        const int i = kSeg * s.seg + 6 * ax;
+        PZ[j].row(ax) = s.eta.transpose() * Zb.middleRows(i, 6);
+        AZ[j].row(ax) = s.etadd.transpose() * Zb.middleRows(i, 6);
+        Pp[j][ax] = s.eta.dot(bp.segment<6>(i));
+        Ap[j][ax] = s.etadd.dot(bp.segment<6>(i));
+      }
+    }
+    return true;
+  }
+
+  Eigen::VectorXd xiOf(const Eigen::VectorXd& yv) const {
+    Eigen::VectorXd xi(nv);
+    xi.head(nb) = bp + Zb * yv.head(nz);
+    xi.tail(ns) = yv.tail(ns);
+    return xi;
+  }
+
+  // CoM position and acceleration at a sample, from ξ.
+  void stateAt(const Sample& s, const Eigen::VectorXd& xi, Eigen::Vector3d& p, Eigen::Vector3d& a) const {
+    for (int ax = 0; ax < 3; ++ax) {
+      const int i = kSeg * s.seg + 6 * ax;
+      p[ax] = s.eta.dot(xi.segment<6>(i));
+      a[ax] = s.etadd.dot(xi.segment<6>(i));
+    }
+  }
+
+  static Eigen::Vector3d edge3(const PolygonEdge& e) { return {e.d.x(), e.d.y(), 0.0}; }
+
+  // Every ZMP row c_e(p(t_j), p̈(t_j)) − slack_j ≤ 0, evaluated at ξ.
+  template <typename F>
+  void forEachZmpRow(const Eigen::VectorXd& xi, F&& f) const {
+    const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      const Sample& s = samples[j];
+      Eigen::Vector3d p, a;
+      stateAt(s, xi, p, a);
+      for (const PolygonEdge& e : s.polygon->edges) {
+        const double cv = zmpConstraint(p - ground, a, edge3(e), e.r - s.shrink, n, g);
+        Eigen::Vector3d gp, ga;
+        zmpConstraintGradient(p - ground, a, edge3(e), e.r - s.shrink, n, g, gp, ga);
+        f(j, s, cv - xi[s.slack], cv, gp, ga, p, a);
+      }
+    }
+  }
+
+  double objective(const Eigen::VectorXd& xi) const { return 0.5 * xi.dot(H * xi) + c.dot(xi); }
+
+  double hardViolation(const Eigen::VectorXd& xi) const {
+    double v = -std::numeric_limits<double>::infinity();
+    forEachZmpRow(xi, [&](std::size_t, const Sample& s, double, double cv, const Eigen::Vector3d&,
+                          const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&) {
+      if (s.slack == slackHard()) v = std::max(v, cv);
+    });
+    return samples.empty() ? 0.0 : v;
+  }
+
+  // ℓ1 merit: cost plus a large weight on the ZMP rows' violation beyond their slacks.
+  double merit(const Eigen::VectorXd& xi) const {
+    double viol = 0.0;
+    forEachZmpRow(xi,
+                  [&](std::size_t, const Sample&, double row, double, const Eigen::Vector3d&, const Eigen::Vector3d&,
+                      const Eigen::Vector3d&, const Eigen::Vector3d&) { viol += std::max(0.0, row); });
+    return objective(xi) + 1e6 * viol;
+  }
+
+  Eigen::VectorXd equalityMinimum() const {
+    Eigen::VectorXd yv = -Linv_t * (Linv_t.transpose() * cr);
+    yv.tail(ns).setZero();
+    return yv;
+  }
+
+  // --- SQP on eiquadprog -------------------------------------------------------------------
+  // With the factor provided, some builds of EiquadprogFast start from +H⁻¹g₀ instead of the
+  // unconstrained minimizer −H⁻¹g₀ (a missing negation under OPTIMIZE_UNCONSTR_MINIM); g₀ is
+  // used nowhere else. Probe once with min ½x² + x (x* = −1) and pass the gradient accordingly.
+  static double inverseGradientSign() {
+    static const double sign = [] {
+      eiquadprog::solvers::EiquadprogFast probe;
+      probe.reset(1, 0, 0);
+      probe.m_J = Eigen::MatrixXd::Identity(1, 1);
+      probe.is_inverse_provided_ = true;
+      Eigen::MatrixXd H1 = Eigen::MatrixXd::Identity(1, 1), CE0(0, 1), CI0(0, 1);
+      Eigen::VectorXd g1 = Eigen::VectorXd::Ones(1), e0(0), x(1);
+      probe.solve_quadprog(H1, g1, CE0, e0, CI0, e0, x);
+      return x[0] < 0 ? 1.0 : -1.0;
+    }();
+    return sign;
+  }
+
+  // Linearize the ZMP rows at (p_j, p̈_j) and solve the convex QP for y.
+  bool solveQp(const std::vector<Eigen::Vector3d>& p_lin, const std::vector<Eigen::Vector3d>& a_lin) {
+    const int n = nz + ns;
+    const int n_lin = static_cast<int>(Glin.rows());
+    const int m = n_lin + zmp_rows;
+    CI.setZero(m, n);
+    ci0.resize(m);
+    // CI y + ci0 ≥ 0  ⇔  G ξ ≤ h with ξ = ξp + blockdiag(Zb, I) y.
+    CI.leftCols(nz).topRows(n_lin) = -Glin.leftCols(nb) * Zb;
+    CI.rightCols(ns).topRows(n_lin) = -Glin.rightCols(ns);
+    ci0.head(n_lin) = hlin - Glin.leftCols(nb) * bp;
+    const Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
+    int r = n_lin;
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      const Sample& s = samples[j];
+      for (const PolygonEdge& e : s.polygon->edges) {
+        const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, nrm, g);
+        Eigen::Vector3d gp, ga;
+        zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, nrm, g, gp, ga);
+        // c0 + gpᵀ(p − p_lin) + gaᵀ(a − a_lin) − slack ≤ 0, p = Pp + PZ y, a = Ap + AZ y.
+        CI.row(r).head(nz) = -(gp.transpose() * PZ[j] + ga.transpose() * AZ[j]);
+        CI(r, s.slack - nb + nz) = 1.0;
+        ci0[r] = -(c0 + gp.dot(Pp[j] - p_lin[j]) + ga.dot(Ap[j] - a_lin[j]));
+        ++r;
+      }
+    }
+    CE.resize(0, n);
+    ce0.resize(0);
+    qp.reset(static_cast<std::size_t>(n), 0, static_cast<std::size_t>(m));
+    qp.m_J = Linv_t;  // the solver updates it in place
+    qp.is_inverse_provided_ = true;
+    y_qp.setZero(n);
+    g0 = inverseGradientSign() * cr;
+    return qp.solve_quadprog(Hr, g0, CE, ce0, CI, ci0, y_qp) == eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
+  }
+
+  ComSolveInfo solveSqp(const ComOptions& o, const ComPlan* warm, double shift) {
+    ComSolveInfo info;
+    std::vector<Eigen::Vector3d> p_lin(samples.size()), a_lin(samples.size());
+    y = equalityMinimum();
+    Eigen::VectorXd xi = xiOf(y);
+    auto linearizeAt = [&](const Eigen::VectorXd& x) {
+      for (std::size_t j = 0; j < samples.size(); ++j) stateAt(samples[j], x, p_lin[j], a_lin[j]);
+    };
+    if (warm != nullptr && !warm->segments.empty()) {
+      for (std::size_t j = 0; j < samples.size(); ++j) {
+        const ComState s = warm->at(samples[j].t + shift);
+        p_lin[j] = s.p;
+        a_lin[j] = s.a;
+      }
+    } else {
+      linearizeAt(xi);
+    }
+    bool have_iterate = warm == nullptr;
+    for (int it = 0; it < o.max_iterations; ++it) {
+      info.iterations = it + 1;
+      if (!solveQp(p_lin, a_lin)) return info;
+      Eigen::VectorXd xi_new = xiOf(y_qp);
+      // How far the linearization was from the constraint at the new point.
+      double lin_err = 0.0;
+      int r = static_cast<int>(Glin.rows());
+      {
+        Eigen::VectorXd lin = CI * y_qp + ci0;  // ≥ 0 rows; the ZMP part is −(linearized row)
+        forEachZmpRow(xi_new, [&](std::size_t, const Sample&, double row, double, const Eigen::Vector3d&,
+                                  const Eigen::Vector3d&, const Eigen::Vector3d&,
+                                  const Eigen::Vector3d&) { lin_err = std::max(lin_err, std::abs(row + lin[r++])); });
+      }
+      double step = 1.0;
+      if (have_iterate) {
+        // Backtrack on the ℓ1 merit when the bilinear terms made the full step worse.
+        const double m0 = merit(xi);
+        while (step > 1.0 / 16 && merit(xi + step * (xi_new - xi)) > m0 + 1e-12 * std::abs(m0)) step *= 0.5;
+      }
+      const double dy = have_iterate ? (y_qp - y).lpNorm<Eigen::Infinity>() * step : 1.0;
+      y = have_iterate ? Eigen::VectorXd(y + step * (y_qp - y)) : y_qp;
+      xi = xiOf(y);
+      have_iterate = true;
+      linearizeAt(xi);
+      if (lin_err < o.tolerance * problem->gravity && step == 1.0) break;
+      if (dy < o.tolerance) break;
+    }
+    info.ok = true;
+    return finish(info, xi);
+  }
+
+  // --- SLSQP on NLopt ----------------------------------------------------------------------
+  // The same reduced problem, in the variables z = Lᵀy that make the Hessian the identity:
+  // SLSQP's quasi-Newton matrix starts as the identity, so it starts exact and stays nearly so
+  // (only the dropped constraint curvature is left for it to learn).
+  struct SlsqpData {
+    Impl* self;
+    Eigen::VectorXd gz;   // Linv_tᵀ cr
+    Eigen::MatrixXd lin;  // linear rows in z, ≤ form
+    Eigen::VectorXd lin0;
+    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> PL, AL;  // per sample, y → z
+    Eigen::MatrixXd SL;                                            // slack rows of Linv_t
+    Eigen::VectorXd y;
+    int evaluations = 0;
+  };
+
+  ComSolveInfo solveSlsqp(const ComOptions& o) {
+    ComSolveInfo info;
+    const int n = nz + ns;
+    SlsqpData d{this, Linv_t.transpose() * cr, {}, {}, {}, {}, {}, Eigen::VectorXd(n), 0};
+    const int n_lin = static_cast<int>(Glin.rows());
+    Eigen::MatrixXd Gy(n_lin, n);  // G ξ ≤ h in y
+    Gy.leftCols(nz) = Glin.leftCols(nb) * Zb;
+    Gy.rightCols(ns) = Glin.rightCols(ns);
+    d.lin = Gy * Linv_t;
+    d.lin0 = Glin.leftCols(nb) * bp - hlin;
+    d.PL.resize(samples.size());
+    d.AL.resize(samples.size());
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      d.PL[j] = PZ[j] * Linv_t.topRows(nz);
+      d.AL[j] = AZ[j] * Linv_t.topRows(nz);
+    }
+    d.SL = Linv_t.bottomRows(ns);
+    // Start at the equality-constrained minimum, z = Lᵀ y.
+    const Eigen::VectorXd y0 = equalityMinimum();
+    const Eigen::LLT<Eigen::MatrixXd> llt(Hr);
+    Eigen::VectorXd z0 = llt.matrixU() * y0;
+    std::vector<double> x(z0.data(), z0.data() + n);
+
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+    opt.set_min_objective(
+        [](unsigned nn, const double* zv, double* grad, void* data) {
+          auto* dd = static_cast<SlsqpData*>(data);
+          ++dd->evaluations;
+          const Eigen::Map<const Eigen::VectorXd> z(zv, nn);
+          if (grad != nullptr) Eigen::Map<Eigen::VectorXd>(grad, nn) = z + dd->gz;
+          return 0.5 * z.squaredNorm() + dd->gz.dot(z);
+        },
+        &d);
+    opt.add_inequality_mconstraint(
+        [](unsigned m, double* result, unsigned nn, const double* zv, double* grad, void* data) {
+          auto* dd = static_cast<SlsqpData*>(data);
+          const Impl& s = *dd->self;
+          const Eigen::Map<const Eigen::VectorXd> z(zv, nn);
+          dd->y = s.Linv_t * z;
+          const Eigen::VectorXd xi = s.xiOf(dd->y);
+          const int nl = static_cast<int>(s.Glin.rows());
+          Eigen::Map<Eigen::VectorXd> res(result, m);
+          res.head(nl) = dd->lin * z + dd->lin0;
+          using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+          Eigen::Map<RowMajor> G(grad, grad != nullptr ? m : 0, grad != nullptr ? nn : 0);
+          if (grad != nullptr) G.topRows(nl) = dd->lin;
+          int r = nl;
+          s.forEachZmpRow(xi, [&](std::size_t j, const Sample& smp, double row, double, const Eigen::Vector3d& gp,
+                                  const Eigen::Vector3d& ga, const Eigen::Vector3d&, const Eigen::Vector3d&) {
+            res[r] = row;
+            if (grad != nullptr)
+              G.row(r) = gp.transpose() * dd->PL[j] + ga.transpose() * dd->AL[j] - dd->SL.row(smp.slack - s.nb);
+            ++r;
+          });
+        },
+        &d, std::vector<double>(static_cast<std::size_t>(n_lin + zmp_rows), 1e-9));
+    opt.set_xtol_abs(o.tolerance);
+    opt.set_ftol_abs(1e-12);
+    opt.set_maxeval(20 * o.max_iterations);
+    double f = 0.0;
+    try {
+      opt.optimize(x, f);
+      info.ok = true;
+    } catch (const nlopt::roundoff_limited&) {
+      info.ok = true;  // converged as far as round-off allows
+    } catch (const std::exception&) {
+      info.ok = false;
+    }
+    info.iterations = d.evaluations;
+    y = Linv_t * Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+    return finish(info, xiOf(y));
+  }
+
+  ComSolveInfo finish(ComSolveInfo info, const Eigen::VectorXd& xi) {
+    info.max_violation = hardViolation(xi);
+    info.overshoot = xi[slackZ()];
+    info.soft_used = xi.tail(ns - 1).sum();
+    info.cost = objective(xi);
+    solution = xi;
+    return info;
+  }
+
+  void writePlan(ComPlan& plan) const {
+    const ComProblem& pr = *problem;
+    plan.segments.resize(pr.segments.size());
+    plan.p0 = pr.p0;
+    plan.v0 = pr.v0;
+    plan.g = g;
+    plan.ends_in_flight = pr.ends_in_flight;
+    double t = 0.0;
+    for (std::size_t k = 0; k < pr.segments.size(); ++k) {
+      const double dt = pr.segments[k].duration;
+      t += pr.segments[k].flight_before;
+      ComPlanSegment& s = plan.segments[k];
+      s.start = t;
+      s.duration = dt;
+      for (int ax = 0; ax < 3; ++ax)
+        for (int i = 0; i < 6; ++i)
+          s.alpha(ax, i) = solution[kSeg * static_cast<int>(k) + 6 * ax + i] / std::pow(dt, 5 - i);
+      t += dt;
+    }
+  }
+
+  Eigen::VectorXd solution;
+};
+
+ComMotionOptimizer::ComMotionOptimizer(ComSolverKind kind, const ComOptions& options)
+    : kind_(kind), options_(options), impl_(std::make_unique<Impl>()) {}
+
+ComMotionOptimizer::~ComMotionOptimizer() = default;
+
+ComSolveInfo ComMotionOptimizer::solve(const ComProblem& problem, ComPlan& plan, const ComPlan* warm,
+                                       double warm_shift) {
+  ComSolveInfo info;
+  if (problem.segments.empty()) return info;
+  for (const ComSegmentSpec& s : problem.segments)
+    if (!(s.duration > 1e-3) || !(s.flight_before >= 0.0)) return info;
+  if (!problem.p0.allFinite() || !problem.v0.allFinite() || !problem.v_ref.allFinite() ||
+      !std::isfinite(problem.yaw_rate))
+    return info;
+  impl_->build(problem, options_);
+  if (!impl_->eliminate()) return info;
+  info = kind_ == ComSolverKind::kSqpEiquadprog ? impl_->solveSqp(options_, warm, warm_shift)
+                                                : impl_->solveSlsqp(options_);
+  if (info.ok) impl_->writePlan(plan);
+  return info;
+}
+
+}  // namespace pronk::planning

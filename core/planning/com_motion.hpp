@@ -1,0 +1,144 @@
+// CoM motion optimization (DESIGN.md §4): quintic segments per axis over the horizon, a
+// constant-Hessian cost (acceleration, path regularizer, slacks), linear equalities (initial
+// state, junction continuity, ballistic flight), and ZMP inequalities linearized at each SQP
+// iterate. Two solvers behind one interface: an SQP whose every iteration is one convex QP on
+// eiquadprog (equalities eliminated once, the reduced Hessian factored once per problem), and
+// NLopt's SLSQP on the same problem.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <array>
+#include <span>
+
+#include "core/planning/gait.hpp"
+#include "core/planning/support_polygon.hpp"
+
+namespace pronk::planning {
+
+// One quintic segment of the problem; `flight_before` > 0 when a ballistic flight of that
+// duration separates it from the previous segment (or, for the first segment, from now).
+struct ComSegmentSpec {
+  double duration = 0.1;
+  double flight_before = 0.0;
+  SupportPolygon polygon;
+};
+
+struct ComWeights {
+  double acceleration = 1.0;
+  double path_xy = 20.0;  // per sample, on the deviation from π
+  double path_z = 200.0;
+  double overshoot_lin = 10.0;  // z overshoot slack ε_z
+  double overshoot_quad = 1e3;
+  double soft_lin = 1e3;  // softened ZMP samples
+  double soft_quad = 1e3;
+};
+
+struct ComOptions {
+  int samples_per_segment = 6;
+  int soft_samples = 3;  // the first samples of the horizon whose ZMP rows have a slack
+  bool acceleration_continuity = false;
+  int max_iterations = 10;  // SQP iterations (SLSQP: 50× as many evaluations)
+  double tolerance = 1e-7;  // on the ZMP rows' linearization error and the step, m
+};
+
+struct ComProblem {
+  std::vector<ComSegmentSpec> segments;
+  bool ends_in_flight = false;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();  // estimated CoM state, world
+  Eigen::Vector3d v0 = Eigen::Vector3d::Zero();
+  bool use_initial_acceleration = false;
+  Eigen::Vector3d a0 = Eigen::Vector3d::Zero();
+  // Path regularizer π: from the average footprint centre at `height` above the ground, with
+  // velocity v_ref (world, horizontal), to p_init + R(τ ω) τ v_ref with the velocity turned by τ ω.
+  Eigen::Vector2d footprint_centre = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
+  double yaw_rate = 0.0;
+  double height = 0.45;        // nominal CoM height above the ground
+  double ground_height = 0.0;  // flat ground, normal +z
+  double gravity = 9.81;
+  // Stability margin: polygons shrink by this much, or by a third of their inradius when that
+  // is less (a line or point polygon keeps its width).
+  double zmp_margin = 0.02;
+  ComWeights weights;
+
+  double horizon() const;  // segments and flights
+};
+
+// The segments of a contact schedule (DESIGN.md §6): each stance interval split evenly into
+// pieces no longer than max_segment, with the support polygon of its stance feet (feet[i]: the
+// ground-plane position of every leg during interval i); a flight interval becomes the
+// flight_before of the next segment, or ends_in_flight. Replaces problem.segments.
+void setSegments(std::span<const ContactPhase> schedule, std::span<const std::array<Eigen::Vector2d, kLegs>> feet,
+                 double max_segment, ComProblem& problem);
+
+// The solved plan in the design's parameterization: per segment x(t) = η(t)ᵀ α_axis on local
+// time t ∈ [0, Δt]; flights between segments are ballistic.
+struct ComPlanSegment {
+  double start = 0.0;  // from the plan's start, s
+  double duration = 0.0;
+  Eigen::Matrix<double, 3, 6> alpha;  // rows x, y, z
+};
+
+struct ComState {
+  Eigen::Vector3d p, v, a;
+};
+
+struct ComPlan {
+  std::vector<ComPlanSegment> segments;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();  // for a start in flight
+  Eigen::Vector3d g{0, 0, -9.81};
+  bool ends_in_flight = false;
+
+  double duration() const { return segments.empty() ? 0.0 : segments.back().start + segments.back().duration; }
+  // Valid for any t: before the first segment and in flights ballistic, after the end ballistic
+  // (ending in flight) or at constant velocity.
+  ComState at(double t) const;
+};
+
+// Plan switching (notes 2.1.3.3): t* = argmin ‖p(t) − p_meas‖²_W by Newton steps from t_guess
+// (the time the plan was solved for), kept within [0, duration].
+double entryTime(const ComPlan& plan, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& w, double t_guess);
+
+enum class ComSolverKind { kSqpEiquadprog, kSlsqpNlopt };
+ComSolverKind comSolverKind(const std::string& name);  // "sqp" | "slsqp"; throws InputError
+
+struct ComSolveInfo {
+  bool ok = false;
+  int iterations = 0;
+  double max_violation = 0.0;  // of the hard ZMP rows at the samples, in c units (≤ 0 is inside)
+  double soft_used = 0.0;      // sum of the ZMP slacks
+  double overshoot = 0.0;      // ε_z
+  double cost = 0.0;
+};
+
+class ComMotionOptimizer {
+ public:
+  explicit ComMotionOptimizer(ComSolverKind kind = ComSolverKind::kSqpEiquadprog, const ComOptions& options = {});
+  ~ComMotionOptimizer();
+  ComMotionOptimizer(const ComMotionOptimizer&) = delete;
+  ComMotionOptimizer& operator=(const ComMotionOptimizer&) = delete;
+
+  // Solves and writes the plan; `warm` (the plan in force, shifted so its time 0 is now) is the
+  // first linearization point of the ZMP rows. Never throws on an infeasible request: the slacks
+  // give the nearest plan; info.ok is false only if a solver failed outright.
+  ComSolveInfo solve(const ComProblem& problem, ComPlan& plan, const ComPlan* warm = nullptr, double warm_shift = 0.0);
+
+  ComSolverKind kind() const { return kind_; }
+  const ComOptions& options() const { return options_; }
+
+  // The path regularizer of a problem at time t (for tests and plots).
+  static Eigen::Vector3d regularizer(const ComProblem& problem, double t);
+
+  struct Impl;
+
+ private:
+  ComSolverKind kind_;
+  ComOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pronk::planning

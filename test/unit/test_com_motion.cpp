@@ -1,0 +1,270 @@
+// CoM motion plans from both solvers, checked against what they must satisfy: the textbook ZMP
+// inside the support polygons (dense in time, not only at the constraint samples), the initial
+// state, continuity at every junction, ballistic flights, and the nearest plan for a request
+// beyond reach.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "core/common/error.hpp"
+#include "core/planning/com_motion.hpp"
+#include "core/planning/com_spline.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::planning {
+namespace {
+
+const std::vector<std::string> kLegNames{"LF", "RF", "LH", "RH"};
+const Eigen::Vector3d kG(0, 0, -9.81);
+
+const Gait& gait(const char* name) {
+  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", kLegNames);
+  const Gait* g = lib.find(name);
+  if (g == nullptr) throw std::runtime_error(std::string("no gait ") + name);
+  return *g;
+}
+
+// Feet on the nominal rectangle, each stepping forward by v·cycle/… once per swing: the foot
+// positions of every interval follow the feet that have landed.
+struct Case {
+  std::vector<ContactPhase> schedule;
+  ComProblem problem;
+};
+
+Case makeCase(const char* gait_name, double vx, double horizon_cycles = 1.0, double phase = 0.0) {
+  const Gait& g = gait(gait_name);
+  Case c;
+  c.schedule = contactSchedule(g, phase, horizon_cycles * g.cycle);
+  const std::array<Eigen::Vector2d, kLegs> nominal{Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.3, -0.2),
+                                                   Eigen::Vector2d(-0.3, 0.2), Eigen::Vector2d(-0.3, -0.2)};
+  std::vector<std::array<Eigen::Vector2d, kLegs>> feet;
+  std::array<Eigen::Vector2d, kLegs> now = nominal;
+  ContactState prev{true, true, true, true};
+  for (const ContactPhase& ph : c.schedule) {
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (ph.stance[leg] && !prev[leg]) now[leg] = nominal[leg] + Eigen::Vector2d(vx * ph.start, 0);
+    feet.push_back(now);
+    prev = ph.stance;
+  }
+  setSegments(c.schedule, feet, 0.15, c.problem);
+  c.problem.p0 = Eigen::Vector3d(0, 0, 0.45);
+  c.problem.v0 = Eigen::Vector3d(vx, 0, 0);
+  c.problem.footprint_centre = Eigen::Vector2d::Zero();
+  c.problem.v_ref = Eigen::Vector2d(vx, 0);
+  return c;
+}
+
+ComPlan solve(const ComProblem& p, ComSolverKind kind, ComSolveInfo* info_out = nullptr) {
+  ComMotionOptimizer opt(kind);
+  ComPlan plan;
+  const ComSolveInfo info = opt.solve(p, plan);
+  EXPECT_TRUE(info.ok);
+  if (info_out != nullptr) *info_out = info;
+  return plan;
+}
+
+// The polygon in force at t (the segment containing t), or nullptr in flight.
+const SupportPolygon* polygonAt(const ComProblem& p, const ComPlan& plan, double t) {
+  for (std::size_t k = 0; k < plan.segments.size(); ++k)
+    if (t >= plan.segments[k].start - 1e-12 && t <= plan.segments[k].start + plan.segments[k].duration + 1e-12)
+      return &p.segments[k].polygon;
+  return nullptr;
+}
+
+// Worst ZMP margin (m, positive inside) over dense times, skipping the first soft samples' span.
+double worstZmpMargin(const ComProblem& p, const ComPlan& plan, double skip) {
+  double worst = 1e9;
+  for (const ComPlanSegment& s : plan.segments) {
+    for (int i = 0; i <= 200; ++i) {
+      const double t = s.start + s.duration * i / 200.0;
+      if (t < skip) continue;
+      const ComState st = plan.at(t);
+      // Textbook form, independent of the constraint rows.
+      const double denom = 9.81 + st.a.z();
+      if (denom < 0.5) continue;  // at lift-off and touch-down the ZMP is undefined (free fall)
+      const Eigen::Vector2d z(st.p.x() - st.p.z() * st.a.x() / denom, st.p.y() - st.p.z() * st.a.y() / denom);
+      worst = std::min(worst, polygonAt(p, plan, t)->margin(z));
+    }
+  }
+  return worst;
+}
+
+class BothSolvers : public ::testing::TestWithParam<ComSolverKind> {};
+
+TEST_P(BothSolvers, StaticWalkKeepsTheZmpInsideTheTrianglesWithMargin) {
+  Case c = makeCase("static_walk", 0.1);
+  ComSolveInfo info;
+  const ComPlan plan = solve(c.problem, GetParam(), &info);
+  // Triangles: the 2 cm margin minus what the sampling lets through between samples.
+  EXPECT_GT(worstZmpMargin(c.problem, plan, 0.0), 0.01);
+  EXPECT_LE(info.max_violation, 1e-4);  // c units: 10 µm of ZMP
+  // The walk moves forward: the CoM ends ahead, near the regularizer's end.
+  const double T = plan.duration();
+  EXPECT_NEAR(plan.at(T).p.x(), 0.1 * T, 0.1);
+}
+
+TEST_P(BothSolvers, TrotAndPaceKeepTheZmpWithinTheLineBand) {
+  for (const char* name : {"trot", "pace", "walking_trot"}) {
+    Case c = makeCase(name, 0.3);
+    const ComPlan plan = solve(c.problem, GetParam());
+    // The band is 1 mm wide: the ZMP stays within a few mm of the diagonal between samples.
+    EXPECT_GT(worstZmpMargin(c.problem, plan, 0.0), -0.005) << name;
+  }
+}
+
+TEST_P(BothSolvers, InitialStateAndJunctionsAreContinuous) {
+  for (const char* name : {"static_walk", "trot", "flying_trot", "bound", "pronk"}) {
+    Case c = makeCase(name, 0.2, 1.5);
+    const ComPlan plan = solve(c.problem, GetParam());
+    ASSERT_EQ(plan.segments.size(), c.problem.segments.size());
+    if (c.problem.segments.front().flight_before == 0) {
+      EXPECT_LT((plan.at(0).p - c.problem.p0).norm(), 1e-8) << name;
+      EXPECT_LT((plan.at(0).v - c.problem.v0).norm(), 1e-8) << name;
+    }
+    for (std::size_t k = 0; k + 1 < plan.segments.size(); ++k) {
+      const ComPlanSegment &a = plan.segments[k], &b = plan.segments[k + 1];
+      const double tf = b.start - (a.start + a.duration);
+      const Eigen::Vector3d pa = a.alpha * eta(a.duration), va = a.alpha * etaDot(a.duration);
+      const Eigen::Vector3d pb = b.alpha * eta(0), vb = b.alpha * etaDot(0);
+      // Position and velocity continuous, through the ballistic flight where there is one.
+      EXPECT_LT((pb - (pa + va * tf + 0.5 * kG * tf * tf)).norm(), 1e-6) << name << " junction " << k;
+      EXPECT_LT((vb - (va + kG * tf)).norm(), 1e-6) << name << " junction " << k;
+    }
+  }
+}
+
+TEST_P(BothSolvers, FlightPhasesMeetTheBallisticConditions) {
+  // Two flying-trot cycles from phase 0: in flight now, then three more flights.
+  Case c = makeCase("flying_trot", 0.5, 2.0);
+  int flights = 0;
+  const ComPlan plan = solve(c.problem, GetParam());
+  ASSERT_GT(c.problem.segments.front().flight_before, 0.0);
+  {
+    const double tl = plan.segments.front().start;
+    const ComPlanSegment& s = plan.segments.front();
+    EXPECT_LT((s.alpha * eta(0) - (c.problem.p0 + c.problem.v0 * tl + 0.5 * kG * tl * tl)).norm(), 1e-6);
+    EXPECT_LT((s.alpha * etaDot(0) - (c.problem.v0 + kG * tl)).norm(), 1e-6);
+    EXPECT_LT((s.alpha * etaDdot(0) - kG).norm(), 1e-6);
+  }
+  for (std::size_t k = 1; k < plan.segments.size(); ++k) {
+    if (c.problem.segments[k].flight_before <= 0) continue;
+    ++flights;
+    const ComPlanSegment &a = plan.segments[k - 1], &b = plan.segments[k];
+    // Free fall at lift-off and at touch-down: the stance legs carry no load there.
+    EXPECT_LT((a.alpha * etaDdot(a.duration) - kG).norm(), 1e-6);
+    EXPECT_LT((b.alpha * etaDdot(0) - kG).norm(), 1e-6);
+    // In flight the plan is the parabola.
+    const double tf = b.start - a.start - a.duration;
+    EXPECT_NEAR(tf, c.problem.segments[k].flight_before, 1e-12);
+    const ComState mid = plan.at(a.start + a.duration + 0.5 * tf);
+    EXPECT_LT((mid.a - kG).norm(), 1e-12);
+  }
+  EXPECT_EQ(flights, 3);
+}
+
+TEST_P(BothSolvers, AStateNoPlanCanRecoverUsesTheSlacksNotAnException) {
+  // Measured accelerating sideways at 8 m/s² on a trot line: the ZMP is 37 cm off the line now,
+  // and only the softened first samples let the plan start from there.
+  Case c = makeCase("trot", 0.2);
+  c.problem.use_initial_acceleration = true;
+  c.problem.a0 = Eigen::Vector3d(0.0, 8.0, 0.0);
+  ComSolveInfo info;
+  ComMotionOptimizer opt(GetParam());
+  ComPlan plan;
+  ASSERT_NO_THROW(info = opt.solve(c.problem, plan));
+  ASSERT_TRUE(info.ok);
+  EXPECT_GT(info.soft_used, 1e-3);
+  for (double t = 0; t < plan.duration(); t += 0.01) ASSERT_TRUE(plan.at(t).p.allFinite());
+  // The initial state is honoured all the same.
+  EXPECT_LT((plan.at(0).v - c.problem.v0).norm(), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(ComMotion, BothSolvers,
+                         ::testing::Values(ComSolverKind::kSqpEiquadprog, ComSolverKind::kSlsqpNlopt),
+                         [](const auto& param_info) {
+                           return param_info.param == ComSolverKind::kSqpEiquadprog ? "sqp" : "slsqp";
+                         });
+
+TEST(ComMotion, BothSolversFindTheSamePlan) {
+  for (const char* name : {"static_walk", "trot", "flying_trot"}) {
+    Case c = makeCase(name, 0.3);
+    ComSolveInfo a, b;
+    const ComPlan pa = solve(c.problem, ComSolverKind::kSqpEiquadprog, &a);
+    const ComPlan pb = solve(c.problem, ComSolverKind::kSlsqpNlopt, &b);
+    EXPECT_NEAR(a.cost, b.cost, 1e-4 * (1 + std::abs(a.cost))) << name;
+    double d = 0;
+    for (double t = 0; t < pa.duration(); t += 0.005) d = std::max(d, (pa.at(t).p - pb.at(t).p).norm());
+    EXPECT_LT(d, 1e-3) << name;
+  }
+}
+
+TEST(ComMotion, AWarmStartFromThePlanInForceConvergesToTheSamePlan) {
+  Case c = makeCase("trot", 0.4, 1.0);
+  ComMotionOptimizer opt;
+  ComPlan cold, warm;
+  const ComSolveInfo ic = opt.solve(c.problem, cold);
+  const ComSolveInfo iw = opt.solve(c.problem, warm, &cold, 0.0);
+  ASSERT_TRUE(ic.ok && iw.ok);
+  EXPECT_LE(iw.iterations, ic.iterations);
+  for (double t = 0; t < cold.duration(); t += 0.01) EXPECT_LT((cold.at(t).p - warm.at(t).p).norm(), 1e-6);
+}
+
+TEST(ComMotion, TheRegularizerStartsAtTheFootprintAndEndsWhereTheCommandLeads) {
+  ComProblem p;
+  ComSegmentSpec s;
+  s.duration = 0.5;
+  p.segments = {s, s};
+  p.footprint_centre = Eigen::Vector2d(0.1, -0.2);
+  p.v_ref = Eigen::Vector2d(0.5, 0.1);
+  p.yaw_rate = 0.4;
+  p.height = 0.4;
+  p.ground_height = 0.05;
+  const double tau = 1.0, h = 1e-6;
+  const Eigen::Vector3d start = ComMotionOptimizer::regularizer(p, 0.0);
+  EXPECT_LT((start.head<2>() - p.footprint_centre).norm(), 1e-12);
+  EXPECT_NEAR(start.z(), 0.45, 1e-12);
+  EXPECT_LT(((ComMotionOptimizer::regularizer(p, h) - start).head<2>() / h - p.v_ref).norm(), 1e-5);
+  const Eigen::Rotation2Dd R(tau * p.yaw_rate);
+  const Eigen::Vector3d end = ComMotionOptimizer::regularizer(p, tau);
+  EXPECT_LT((end.head<2>() - (p.footprint_centre + R * (tau * p.v_ref))).norm(), 1e-12);
+  const Eigen::Vector3d before = ComMotionOptimizer::regularizer(p, tau - h);
+  EXPECT_LT(((end - before).head<2>() / h - R * p.v_ref).norm(), 1e-5);
+}
+
+TEST(ComMotion, EntryTimeFindsTheClosestPointFromTheSolveTime) {
+  Case c = makeCase("trot", 0.5);
+  const ComPlan plan = solve(c.problem, ComSolverKind::kSqpEiquadprog);
+  const Eigen::Vector3d w(1, 1, 0.1);
+  for (double t_true : {0.05, 0.13, 0.31}) {
+    const Eigen::Vector3d meas = plan.at(t_true).p + Eigen::Vector3d(0, 0.002, 0.001);
+    const double t = entryTime(plan, meas, w, t_true - 0.03);
+    // Brute force over a fine grid near the guess, as the reference.
+    double best_t = 0, best = 1e9;
+    for (double x = t_true - 0.06; x < t_true + 0.06; x += 1e-5) {
+      const Eigen::Vector3d e = plan.at(x).p - meas;
+      const double f = e.dot(w.cwiseProduct(e));
+      if (f < best) best = f, best_t = x;
+    }
+    EXPECT_NEAR(t, best_t, 2e-4) << t_true;
+  }
+}
+
+TEST(ComMotion, BadProblemsAreRefusedNotSolved) {
+  Case c = makeCase("trot", 0.2);
+  ComMotionOptimizer opt;
+  ComPlan plan;
+  ComProblem p = c.problem;
+  p.v0.x() = std::nan("");
+  EXPECT_FALSE(opt.solve(p, plan).ok);
+  p = c.problem;
+  p.segments.clear();
+  EXPECT_FALSE(opt.solve(p, plan).ok);
+  p = c.problem;
+  p.segments[0].duration = 0.0;
+  EXPECT_FALSE(opt.solve(p, plan).ok);
+  EXPECT_THROW(comSolverKind("ipopt"), InputError);
+}
+
+}  // namespace
+}  // namespace pronk::planning
