@@ -32,8 +32,19 @@ pronk_target_warnings(pronk_wbc)
 # core/planning: gaits, contact schedules, support polygons, CoM motion (SQP on eiquadprog, SLSQP on
 # NLopt), footholds, swing and inverse kinematics (Ceres), the planner thread.
 find_package(NLopt CONFIG REQUIRED)
-add_library(pronk_planning planning/com_motion.cpp planning/com_spline.cpp planning/foothold_qp.cpp planning/gait.cpp planning/support_polygon.cpp)
+find_package(Ceres REQUIRED)
+find_package(Threads REQUIRED)
+add_library(pronk_planning
+  planning/com_motion.cpp
+  planning/com_spline.cpp
+  planning/foothold_qp.cpp
+  planning/gait.cpp
+  planning/leg_ik.cpp
+  planning/planner.cpp
+  planning/planner_thread.cpp
+  planning/support_polygon.cpp
+  planning/swing.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_planning PUBLIC Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES})
+target_link_libraries(pronk_planning PUBLIC pronk::model Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)
 pronk_target_warnings(pronk_planning)

@@ -137,4 +137,5 @@ pronk_unit_test(test_wbc
 # core/planning
 pronk_unit_test(test_planning
   SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
+          unit/test_planner.cpp support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support)

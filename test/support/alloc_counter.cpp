@@ -1,14 +1,15 @@
 #include "test/support/alloc_counter.hpp"
 
-#include <atomic>
 #include <cstdlib>
 
 namespace {
-std::atomic<std::size_t> g_allocations{0};
-std::atomic<int> g_open_scopes{0};
+// Per thread: a scope counts what its own thread allocates, not a planner thread beside it.
+// Plain integers in the executable's static TLS: reading them allocates nothing.
+thread_local std::size_t t_allocations = 0;
+thread_local int t_open_scopes = 0;
 
 void note() {
-  if (g_open_scopes.load(std::memory_order_relaxed) > 0) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (t_open_scopes > 0) ++t_allocations;
 }
 }  // namespace
 
@@ -60,14 +61,14 @@ bool allocationCountingAvailable() {
 
 namespace pronk::test {
 
-AllocationScope::AllocationScope() : start_(g_allocations.load()) {
-  g_open_scopes.fetch_add(1);
+AllocationScope::AllocationScope() : start_(t_allocations) {
+  ++t_open_scopes;
 }
 AllocationScope::~AllocationScope() {
-  g_open_scopes.fetch_sub(1);
+  --t_open_scopes;
 }
 std::size_t AllocationScope::count() const {
-  return g_allocations.load() - start_;
+  return t_allocations - start_;
 }
 
 }  // namespace pronk::test

@@ -1,4 +1,4 @@
-// Counts heap allocations made by this process while a scope is open: the test that a piece of
+// Counts heap allocations made by the calling thread while a scope is open: the test that a piece of
 // control-loop code allocates nothing. Works by interposing malloc and friends (glibc), so it
 // sees Eigen's allocations as well as operator new's. Not available under AddressSanitizer.
 #pragma once

@@ -1,0 +1,296 @@
+#include "core/planning/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/common/error.hpp"
+#include "core/model/algorithms.hpp"
+#include "core/model/data.hpp"
+
+namespace pronk::planning {
+namespace {
+
+Eigen::Matrix2d rot(double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return (Eigen::Matrix2d() << c, -s, s, c).finished();
+}
+
+double wrap01(double x) {
+  return x - std::floor(x);
+}
+
+}  // namespace
+
+FootState Plan::foot(int leg, double t, const std::array<Eigen::Vector3d, kLegs>& measured) const {
+  if (legs[leg].swings) return swingState(legs[leg].swing, t);
+  return {measured[leg], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+}
+
+bool Plan::inStance(int leg, double t) const {
+  if (schedule.empty()) return true;
+  for (const ContactPhase& p : schedule)
+    if (t < p.end) return p.stance[leg];
+  return schedule.back().stance[leg];
+}
+
+bool Plan::jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const {
+  if (knots.empty() || q.size() != 12) return false;
+  if (t <= knots.front().t) {
+    q = knots.front().q;
+    return true;
+  }
+  for (std::size_t k = 1; k < knots.size(); ++k) {
+    if (t <= knots[k].t) {
+      const double w = (t - knots[k - 1].t) / (knots[k].t - knots[k - 1].t);
+      q = (1 - w) * knots[k - 1].q + w * knots[k].q;
+      return true;
+    }
+  }
+  q = knots.back().q;
+  return true;
+}
+
+Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
+    : robot_(robot),
+      config_(config),
+      com_(config.solver, config.com),
+      footholds_(config.reach_vertices, config.foothold_weights),
+      ik_(robot) {
+  if (robot.model.nj != 12 || robot.config.legs.size() != kLegs)
+    throw InputError(robot.config.config_path, "the planner needs 4 legs of 3 joints");
+  // Nominal geometry from the model: hips (first joint of each leg), CoM, leg length.
+  const model::Model& m = robot.model;
+  model::Data data(m);
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  const Eigen::Vector3d p_WB = q.head<3>();
+  const Eigen::Vector3d p_WC = model::centerOfMass(m, data, q);
+  p_BC_nominal_ = p_WC - p_WB;
+  double foot_z = 0.0;
+  max_leg_length_ = 0.0;
+  for (int leg = 0; leg < kLegs && leg < static_cast<int>(robot.config.legs.size()); ++leg) {
+    const model::Leg& l = robot.config.legs[leg];
+    const int hip_body = m.joint_body[l.joints.front()];
+    p_BH_[leg] = data.p_AB[hip_body];
+    foot_z += data.p_WF[l.foot_frame].z() / kLegs;
+    // Fully stretched: the sum of the link lengths from the hip to the foot.
+    double len = 0.0;
+    Eigen::Vector3d prev = data.p_AB[hip_body];
+    for (std::size_t k = 1; k < l.joints.size(); ++k) {
+      const Eigen::Vector3d p = data.p_AB[m.joint_body[l.joints[k]]];
+      len += (p - prev).norm();
+      prev = p;
+    }
+    len += (data.p_WF[l.foot_frame] - p_WB - prev).norm();
+    max_leg_length_ = leg == 0 ? len : std::min(max_leg_length_, len);
+  }
+  nominal_height_ = p_WC.z() - foot_z + robot.config.foot_radius;
+}
+
+Planner::~Planner() = default;
+
+void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
+  const auto t_start = std::chrono::steady_clock::now();
+  out.valid = false;
+  if (in.gait == nullptr || !in.p_com.allFinite() || !in.v_com.allFinite() || !in.v_ref.allFinite() ||
+      !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) || !std::isfinite(in.phase))
+    return;
+  for (const Eigen::Vector3d& f : in.feet)
+    if (!f.allFinite()) return;
+  const Gait& gait = *in.gait;
+  const double horizon = config_.horizon_cycles * gait.cycle;
+  out.schedule = contactSchedule(gait, in.phase, horizon, in.next);
+  out.t0 = in.time;
+  out.yaw0 = in.yaw;
+  out.yaw_rate = in.yaw_rate;
+  const double height = in.height > 0 ? in.height : nominal_height_;
+
+  // Ground: flat, at the mean height of the feet in stance now (all feet in flight).
+  double ground = 0.0;
+  int n_stance = 0;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (out.schedule.front().stance[leg]) ground += in.feet[leg].z(), ++n_stance;
+  if (n_stance == 0)
+    for (int leg = 0; leg < kLegs; ++leg) ground += in.feet[leg].z();
+  ground /= n_stance > 0 ? n_stance : kLegs;
+
+  // Cap the command at what the legs reach: the velocity foothold lands half a stance ahead.
+  const double hip_height = std::max(0.05, robot_.config.nominal_base_height + p_BH_[0].z());
+  FootholdProblem fp;
+  fp.max_leg_length = max_leg_length_;
+  fp.pendulum_gain = config_.pendulum_gain;
+  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height;
+  double v_max = 0.0;
+  bool any_swing = false;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!gait.swings[leg]) continue;
+    const double stance = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
+    const double v = 2 * FootholdOptimizer::reachRadius(fp, leg) / std::max(stance, 1e-3);
+    v_max = any_swing ? std::min(v_max, v) : v;
+    any_swing = true;
+  }
+  Eigen::Vector2d v_ref = in.v_ref;
+  if (v_ref.norm() > config_.speed_margin * v_max) v_ref *= config_.speed_margin * v_max / v_ref.norm();
+  out.v_ref_world = rot(in.yaw) * v_ref;
+  const double yaw_rate = any_swing ? in.yaw_rate : 0.0;
+
+  // The base (CoM) predicted at the commanded velocity, for the hips at touch-down.
+  auto predict = [&](double t) {
+    Eigen::Vector2d c = in.p_com.head<2>();
+    const int n = 10;
+    for (int i = 0; i < n; ++i) c += rot(in.yaw + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
+    return c;
+  };
+  auto hipAt = [&](int leg, double t) {
+    const Eigen::Matrix2d R = rot(in.yaw + yaw_rate * t);
+    return Eigen::Vector2d(predict(t) + R * (p_BH_[leg].head<2>() - p_BC_nominal_.head<2>()));
+  };
+
+  // Per leg: lift-off and touch-down in the horizon, and the first foothold from the QP.
+  std::array<double, kLegs> t_lift{}, t_touch{};
+  std::array<int, kLegs> touch_phase{};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    LegPlan& lp = out.legs[leg];
+    lp = LegPlan{};
+    touch_phase[leg] = -1;
+    std::size_t i = 0;
+    while (i < out.schedule.size() && out.schedule[i].stance[leg]) ++i;
+    if (i == out.schedule.size()) continue;  // in stance over the whole horizon
+    lp.swings = true;
+    t_lift[leg] = out.schedule[i].start;
+    std::size_t j = i;
+    while (j < out.schedule.size() && !out.schedule[j].stance[leg]) ++j;
+    if (j < out.schedule.size()) {
+      t_touch[leg] = out.schedule[j].start;
+      touch_phase[leg] = static_cast<int>(j);
+    } else {  // lands after the horizon: when the gait says
+      const double ph_end = in.phase + horizon / gait.cycle;
+      t_touch[leg] = horizon + wrap01(gait.touch_down[leg] - ph_end) * gait.cycle;
+    }
+    FootholdLeg& fl = fp.legs[leg];
+    fl.hip_xy = hipAt(leg, t_touch[leg]);
+    fl.hip_velocity = in.v_com.head<2>();
+    fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
+    if (previous != nullptr && previous->valid && previous->legs[leg].swings &&
+        std::abs(previous->t0 + previous->legs[leg].swing.t_touch - (in.time + t_touch[leg])) < 0.05)
+      fl.previous = previous->legs[leg].foothold.head<2>();
+  }
+  fp.v_ref = out.v_ref_world;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (!out.legs[leg].swings) fp.legs[leg].hip_xy = in.feet[leg].head<2>();
+  footholds_.solve(fp);
+
+  for (int leg = 0; leg < kLegs; ++leg) {
+    LegPlan& lp = out.legs[leg];
+    if (!lp.swings) continue;
+    lp.foothold = Eigen::Vector3d(footholds_.footholds()[leg].x(), footholds_.footholds()[leg].y(), ground);
+    lp.swing.to = lp.foothold;
+    lp.swing.t_touch = t_touch[leg];
+    lp.swing.height = config_.swing_height;
+    // A swing under way keeps where and when it started, so the foot target does not jump.
+    const bool under_way = t_lift[leg] <= 0.0 && previous != nullptr && previous->valid && previous->legs[leg].swings &&
+                           previous->t0 + previous->legs[leg].swing.t_lift <= in.time;
+    if (under_way) {
+      const SwingSpec& was = previous->legs[leg].swing;
+      lp.swing.t_lift = previous->t0 + was.t_lift - in.time;
+      lp.swing.t_touch = previous->t0 + was.t_touch - in.time;
+      const double s = std::clamp(-lp.swing.t_lift / std::max(lp.swing.t_touch - lp.swing.t_lift, 1e-6), 0.0, 1.0);
+      if (s > config_.foothold_freeze) {
+        // Late in the swing the foothold is kept: the foot is committed.
+        lp.foothold = was.to;
+        lp.swing.to = was.to;
+        lp.swing.from = was.from;
+      } else {
+        // Earlier, the new foothold is taken, and the start moved so that the foot target stays
+        // where it is now: from' + q(s)(to' − from') = from + q(s)(to − from).
+        const double q = s * s * s * (10 - 15 * s + 6 * s * s);
+        lp.swing.from = was.from + q / (1 - q) * (was.to - lp.swing.to);
+      }
+    } else {
+      lp.swing.from = in.feet[leg];
+      lp.swing.t_lift = t_lift[leg];
+    }
+  }
+
+  // Feet of every schedule phase: measured until the leg lands, then the foothold; a leg that
+  // lands twice in the horizon lands the second time at its reference-velocity foothold.
+  std::vector<std::array<Eigen::Vector2d, kLegs>> feet(out.schedule.size());
+  out.polygons.resize(out.schedule.size());
+  for (int leg = 0; leg < kLegs; ++leg) {
+    Eigen::Vector2d now = in.feet[leg].head<2>();
+    bool was_stance = out.schedule.front().stance[leg];
+    for (std::size_t i = 0; i < out.schedule.size(); ++i) {
+      const bool st = out.schedule[i].stance[leg];
+      if (st && !was_stance) {
+        if (static_cast<int>(i) == touch_phase[leg]) {
+          now = out.legs[leg].foothold.head<2>();
+        } else {
+          now = footholdReferences(fp, leg).velocity + (hipAt(leg, out.schedule[i].start) - fp.legs[leg].hip_xy);
+        }
+      }
+      feet[i][leg] = now;
+      was_stance = st;
+    }
+  }
+  for (std::size_t i = 0; i < out.schedule.size(); ++i) {
+    std::array<Eigen::Vector2d, kLegs> pts;
+    int n = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (out.schedule[i].stance[leg]) pts[n++] = feet[i][leg];
+    out.polygons[i] = supportPolygon(std::span<const Eigen::Vector2d>(pts.data(), n));
+  }
+
+  // The CoM motion over those polygons.
+  ComProblem cp;
+  setSegments(out.schedule, feet, config_.max_segment, cp);
+  cp.p0 = in.p_com;
+  cp.v0 = in.v_com;
+  // The regularizer starts at the footprint centre (of the stance feet, or all feet in flight),
+  // moved by the nominal offset of the CoM from the hips' centre.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero(), hips = Eigen::Vector2d::Zero();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (n_stance == 0 || out.schedule.front().stance[leg]) centre += in.feet[leg].head<2>();
+    hips += p_BH_[leg].head<2>() / kLegs;
+  }
+  cp.footprint_centre = centre / (n_stance > 0 ? n_stance : kLegs) + rot(in.yaw) * (p_BC_nominal_.head<2>() - hips);
+  cp.v_ref = out.v_ref_world;
+  cp.yaw_rate = yaw_rate;
+  cp.height = height;
+  cp.ground_height = ground;
+  cp.weights = config_.weights;
+  cp.zmp_margin = config_.zmp_margin;
+  const bool warm = previous != nullptr && previous->valid;
+  out.info = com_.solve(cp, out.com, warm ? &previous->com : nullptr, warm ? in.time - previous->t0 : 0.0);
+  if (!out.info.ok) return;
+
+  // Joint targets along the plan, each knot's IK warm-started from the one before.
+  out.knots.clear();
+  Eigen::Matrix<double, 12, 1> q_prev;
+  for (int j = 0; j < 12 && j < robot_.config.nominal_joints.size(); ++j) q_prev[j] = robot_.config.nominal_joints[j];
+  const int n_knots = static_cast<int>(std::ceil(out.duration() / config_.knot_interval)) + 1;
+  for (int k = 0; k < n_knots; ++k) {
+    const double t = std::min(k * config_.knot_interval, out.duration());
+    const double yaw = in.yaw + yaw_rate * t;
+    Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+    R_WB.topLeftCorner<2, 2>() = rot(yaw);
+    const Eigen::Vector3d p_WB = out.com.at(t).p - R_WB * p_BC_nominal_;
+    JointKnot knot;
+    knot.t = t;
+    knot.q = q_prev;
+    for (int leg = 0; leg < kLegs && leg < static_cast<int>(robot_.config.legs.size()); ++leg) {
+      const model::Leg& l = robot_.config.legs[leg];
+      Eigen::Vector3d p_W = out.foot(leg, t, in.feet).p;
+      p_W.z() += robot_.config.foot_radius;  // the foot frame is the sphere's centre
+      Eigen::Vector3d ql(q_prev[l.joints[0]], q_prev[l.joints[1]], q_prev[l.joints[2]]);
+      ik_.solve(leg, R_WB.transpose() * (p_W - p_WB), ql);
+      for (int i = 0; i < 3; ++i) knot.q[l.joints[i]] = ql[i];
+    }
+    q_prev = knot.q;
+    out.knots.push_back(knot);
+  }
+  out.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  out.valid = true;
+}
+
+}  // namespace pronk::planning

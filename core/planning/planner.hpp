@@ -1,0 +1,111 @@
+// One re-plan (DESIGN.md §4–6): the contact schedule from the gait, the next footholds by the
+// foothold QP, the support polygon sequence, the CoM motion by SQP, the swing trajectories and
+// joint targets for the drivers' PD layer. The Planner owns its solvers; a Plan is plain data
+// that the control loop reads (planner_thread.hpp hands it over).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/model/robot_config.hpp"
+#include "core/planning/com_motion.hpp"
+#include "core/planning/foothold_qp.hpp"
+#include "core/planning/gait.hpp"
+#include "core/planning/leg_ik.hpp"
+#include "core/planning/support_polygon.hpp"
+#include "core/planning/swing.hpp"
+
+namespace pronk::planning {
+
+struct PlannerConfig {
+  double horizon_cycles = 1.0;   // horizon = this many cycles of the current gait
+  double max_segment = 0.15;     // s, longest CoM spline segment
+  double swing_height = 0.08;    // m
+  double pendulum_gain = 1.0;    // k of the inverted-pendulum foothold term
+  double speed_margin = 0.8;     // v_ref is capped at this fraction of what the legs can reach
+  double knot_interval = 0.025;  // s, spacing of the joint-target knots
+  double foothold_freeze = 0.6;  // fraction of a swing after which its foothold no longer moves
+  ComSolverKind solver = ComSolverKind::kSqpEiquadprog;
+  ComOptions com;
+  ComWeights weights;
+  FootholdWeights foothold_weights;
+  int reach_vertices = 8;
+  double zmp_margin = 0.02;
+};
+
+// The state and command one re-plan starts from (world frame W, z up, flat ground).
+struct PlannerInput {
+  double time = 0.0;  // controller clock at which this state holds, s
+  Eigen::Vector3d p_com = Eigen::Vector3d::Zero(), v_com = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  std::array<Eigen::Vector3d, kLegs> feet{};  // measured foot contact points (sphere bottoms)
+  const Gait* gait = nullptr;
+  double phase = 0.0;                               // of the gait, in [0, 1)
+  const Gait* next = nullptr;                       // a requested gait change, at the next cycle boundary
+  Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();  // heading frame
+  double yaw_rate = 0.0;
+  double height = 0.0;  // CoM above the ground; 0 = the robot's nominal
+};
+
+struct LegPlan {
+  bool swings = false;  // lifts off and lands within the horizon (or is in swing now)
+  SwingSpec swing;      // plan time
+  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();
+};
+
+struct JointKnot {
+  double t = 0.0;
+  Eigen::Matrix<double, 12, 1> q;
+};
+
+struct Plan {
+  bool valid = false;
+  double t0 = 0.0;  // controller time of plan time 0
+  double solve_seconds = 0.0;
+  std::vector<ContactPhase> schedule;
+  std::vector<SupportPolygon> polygons;  // per schedule phase; empty in flight
+  ComPlan com;
+  ComSolveInfo info;
+  std::array<LegPlan, kLegs> legs{};
+  double yaw0 = 0.0, yaw_rate = 0.0;
+  Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
+  std::vector<JointKnot> knots;
+
+  double duration() const { return com.duration(); }
+  // Foot target of a leg at plan time t: in swing on its trajectory, else at rest.
+  FootState foot(int leg, double t, const std::array<Eigen::Vector3d, kLegs>& measured) const;
+  bool inStance(int leg, double t) const;
+  // Joint targets at plan time t, linear between knots (false if there are none).
+  bool jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const;
+};
+
+class Planner {
+ public:
+  Planner(const model::Robot& robot, const PlannerConfig& config = {});
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  // Writes a new plan; `previous` (the plan in force) is the CoM warm start and keeps footholds
+  // and swings that are under way. plan.valid is false if a solver failed.
+  void plan(const PlannerInput& in, const Plan* previous, Plan& out);
+
+  const PlannerConfig& config() const { return config_; }
+  // Hip positions in the base frame (x, y), legs in the config's order.
+  const std::array<Eigen::Vector3d, kLegs>& hips() const { return p_BH_; }
+
+ private:
+  const model::Robot& robot_;
+  PlannerConfig config_;
+  std::array<Eigen::Vector3d, kLegs> p_BH_{};
+  Eigen::Vector3d p_BC_nominal_ = Eigen::Vector3d::Zero();  // CoM in the base frame, nominal stance
+  double nominal_height_ = 0.45;                            // of the CoM above the feet
+  double max_leg_length_ = 0.6;
+  ComMotionOptimizer com_;
+  FootholdOptimizer footholds_;
+  LegIk ik_;
+};
+
+}  // namespace pronk::planning

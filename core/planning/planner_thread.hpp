@@ -1,0 +1,91 @@
+// The planner beside the control loop (DESIGN.md §4, issue 6 item 6). The loop hands the planner
+// its latest state and command and takes the newest good plan; neither side ever waits for the
+// other: each hand-off is a triple buffer (one writer, one reader, three slots, one atomic).
+// A plan that fails, or arrives later than the deadline after the state it was made from, is
+// dropped and the last good plan stays in force.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+#include "core/planning/planner.hpp"
+
+namespace pronk::planning {
+
+// Single-producer single-consumer hand-off of the newest T. The writer fills writeSlot() and
+// publish()es it; the reader calls update() and then reads read(). Slots are never shared
+// between a writing and a reading thread; no call blocks or allocates.
+template <typename T>
+class TripleBuffer {
+ public:
+  T& writeSlot() { return slots_[w_]; }
+  // The slot last published (the writer may read it; the reader never writes).
+  const T& lastPublished() const { return slots_[last_]; }
+  bool hasPublished() const { return published_; }
+  void publish() {
+    last_ = w_;
+    published_ = true;
+    w_ = state_.exchange(static_cast<std::uint8_t>(w_ | kFresh), std::memory_order_acq_rel) & kIndex;
+  }
+  // True if a newer slot was taken.
+  bool update() {
+    if ((state_.load(std::memory_order_acquire) & kFresh) == 0) return false;
+    r_ = state_.exchange(r_, std::memory_order_acq_rel) & kIndex;
+    return true;
+  }
+  const T& read() const { return slots_[r_]; }
+
+ private:
+  static constexpr std::uint8_t kFresh = 4, kIndex = 3;
+  std::array<T, 3> slots_{};
+  std::atomic<std::uint8_t> state_{1};  // the middle slot, and whether it is fresh
+  std::uint8_t w_ = 0, r_ = 2, last_ = 0;
+  bool published_ = false;  // writer side only
+};
+
+struct PlannerThreadStats {
+  std::uint64_t published = 0, failed = 0, late = 0;
+};
+
+class PlannerThread {
+ public:
+  // period: re-plan interval (the gait period fraction τ), s; deadline: a plan older than this
+  // (from its input's submission) when done is dropped, s.
+  PlannerThread(Planner& planner, double period, double deadline);
+  ~PlannerThread();
+  PlannerThread(const PlannerThread&) = delete;
+  PlannerThread& operator=(const PlannerThread&) = delete;
+
+  void start();  // the thread re-plans every period from the newest input
+  void stop();
+
+  // Control-loop side: no waiting, no allocation.
+  void submit(const PlannerInput& input);
+  const Plan* latest();  // the newest good plan, or nullptr before the first
+
+  // Planner side, or a lockstep caller instead of start(): one re-plan from the newest input.
+  // False if there was no new input.
+  bool step();
+
+  PlannerThreadStats stats() const;
+
+ private:
+  struct Input {
+    PlannerInput in;
+    std::int64_t submitted_ns = 0;
+  };
+  void run();
+
+  Planner& planner_;
+  double period_, deadline_;
+  TripleBuffer<Input> inputs_;
+  TripleBuffer<Plan> plans_;
+  bool have_plan_ = false;  // reader side
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> published_{0}, failed_{0}, late_{0};
+  std::thread thread_;
+};
+
+}  // namespace pronk::planning

@@ -1,0 +1,351 @@
+// The whole re-plan on the bundled robot, swing trajectories, leg IK against the model's forward
+// kinematics, and the planner thread's hand-off.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "core/model/algorithms.hpp"
+#include "core/model/data.hpp"
+#include "core/planning/planner_thread.hpp"
+#include "test/support/alloc_counter.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::planning {
+namespace {
+
+const model::Robot& robot() {
+  static const model::Robot r = model::loadRobot(test::robotConfigPath("a30"));
+  return r;
+}
+const GaitLibrary& library() {
+  static const GaitLibrary lib = [] {
+    std::vector<std::string> names;
+    for (const model::Leg& l : robot().config.legs) names.push_back(l.name);
+    return loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
+  }();
+  return lib;
+}
+const Gait& gait(const char* name) {
+  return *library().find(name);
+}
+
+// --- swing ------------------------------------------------------------------------------------
+
+TEST(Swing, StartsAndEndsAtRestAndClearsTheHigherEnd) {
+  SwingSpec s{Eigen::Vector3d(0.1, 0.2, 0.0), Eigen::Vector3d(0.3, 0.15, 0.05), 0.1, 0.4, 0.08};
+  const FootState a = swingState(s, 0.1), b = swingState(s, 0.4), mid = swingState(s, 0.25);
+  EXPECT_LT((a.p - s.from).norm(), 1e-12);
+  EXPECT_LT((b.p - s.to).norm(), 1e-12);
+  EXPECT_LT(a.v.norm() + b.v.norm() + a.a.norm() + b.a.norm(), 1e-12);
+  EXPECT_NEAR(mid.p.z(), 0.05 + 0.08, 1e-12);
+  // Near the ends the velocity goes to zero continuously (zero touch-down velocity).
+  EXPECT_LT(swingState(s, 0.4 - 1e-4).v.norm(), 1e-5);
+  // Derivatives against central differences.
+  const double h = 1e-6;
+  for (double t : {0.12, 0.2, 0.31, 0.39}) {
+    const FootState f = swingState(s, t);
+    EXPECT_LT((f.v - (swingState(s, t + h).p - swingState(s, t - h).p) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((f.a - (swingState(s, t + h).v - swingState(s, t - h).v) / (2 * h)).norm(), 1e-4) << t;
+  }
+}
+
+// --- IK ---------------------------------------------------------------------------------------
+
+TEST(LegIk, RecoversReachableFeetWithinTheJointLimits) {
+  LegIk ik(robot());
+  std::mt19937 rng(5);
+  const auto& cfg = robot().config;
+  int solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int leg = trial % 4;
+    Eigen::Vector3d q_true;
+    for (int k = 0; k < 3; ++k) {
+      const model::JointLimits& lim = cfg.joint_limits[cfg.legs[leg].joints[k]];
+      q_true[k] = std::uniform_real_distribution<double>(lim.q_min + 0.05, lim.q_max - 0.05)(rng);
+    }
+    const Eigen::Vector3d target = ik.footPosition(leg, q_true);
+    // From a guess 0.3 rad off: local convergence is what the planner relies on (knot to knot).
+    Eigen::Vector3d q = q_true + Eigen::Vector3d(0.3, -0.3, 0.3);
+    const double err = ik.solve(leg, target, q);
+    for (int k = 0; k < 3; ++k) {
+      const model::JointLimits& lim = cfg.joint_limits[cfg.legs[leg].joints[k]];
+      EXPECT_GE(q[k], lim.q_min - 1e-12);
+      EXPECT_LE(q[k], lim.q_max + 1e-12);
+    }
+    // The reported error is the model's own FK error.
+    EXPECT_NEAR(err, (ik.footPosition(leg, q) - target).norm(), 1e-12);
+    if (err < 1e-6) ++solved;
+  }
+  EXPECT_GE(solved, 36);
+}
+
+TEST(LegIk, AnUnreachableFootGivesTheNearestPointNotNonsense) {
+  LegIk ik(robot());
+  Eigen::Vector3d q = robot().config.nominal_joints.segment<3>(0);
+  const Eigen::Vector3d far(3.0, 2.0, -3.0);
+  const double err = ik.solve(0, far, q);
+  EXPECT_TRUE(q.allFinite());
+  EXPECT_GT(err, 2.0);
+  EXPECT_LT(err, (ik.footPosition(0, robot().config.nominal_joints.segment<3>(0)) - far).norm());
+  q.setConstant(std::nan(""));
+  EXPECT_TRUE(std::isinf(ik.solve(0, Eigen::Vector3d(std::nan(""), 0, 0), q)));
+}
+
+// --- the re-plan -------------------------------------------------------------------------------
+
+// The robot standing at its nominal stance, as the planner's input.
+PlannerInput standing(const Planner& planner, const char* gait_name) {
+  const model::Model& m = robot().model;
+  model::Data data(m);
+  const Eigen::VectorXd q = robot().nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  PlannerInput in;
+  in.p_com = model::centerOfMass(m, data, q);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    in.feet[leg] = data.p_WF[robot().config.legs[leg].foot_frame];
+    in.feet[leg].z() -= robot().config.foot_radius;
+  }
+  in.gait = &gait(gait_name);
+  (void)planner;
+  return in;
+}
+
+double worstZmp(const Plan& plan) {
+  double worst = 1e9;
+  for (std::size_t i = 0; i < plan.schedule.size(); ++i) {
+    if (plan.polygons[i].vertices.empty()) continue;
+    for (double t = plan.schedule[i].start + 0.02; t < plan.schedule[i].end - 0.02; t += 0.005) {
+      const ComState s = plan.com.at(t);
+      const double z = s.p.z() - plan.legs[0].swing.to.z();
+      const Eigen::Vector2d zmp(s.p.x() - z * s.a.x() / (9.81 + s.a.z()), s.p.y() - z * s.a.y() / (9.81 + s.a.z()));
+      worst = std::min(worst, plan.polygons[i].margin(zmp));
+    }
+  }
+  return worst;
+}
+
+TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
+  Planner planner(robot());
+  PlannerInput in = standing(planner, "trot");
+  in.v_ref = Eigen::Vector2d(0.4, 0.0);
+  in.v_com = Eigen::Vector3d(0.4, 0, 0);
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  EXPECT_GT(worstZmp(plan), -0.005);
+  int swings = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!plan.legs[leg].swings) continue;
+    ++swings;
+    // Forward of where it lifted off, by about half a stance of travel either side of the hip.
+    EXPECT_GT(plan.legs[leg].foothold.x(), in.feet[leg].x());
+    EXPECT_LE(plan.legs[leg].foothold.head<2>().norm(), 1.0);
+  }
+  EXPECT_EQ(swings, 4);
+}
+
+// The knots' joint angles put the feet where the plan says, for the base where the plan says.
+TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
+  Planner planner(robot());
+  PlannerInput in = standing(planner, "walking_trot");
+  in.v_ref = Eigen::Vector2d(0.3, 0.1);
+  in.yaw_rate = 0.2;
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  ASSERT_GT(plan.knots.size(), 10u);
+  const model::Model& m = robot().model;
+  model::Data data(m);
+  Eigen::VectorXd q = robot().nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  const Eigen::Vector3d p_BC = model::centerOfMass(m, data, q) - q.head<3>();
+  double worst = 0;
+  for (const JointKnot& k : plan.knots) {
+    const double yaw = in.yaw + plan.yaw_rate * k.t;
+    const Eigen::Quaterniond Q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    q.head<3>() = plan.com.at(k.t).p - Q * p_BC;
+    q.segment<4>(3) = Q.coeffs();
+    q.tail(12) = k.q;
+    model::forwardKinematics(m, data, q);
+    for (int leg = 0; leg < kLegs; ++leg) {
+      Eigen::Vector3d target = plan.foot(leg, k.t, in.feet).p;
+      target.z() += robot().config.foot_radius;
+      worst = std::max(worst, (data.p_WF[robot().config.legs[leg].foot_frame] - target).norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
+  Planner planner(robot());
+  // Too fast: 10 m/s asked of a trot. The command is capped at what the legs reach.
+  PlannerInput in = standing(planner, "trot");
+  in.v_ref = Eigen::Vector2d(10.0, 0.0);
+  Plan plan;
+  ASSERT_NO_THROW(planner.plan(in, nullptr, plan));
+  ASSERT_TRUE(plan.valid);
+  EXPECT_LT(plan.v_ref_world.norm(), 3.0);
+  EXPECT_GT(worstZmp(plan), -0.005);
+  // Too far: a CoM 1 m higher than the legs can stand. The z slack absorbs it; the knots stay
+  // inside the joint limits.
+  in.v_ref = Eigen::Vector2d(0.2, 0.0);
+  in.height = 1.5;
+  ASSERT_NO_THROW(planner.plan(in, nullptr, plan));
+  ASSERT_TRUE(plan.valid);
+  EXPECT_GT(plan.info.overshoot, 0.0);
+  const auto& cfg = robot().config;
+  for (const JointKnot& k : plan.knots)
+    for (int j = 0; j < 12; ++j) {
+      EXPECT_GE(k.q[j], cfg.joint_limits[j].q_min - 1e-9);
+      EXPECT_LE(k.q[j], cfg.joint_limits[j].q_max + 1e-9);
+    }
+  // Nonsense in: no plan, no exception.
+  in.v_ref.x() = std::nan("");
+  planner.plan(in, nullptr, plan);
+  EXPECT_FALSE(plan.valid);
+}
+
+// Re-planning every 50 ms from the plan's own prediction (perfect tracking) through a gait
+// change: the CoM, foot and joint references continue without a jump at every hand-over.
+TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
+  Planner planner(robot());
+  PlannerInput in = standing(planner, "trot");
+  in.v_ref = Eigen::Vector2d(0.3, 0.0);
+  Plan prev, next;
+  planner.plan(in, nullptr, prev);
+  ASSERT_TRUE(prev.valid);
+  const double tau = 0.05;
+  double worst_p = 0, worst_foot = 0, worst_q = 0;
+  for (int i = 1; i <= 30; ++i) {
+    PlannerInput nin = in;
+    nin.time = in.time + tau;
+    const ComState s = prev.com.at(tau);
+    nin.p_com = s.p;
+    nin.v_com = s.v;
+    nin.yaw = prev.yaw0 + prev.yaw_rate * tau;
+    for (int leg = 0; leg < kLegs; ++leg) nin.feet[leg] = prev.foot(leg, tau, in.feet).p;
+    nin.phase = in.phase + tau / in.gait->cycle;
+    if (nin.phase >= 1.0) {  // the cycle ended: the requested gait takes over
+      nin.phase -= 1.0;
+      if (in.next != nullptr) nin.gait = in.next, nin.next = nullptr, nin.phase = 0.0;
+    }
+    if (i == 5) nin.next = &gait("walking_trot");
+    planner.plan(nin, &prev, next);
+    ASSERT_TRUE(next.valid) << i;
+    worst_p = std::max(worst_p, (next.com.at(0).p - s.p).norm());
+    for (int leg = 0; leg < kLegs; ++leg)
+      worst_foot = std::max(worst_foot, (next.foot(leg, 0, nin.feet).p - nin.feet[leg]).norm());
+    Eigen::VectorXd qa(12), qb(12);
+    prev.jointTargets(tau, qa);
+    next.jointTargets(0, qb);
+    worst_q = std::max(worst_q, (qa - qb).lpNorm<Eigen::Infinity>());
+    std::swap(prev, next);
+    in = nin;
+  }
+  EXPECT_LT(worst_p, 1e-9);
+  EXPECT_LT(worst_foot, 1e-9);
+  EXPECT_LT(worst_q, 0.05);
+  EXPECT_EQ(in.gait, &gait("walking_trot")) << "the transition happened";
+}
+
+// --- the thread ------------------------------------------------------------------------------
+
+struct Stamped {
+  std::uint64_t seq = 0;
+  std::array<std::uint64_t, 64> copies{};
+};
+
+TEST(TripleBuffer, TheReaderOnlyEverSeesWholeAndNewerValues) {
+  TripleBuffer<Stamped> buf;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (std::uint64_t s = 1; s <= 200000; ++s) {
+      Stamped& w = buf.writeSlot();
+      w.seq = s;
+      w.copies.fill(s);
+      buf.publish();
+    }
+    done = true;
+  });
+  std::uint64_t last = 0, updates = 0;
+  bool torn = false, backwards = false;
+  while (!done || buf.update()) {
+    if (!buf.update()) continue;
+    ++updates;
+    const Stamped& r = buf.read();
+    for (std::uint64_t c : r.copies) torn |= c != r.seq;
+    backwards |= r.seq < last;
+    last = r.seq;
+  }
+  writer.join();
+  EXPECT_FALSE(torn);
+  EXPECT_FALSE(backwards);
+  EXPECT_GT(updates, 0u);
+  buf.update();
+  EXPECT_EQ(buf.read().seq, 200000u);
+}
+
+TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) {
+  Planner planner(robot());
+  PlannerThread thread(planner, 0.01, 1.0);
+  PlannerInput in = standing(planner, "trot");
+  EXPECT_EQ(thread.latest(), nullptr);
+  EXPECT_FALSE(thread.step()) << "no input yet";
+  thread.submit(in);
+  ASSERT_TRUE(thread.step());
+  const Plan* good = thread.latest();
+  ASSERT_NE(good, nullptr);
+  ASSERT_TRUE(good->valid);
+  const double t0 = good->t0;
+  // A failing plan: the last good one stays.
+  PlannerInput bad = in;
+  bad.time = 1.0;
+  bad.p_com.x() = std::nan("");
+  thread.submit(bad);
+  ASSERT_TRUE(thread.step());
+  ASSERT_NE(thread.latest(), nullptr);
+  EXPECT_EQ(thread.latest()->t0, t0);
+  EXPECT_EQ(thread.stats().failed, 1u);
+
+  // A late plan (deadline 1 ns): dropped the same way.
+  PlannerThread strict(planner, 0.01, 1e-9);
+  strict.submit(in);
+  ASSERT_TRUE(strict.step());
+  EXPECT_EQ(strict.latest(), nullptr);
+  EXPECT_EQ(strict.stats().late, 1u);
+}
+
+TEST(PlannerThread, RunsBesideALoopThatNeverWaitsOrAllocates) {
+  Planner planner(robot());
+  PlannerThread thread(planner, 0.02, 2.0);
+  PlannerInput in = standing(planner, "trot");
+  thread.submit(in);
+  thread.start();
+  const Plan* p = nullptr;
+  for (int i = 0; i < 500 && p == nullptr; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    p = thread.latest();
+  }
+  ASSERT_NE(p, nullptr);
+  // The loop side: submit and take, a thousand times, counting heap allocations.
+  if (test::allocationCountingAvailable()) {
+    std::size_t allocations = 0;
+    for (int i = 0; i < 1000; ++i) {
+      in.time = 0.001 * i;
+      test::AllocationScope scope;
+      thread.submit(in);
+      const Plan* q = thread.latest();
+      allocations += scope.count();
+      ASSERT_NE(q, nullptr);
+    }
+    EXPECT_EQ(allocations, 0u);
+  }
+  thread.stop();
+  EXPECT_GT(thread.stats().published, 0u);
+}
+
+}  // namespace
+}  // namespace pronk::planning
