@@ -139,3 +139,4 @@ pronk_unit_test(test_planning
   SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
           unit/test_planner.cpp support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support)
+pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planning pronk_test_support)

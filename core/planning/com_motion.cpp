@@ -173,8 +173,8 @@ struct ComMotionOptimizer::Impl {
   Eigen::MatrixXd Zb;
   Eigen::VectorXd bp;
   int nz = 0;  // yb size
-  Eigen::MatrixXd Hr, Linv_t, CI, CE;
-  Eigen::VectorXd cr, g0, ci0, ce0, y, y_qp;
+  Eigen::MatrixXd Hr, Linv_t, CI, CI_lin, CE;
+  Eigen::VectorXd cr, g0, ci0, ci0_lin, ce0, y, y_qp;
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> PZ, AZ;  // per sample, rows x y z
   std::vector<Eigen::Vector3d> Pp, Ap;
   eiquadprog::solvers::EiquadprogFast qp;
@@ -334,6 +334,12 @@ struct ComMotionOptimizer::Impl {
     // L⁻ᵀ, handed to the QP solver each iteration instead of factoring Hr again.
     Linv_t = Eigen::MatrixXd::Identity(n, n);
     llt.matrixU().solveInPlace(Linv_t);
+    // CI y + ci0 ≥ 0  ⇔  G ξ ≤ h with ξ = ξp + blockdiag(Zb, I) y.
+    const int n_lin = static_cast<int>(Glin.rows());
+    CI_lin.resize(n_lin, n);
+    CI_lin.leftCols(nz) = -Glin.leftCols(nb) * Zb;
+    CI_lin.rightCols(ns) = -Glin.rightCols(ns);
+    ci0_lin = hlin - Glin.leftCols(nb) * bp;
     PZ.resize(samples.size());
     AZ.resize(samples.size());
     Pp.resize(samples.size());
@@ -437,12 +443,12 @@ struct ComMotionOptimizer::Impl {
     const int n = nz + ns;
     const int n_lin = static_cast<int>(Glin.rows());
     const int m = n_lin + zmp_rows;
-    CI.setZero(m, n);
+    // The linear rows were mapped to y once (eliminate()); only the ZMP rows change.
+    if (CI.rows() != m || CI.cols() != n) CI.resize(m, n);
     ci0.resize(m);
-    // CI y + ci0 ≥ 0  ⇔  G ξ ≤ h with ξ = ξp + blockdiag(Zb, I) y.
-    CI.leftCols(nz).topRows(n_lin) = -Glin.leftCols(nb) * Zb;
-    CI.rightCols(ns).topRows(n_lin) = -Glin.rightCols(ns);
-    ci0.head(n_lin) = hlin - Glin.leftCols(nb) * bp;
+    CI.topRows(n_lin) = CI_lin;
+    ci0.head(n_lin) = ci0_lin;
+    CI.bottomRows(zmp_rows).setZero();
     const Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
     int r = n_lin;
     for (std::size_t j = 0; j < samples.size(); ++j) {
@@ -510,7 +516,7 @@ struct ComMotionOptimizer::Impl {
       xi = xiOf(y);
       have_iterate = true;
       linearizeAt(xi);
-      if (lin_err < o.tolerance * problem->gravity && step == 1.0) break;
+      if (lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) break;
       if (dy < o.tolerance) break;
     }
     info.ok = true;

@@ -268,7 +268,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.knots.clear();
   Eigen::Matrix<double, 12, 1> q_prev;
   for (int j = 0; j < 12 && j < robot_.config.nominal_joints.size(); ++j) q_prev[j] = robot_.config.nominal_joints[j];
-  const int n_knots = static_cast<int>(std::ceil(out.duration() / config_.knot_interval)) + 1;
+  const int n_knots =
+      config_.knot_interval > 0 ? static_cast<int>(std::ceil(out.duration() / config_.knot_interval)) + 1 : 0;
   for (int k = 0; k < n_knots; ++k) {
     const double t = std::min(k * config_.knot_interval, out.duration());
     const double yaw = in.yaw + yaw_rate * t;

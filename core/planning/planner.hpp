@@ -25,7 +25,7 @@ struct PlannerConfig {
   double swing_height = 0.08;    // m
   double pendulum_gain = 1.0;    // k of the inverted-pendulum foothold term
   double speed_margin = 0.8;     // v_ref is capped at this fraction of what the legs can reach
-  double knot_interval = 0.025;  // s, spacing of the joint-target knots
+  double knot_interval = 0.025;  // s, spacing of the joint-target knots; ≤ 0: none
   double foothold_freeze = 0.6;  // fraction of a swing after which its foothold no longer moves
   ComSolverKind solver = ComSolverKind::kSqpEiquadprog;
   ComOptions com;

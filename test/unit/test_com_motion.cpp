@@ -207,7 +207,8 @@ TEST(ComMotion, AWarmStartFromThePlanInForceConvergesToTheSamePlan) {
   const ComSolveInfo iw = opt.solve(c.problem, warm, &cold, 0.0);
   ASSERT_TRUE(ic.ok && iw.ok);
   EXPECT_LE(iw.iterations, ic.iterations);
-  for (double t = 0; t < cold.duration(); t += 0.01) EXPECT_LT((cold.at(t).p - warm.at(t).p).norm(), 1e-6);
+  // Both stop once the linearized ZMP rows are within zmp_tolerance (0.1 mm of ZMP).
+  for (double t = 0; t < cold.duration(); t += 0.01) EXPECT_LT((cold.at(t).p - warm.at(t).p).norm(), 1e-4);
 }
 
 TEST(ComMotion, TheRegularizerStartsAtTheFootprintAndEndsWhereTheCommandLeads) {

@@ -1,0 +1,83 @@
+// bench_planner: one re-plan (schedule and polygons, foothold QP, CoM SQP) on the a30, for a
+// trot horizon of one gait cycle and for a flying trot, with each CoM solver; and the same
+// with the joint-target knots (Ceres IK) on top. The re-plans run as in the planner thread:
+// every 50 ms of plan time from the last plan's own prediction, warm-started from it, so the
+// phases of the gait cycle are all sampled. Goal: median ≤ 2 ms, p99 ≤ 5 ms.
+#include <benchmark/benchmark.h>
+
+#include "core/model/algorithms.hpp"
+#include "core/model/data.hpp"
+#include "core/planning/planner.hpp"
+#include "test/bench/latency.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace {
+
+using namespace pronk;
+using namespace pronk::planning;
+
+void BM_Replan(benchmark::State& state) {
+  const char* gait_name = state.range(0) == 0 ? "trot" : "flying_trot";
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  std::vector<std::string> names;
+  for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
+  const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
+  PlannerConfig cfg;
+  cfg.solver = state.range(1) == 0 ? ComSolverKind::kSqpEiquadprog : ComSolverKind::kSlsqpNlopt;
+  if (state.range(2) == 0) cfg.knot_interval = 0.0;
+  Planner planner(robot, cfg);
+
+  model::Data data(robot.model);
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  model::forwardKinematics(robot.model, data, q);
+  PlannerInput in;
+  in.gait = lib.find(gait_name);
+  in.p_com = model::centerOfMass(robot.model, data, q);
+  in.v_ref = Eigen::Vector2d(0.5, 0.0);
+  in.v_com = Eigen::Vector3d(0.5, 0.0, 0.0);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
+    in.feet[leg].z() -= robot.config.foot_radius;
+  }
+  Plan plans[2];
+  int cur = 0;
+  planner.plan(in, nullptr, plans[cur]);
+  const double tau = 0.05;
+  int failures = 0, iterations = 0, replans = 0;
+  pronk::bench::timePerCall(state, [&] {
+    const Plan& prev = plans[cur];
+    PlannerInput next = in;
+    next.time = in.time + tau;
+    const ComState s = prev.com.at(tau);
+    next.p_com = s.p;
+    next.v_com = s.v;
+    for (int leg = 0; leg < kLegs; ++leg) next.feet[leg] = prev.foot(leg, tau, in.feet).p;
+    next.phase = in.phase + tau / in.gait->cycle;
+    if (next.phase >= 1.0) next.phase -= 1.0;
+    Plan& out = plans[1 - cur];
+    planner.plan(next, &prev, out);
+    if (out.valid) {
+      cur = 1 - cur;
+      in = next;
+      iterations += out.info.iterations;
+    } else {
+      ++failures;
+    }
+    ++replans;
+  });
+  state.counters["failures"] = failures;
+  state.counters["solver_iterations"] = replans > 0 ? static_cast<double>(iterations) / replans : 0.0;
+  state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
+                 (state.range(2) == 0 ? "" : " +joint targets"));
+}
+BENCHMARK(BM_Replan)
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 1})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
