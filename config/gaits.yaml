@@ -1,12 +1,13 @@
 # Gaits as data (DESIGN.md §6): a cycle duration and, per leg, the phases in [0, 1) of the cycle
 # at which it lifts off and touches down (its swing runs from lift_off to touch_down, wrapping
 # around 1). full_stance: length of the all-feet-down phase inserted when switching gaits, s.
+# A gait starts at phase 0 after a transition's full stance, so phase 0 is never a flight.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
   static_walk:  {cycle: 2.4,  legs: {LH: [0.00, 0.20], LF: [0.25, 0.45], RH: [0.50, 0.70], RF: [0.75, 0.95]}}
   walking_trot: {cycle: 0.8,  legs: {LF: [0.00, 0.35], RH: [0.00, 0.35], RF: [0.50, 0.85], LH: [0.50, 0.85]}}
   trot:         {cycle: 0.6,  legs: {LF: [0.00, 0.50], RH: [0.00, 0.50], RF: [0.50, 0.00], LH: [0.50, 0.00]}}
-  flying_trot:  {cycle: 0.5,  legs: {LF: [0.00, 0.60], RH: [0.00, 0.60], RF: [0.50, 0.10], LH: [0.50, 0.10]}}
+  flying_trot:  {cycle: 0.5,  legs: {LF: [0.10, 0.70], RH: [0.10, 0.70], RF: [0.60, 0.20], LH: [0.60, 0.20]}}
   pace:         {cycle: 0.6,  legs: {LF: [0.00, 0.50], LH: [0.00, 0.50], RF: [0.50, 0.00], RH: [0.50, 0.00]}}
   bound:        {cycle: 0.5,  legs: {LF: [0.00, 0.40], RF: [0.00, 0.40], LH: [0.50, 0.90], RH: [0.50, 0.90]}}
   pronk:        {cycle: 0.6,  legs: {LF: [0.00, 0.45], RF: [0.00, 0.45], LH: [0.00, 0.45], RH: [0.00, 0.45]}}

@@ -140,3 +140,7 @@ pronk_unit_test(test_planning
           unit/test_planner.cpp support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support)
 pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planning pronk_test_support)
+# pronk-plan's LCM log, read back independently and drawn by tools/plot-plan.
+add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py
+                                $<TARGET_FILE:pronk-plan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(plot_plan PROPERTIES LABELS unit)

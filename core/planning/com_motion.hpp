@@ -41,7 +41,7 @@ struct ComOptions {
   int samples_per_segment = 5;
   int soft_samples = 3;  // the first samples of the horizon whose ZMP rows have a slack
   bool acceleration_continuity = false;
-  int max_iterations = 10;  // SQP iterations (SLSQP: 50× as many evaluations)
+  int max_iterations = 10;      // SQP iterations (SLSQP: 50× as many evaluations)
   double tolerance = 1e-7;      // on the step (SLSQP: on the variables), m
   double zmp_tolerance = 1e-4;  // SQP: stop when the linearized ZMP rows are this close, m of ZMP
 };

@@ -100,11 +100,15 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
   return lib;
 }
 
+double transitionPause(const Gait& from, const Gait& to, double full_stance_min) {
+  return std::max({from.fullStance(), to.fullStance(), full_stance_min});
+}
+
 std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double horizon, const Gait* next,
                                           double full_stance_min, double min_duration) {
   phase = wrap(phase);
   const double t_end = next ? (1.0 - phase) * gait.cycle : horizon;  // current cycle ends
-  const double pause = next ? std::max({gait.fullStance(), next->fullStance(), full_stance_min}) : 0.0;
+  const double pause = next ? transitionPause(gait, *next, full_stance_min) : 0.0;
   const double t_next = t_end + pause;  // the next gait starts at its phase 0
   auto contacts_at = [&](double t) {
     if (t < t_end) return gait.contacts(phase + t / gait.cycle);

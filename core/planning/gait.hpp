@@ -45,6 +45,9 @@ struct ContactPhase {
 // With `next` given, the current gait finishes its cycle, all feet stay down for the longer of
 // the two gaits' full-stance phases (at least library.full_stance_min), then `next` starts at
 // phase 0. Intervals shorter than `min_duration` are merged into their neighbours.
+// Length of the all-feet-down phase between `from` and `to`.
+double transitionPause(const Gait& from, const Gait& to, double full_stance_min = 0.15);
+
 std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double horizon, const Gait* next = nullptr,
                                           double full_stance_min = 0.15, double min_duration = 0.05);
 

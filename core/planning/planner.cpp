@@ -51,6 +51,39 @@ bool Plan::jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const {
   return true;
 }
 
+PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau) {
+  PlannerInput next = in;
+  next.time = in.time + tau;
+  const ComState s = plan.com.at(tau);
+  next.p_com = s.p;
+  next.v_com = s.v;
+  next.yaw = plan.yaw0 + plan.yaw_rate * tau;
+  for (int leg = 0; leg < kLegs; ++leg) next.feet[leg] = plan.foot(leg, tau, in.feet).p;
+  double dt = tau;
+  if (next.stance_lead > 0) {  // a transition's full stance runs first
+    const double used = std::min(dt, next.stance_lead);
+    next.stance_lead -= used;
+    dt -= used;
+  }
+  next.phase = in.phase + dt / in.gait->cycle;
+  if (next.phase >= 1.0) {
+    next.phase -= 1.0;
+    if (in.next != nullptr) {
+      // The cycle is done: all feet down for the pause, then the new gait from phase 0.
+      const double over = next.phase * in.gait->cycle;
+      next.gait = in.next;
+      next.next = nullptr;
+      next.stance_lead = transitionPause(*in.gait, *in.next) - over;
+      next.phase = 0.0;
+      if (next.stance_lead < 0) {
+        next.phase = -next.stance_lead / next.gait->cycle;
+        next.stance_lead = 0.0;
+      }
+    }
+  }
+  return next;
+}
+
 Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     : robot_(robot),
       config_(config),
@@ -94,13 +127,28 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   const auto t_start = std::chrono::steady_clock::now();
   out.valid = false;
   if (in.gait == nullptr || !in.p_com.allFinite() || !in.v_com.allFinite() || !in.v_ref.allFinite() ||
-      !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) || !std::isfinite(in.phase))
+      !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) || !std::isfinite(in.phase) ||
+      !std::isfinite(in.stance_lead))
     return;
   for (const Eigen::Vector3d& f : in.feet)
     if (!f.allFinite()) return;
   const Gait& gait = *in.gait;
   const double horizon = config_.horizon_cycles * gait.cycle;
-  out.schedule = contactSchedule(gait, in.phase, horizon, in.next);
+  // A transition's remaining full stance, then the gait.
+  const double lead = std::clamp(in.stance_lead, 0.0, horizon);
+  out.schedule.clear();
+  if (lead > 1e-9) out.schedule.push_back({0.0, lead, ContactState{true, true, true, true}});
+  if (horizon - lead > 1e-9) {
+    for (ContactPhase p : contactSchedule(gait, in.phase, horizon - lead, in.next)) {
+      p.start += lead;
+      p.end += lead;
+      if (!out.schedule.empty() && out.schedule.back().stance == p.stance) {
+        out.schedule.back().end = p.end;
+      } else {
+        out.schedule.push_back(p);
+      }
+    }
+  }
   out.t0 = in.time;
   out.yaw0 = in.yaw;
   out.yaw_rate = in.yaw_rate;
@@ -165,7 +213,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       t_touch[leg] = out.schedule[j].start;
       touch_phase[leg] = static_cast<int>(j);
     } else {  // lands after the horizon: when the gait says
-      const double ph_end = in.phase + horizon / gait.cycle;
+      const double ph_end = in.phase + (horizon - lead) / gait.cycle;
       t_touch[leg] = horizon + wrap01(gait.touch_down[leg] - ph_end) * gait.cycle;
     }
     FootholdLeg& fl = fp.legs[leg];

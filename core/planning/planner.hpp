@@ -44,6 +44,7 @@ struct PlannerInput {
   const Gait* gait = nullptr;
   double phase = 0.0;                               // of the gait, in [0, 1)
   const Gait* next = nullptr;                       // a requested gait change, at the next cycle boundary
+  double stance_lead = 0.0;                         // s of all feet down still to go before `gait` starts at `phase`
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();  // heading frame
   double yaw_rate = 0.0;
   double height = 0.0;  // CoM above the ground; 0 = the robot's nominal
@@ -80,6 +81,11 @@ struct Plan {
   // Joint targets at plan time t, linear between knots (false if there are none).
   bool jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const;
 };
+
+// The input a robot that tracks `plan` perfectly gives `tau` later: state from the CoM plan,
+// feet from the foot targets, the gait phase advanced, and at the cycle's end the requested
+// gait (if any) taken over. For offline plans, tools and benchmarks.
+PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau);
 
 class Planner {
  public:

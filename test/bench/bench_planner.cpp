@@ -46,14 +46,7 @@ void BM_Replan(benchmark::State& state) {
   int failures = 0, iterations = 0, replans = 0;
   pronk::bench::timePerCall(state, [&] {
     const Plan& prev = plans[cur];
-    PlannerInput next = in;
-    next.time = in.time + tau;
-    const ComState s = prev.com.at(tau);
-    next.p_com = s.p;
-    next.v_com = s.v;
-    for (int leg = 0; leg < kLegs; ++leg) next.feet[leg] = prev.foot(leg, tau, in.feet).p;
-    next.phase = in.phase + tau / in.gait->cycle;
-    if (next.phase >= 1.0) next.phase -= 1.0;
+    const PlannerInput next = advanceAlongPlan(prev, in, tau);
     Plan& out = plans[1 - cur];
     planner.plan(next, &prev, out);
     if (out.valid) {
@@ -70,13 +63,8 @@ void BM_Replan(benchmark::State& state) {
   state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
                  (state.range(2) == 0 ? "" : " +joint targets"));
 }
-BENCHMARK(BM_Replan)
-    ->Args({0, 0, 0})
-    ->Args({1, 0, 0})
-    ->Args({0, 1, 0})
-    ->Args({1, 1, 0})
-    ->Args({0, 0, 1})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Replan)->Args({0, 0, 0})->Args({1, 0, 0})->Args({0, 1, 0})->Args({1, 1, 0})->Args({0, 0, 1})->Unit(
+    benchmark::kMillisecond);
 
 }  // namespace
 

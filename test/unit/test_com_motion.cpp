@@ -55,8 +55,9 @@ Case makeCase(const char* gait_name, double vx, double horizon_cycles = 1.0, dou
   return c;
 }
 
-ComPlan solve(const ComProblem& p, ComSolverKind kind, ComSolveInfo* info_out = nullptr) {
-  ComMotionOptimizer opt(kind);
+ComPlan solve(const ComProblem& p, ComSolverKind kind, ComSolveInfo* info_out = nullptr,
+              const ComOptions& options = {}) {
+  ComMotionOptimizer opt(kind, options);
   ComPlan plan;
   const ComSolveInfo info = opt.solve(p, plan);
   EXPECT_TRUE(info.ok);
@@ -135,8 +136,10 @@ TEST_P(BothSolvers, InitialStateAndJunctionsAreContinuous) {
 }
 
 TEST_P(BothSolvers, FlightPhasesMeetTheBallisticConditions) {
-  // Two flying-trot cycles from phase 0: in flight now, then three more flights.
-  Case c = makeCase("flying_trot", 0.5, 2.0);
+  // Two flying-trot cycles from phase 0.12: in flight now, three flights between segments, and
+  // the horizon ends in the next one.
+  Case c = makeCase("flying_trot", 0.5, 2.0, 0.12);
+  ASSERT_TRUE(c.problem.ends_in_flight);
   int flights = 0;
   const ComPlan plan = solve(c.problem, GetParam());
   ASSERT_GT(c.problem.segments.front().flight_before, 0.0);
@@ -161,6 +164,8 @@ TEST_P(BothSolvers, FlightPhasesMeetTheBallisticConditions) {
     EXPECT_LT((mid.a - kG).norm(), 1e-12);
   }
   EXPECT_EQ(flights, 3);
+  const ComPlanSegment& last = plan.segments.back();
+  EXPECT_LT((last.alpha * etaDdot(last.duration) - kG).norm(), 1e-6) << "lift-off into the final flight";
 }
 
 TEST_P(BothSolvers, AStateNoPlanCanRecoverUsesTheSlacksNotAnException) {
@@ -189,9 +194,13 @@ INSTANTIATE_TEST_SUITE_P(ComMotion, BothSolvers,
 TEST(ComMotion, BothSolversFindTheSamePlan) {
   for (const char* name : {"static_walk", "trot", "flying_trot"}) {
     Case c = makeCase(name, 0.3);
+    // Both run to convergence, past the real-time defaults.
+    ComOptions tight;
+    tight.zmp_tolerance = 1e-8;
+    tight.max_iterations = 30;
     ComSolveInfo a, b;
-    const ComPlan pa = solve(c.problem, ComSolverKind::kSqpEiquadprog, &a);
-    const ComPlan pb = solve(c.problem, ComSolverKind::kSlsqpNlopt, &b);
+    const ComPlan pa = solve(c.problem, ComSolverKind::kSqpEiquadprog, &a, tight);
+    const ComPlan pb = solve(c.problem, ComSolverKind::kSlsqpNlopt, &b, tight);
     EXPECT_NEAR(a.cost, b.cost, 1e-4 * (1 + std::abs(a.cost))) << name;
     double d = 0;
     for (double t = 0; t < pa.duration(); t += 0.005) d = std::max(d, (pa.at(t).p - pb.at(t).p).norm());

@@ -41,7 +41,8 @@ TEST(Gaits, EachHasItsCharacter) {
   EXPECT_EQ(gait("pace").contacts(0.25), (ContactState{false, true, false, true}));  // left pair swings
   EXPECT_EQ(gait("bound").contacts(0.2), (ContactState{false, false, true, true}));  // front pair swings
   for (double p = 0.0; p < 1.0; p += 0.001) EXPECT_GE(stanceCount(gait("static_walk").contacts(p)), 3) << p;
-  EXPECT_EQ(stanceCount(gait("flying_trot").contacts(0.05)), 0) << "flying trot has flight";
+  EXPECT_EQ(stanceCount(gait("flying_trot").contacts(0.65)), 0) << "flying trot has flight";
+  EXPECT_EQ(stanceCount(gait("flying_trot").contacts(0.05)), 2) << "and starts on two legs, not in the air";
   EXPECT_EQ(stanceCount(gait("pronk").contacts(0.2)), 0);
   EXPECT_EQ(stanceCount(gait("walking_trot").contacts(0.45)), 4) << "walking trot has full stance";
   EXPECT_EQ(stanceCount(gait("stand").contacts(0.3)), 4);

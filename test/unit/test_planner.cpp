@@ -218,23 +218,14 @@ TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   planner.plan(in, nullptr, prev);
   ASSERT_TRUE(prev.valid);
   const double tau = 0.05;
-  double worst_p = 0, worst_foot = 0, worst_q = 0;
+  double worst_p = 0, worst_foot = 0, worst_q = 0, lead_seen = 0;
   for (int i = 1; i <= 30; ++i) {
-    PlannerInput nin = in;
-    nin.time = in.time + tau;
+    PlannerInput nin = advanceAlongPlan(prev, in, tau);
     const ComState s = prev.com.at(tau);
-    nin.p_com = s.p;
-    nin.v_com = s.v;
-    nin.yaw = prev.yaw0 + prev.yaw_rate * tau;
-    for (int leg = 0; leg < kLegs; ++leg) nin.feet[leg] = prev.foot(leg, tau, in.feet).p;
-    nin.phase = in.phase + tau / in.gait->cycle;
-    if (nin.phase >= 1.0) {  // the cycle ended: the requested gait takes over
-      nin.phase -= 1.0;
-      if (in.next != nullptr) nin.gait = in.next, nin.next = nullptr, nin.phase = 0.0;
-    }
     if (i == 5) nin.next = &gait("walking_trot");
     planner.plan(nin, &prev, next);
     ASSERT_TRUE(next.valid) << i;
+    lead_seen = std::max(lead_seen, nin.stance_lead);
     worst_p = std::max(worst_p, (next.com.at(0).p - s.p).norm());
     for (int leg = 0; leg < kLegs; ++leg)
       worst_foot = std::max(worst_foot, (next.foot(leg, 0, nin.feet).p - nin.feet[leg]).norm());
@@ -249,6 +240,8 @@ TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   EXPECT_LT(worst_foot, 1e-9);
   EXPECT_LT(worst_q, 0.05);
   EXPECT_EQ(in.gait, &gait("walking_trot")) << "the transition happened";
+  // Through the full stance of DESIGN §6 between the gaits (the longer of the two, ≥ 0.15 s).
+  EXPECT_GT(lead_seen, transitionPause(gait("trot"), gait("walking_trot")) - tau - 1e-9);
 }
 
 // --- the thread ------------------------------------------------------------------------------
@@ -272,8 +265,12 @@ TEST(TripleBuffer, TheReaderOnlyEverSeesWholeAndNewerValues) {
   });
   std::uint64_t last = 0, updates = 0;
   bool torn = false, backwards = false;
-  while (!done || buf.update()) {
-    if (!buf.update()) continue;
+  for (;;) {
+    const bool finished = done.load();  // read before update(): nothing fresh after it = all seen
+    if (!buf.update()) {
+      if (finished) break;
+      continue;
+    }
     ++updates;
     const Stamped& r = buf.read();
     for (std::uint64_t c : r.copies) torn |= c != r.seq;
@@ -284,8 +281,7 @@ TEST(TripleBuffer, TheReaderOnlyEverSeesWholeAndNewerValues) {
   EXPECT_FALSE(torn);
   EXPECT_FALSE(backwards);
   EXPECT_GT(updates, 0u);
-  buf.update();
-  EXPECT_EQ(buf.read().seq, 200000u);
+  EXPECT_EQ(buf.read().seq, 200000u) << "the last value published is the last one read";
 }
 
 TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) {

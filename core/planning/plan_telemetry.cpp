@@ -1,0 +1,63 @@
+#include "core/planning/plan_telemetry.hpp"
+
+#include <cmath>
+
+namespace pronk::planning {
+
+pronk_lcm::plan_t planMessage(const Plan& plan, const PlannerInput& from, double dt) {
+  pronk_lcm::plan_t m{};
+  m.utime = static_cast<int64_t>(std::llround(plan.t0 * 1e6));
+  m.solve_ms = plan.solve_seconds * 1e3;
+  m.ok = plan.valid;
+  m.solver_iterations = plan.info.iterations;
+  m.max_violation = plan.info.max_violation;
+  m.soft_used = plan.info.soft_used;
+  m.overshoot = plan.info.overshoot;
+  for (int i = 0; i < 3; ++i) {
+    m.com_estimate[i] = from.p_com[i];
+    m.com_velocity_estimate[i] = from.v_com[i];
+  }
+  const double ground = plan.legs[0].swings ? plan.legs[0].foothold.z() : from.feet[0].z();
+  const int n = plan.duration() > 0 ? static_cast<int>(std::floor(plan.duration() / dt)) + 1 : 0;
+  m.num_samples = n;
+  m.t.resize(n);
+  m.com.assign(n, std::vector<double>(3));
+  m.zmp.assign(n, std::vector<double>(2));
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    const ComState s = plan.com.at(t);
+    m.t[k] = t;
+    for (int i = 0; i < 3; ++i) m.com[k][i] = s.p[i];
+    // In flight (or at free fall) the ZMP is undefined: NaN, which plots leave out.
+    const double denom = -plan.com.g.z() + s.a.z();
+    const double h = s.p.z() - ground;
+    const bool defined =
+        denom > 0.5 && plan.inStance(0, t) + plan.inStance(1, t) + plan.inStance(2, t) + plan.inStance(3, t) > 0;
+    m.zmp[k][0] = defined ? s.p.x() - h * s.a.x() / denom : std::nan("");
+    m.zmp[k][1] = defined ? s.p.y() - h * s.a.y() / denom : std::nan("");
+  }
+  m.num_phases = static_cast<int32_t>(plan.schedule.size());
+  for (std::size_t i = 0; i < plan.schedule.size(); ++i) {
+    const ContactPhase& p = plan.schedule[i];
+    m.phase_start.push_back(p.start);
+    m.phase_end.push_back(p.end);
+    int8_t bits = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (p.stance[leg]) bits = static_cast<int8_t>(bits | (1 << leg));
+    m.phase_stance.push_back(bits);
+    for (const Eigen::Vector2d& v : plan.polygons[i].vertices) {
+      m.vertex_phase.push_back(static_cast<int32_t>(i));
+      m.vertex.push_back({v.x(), v.y()});
+    }
+  }
+  m.num_vertices = static_cast<int32_t>(m.vertex.size());
+  for (int leg = 0; leg < kLegs; ++leg) {
+    m.leg_swings[leg] = plan.legs[leg].swings;
+    const Eigen::Vector3d f = plan.legs[leg].swings ? plan.legs[leg].foothold : from.feet[leg];
+    for (int i = 0; i < 3; ++i) m.foothold[leg][i] = f[i];
+    m.touch_down[leg] = plan.legs[leg].swings ? plan.legs[leg].swing.t_touch : 0.0;
+  }
+  return m;
+}
+
+}  // namespace pronk::planning
