@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "core/common/error.hpp"
 #include "core/planning/com_spline.hpp"
@@ -648,6 +649,41 @@ ComMotionOptimizer::ComMotionOptimizer(ComSolverKind kind, const ComOptions& opt
     : kind_(kind), options_(options), impl_(std::make_unique<Impl>()) {}
 
 ComMotionOptimizer::~ComMotionOptimizer() = default;
+
+double ComMotionOptimizer::zmpGradientError(const ComProblem& problem, double scale, unsigned seed) {
+  Impl& m = *impl_;
+  m.build(problem, options_);
+  if (!m.eliminate()) return std::numeric_limits<double>::infinity();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::VectorXd y = m.equalityMinimum();
+  for (int i = 0; i < y.size(); ++i) y[i] += scale * n01(rng);
+  // Analytic rows: the SQP's linearization at y, as CI = −∂(row)/∂y.
+  std::vector<Eigen::Vector3d> p(m.samples.size()), a(m.samples.size());
+  const Eigen::VectorXd xi = m.xiOf(y);
+  for (std::size_t j = 0; j < m.samples.size(); ++j) m.stateAt(m.samples[j], xi, p[j], a[j]);
+  m.solveQp(p, a);
+  const int n_lin = static_cast<int>(m.Glin.rows());
+  auto rows = [&](const Eigen::VectorXd& yy) {
+    Eigen::VectorXd r(m.zmp_rows);
+    int k = 0;
+    m.forEachZmpRow(m.xiOf(yy),
+                    [&](std::size_t, const Impl::Sample&, double row, double, const Eigen::Vector3d&,
+                        const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&) { r[k++] = row; });
+    return r;
+  };
+  double worst = 0.0;
+  const double h = 1e-6;
+  for (int i = 0; i < y.size(); ++i) {
+    Eigen::VectorXd yp = y, ym = y;
+    yp[i] += h;
+    ym[i] -= h;
+    const Eigen::VectorXd fd = (rows(yp) - rows(ym)) / (2 * h);
+    const Eigen::VectorXd an = -m.CI.block(n_lin, i, m.zmp_rows, 1);
+    worst = std::max(worst, (fd - an).lpNorm<Eigen::Infinity>() / (1.0 + an.lpNorm<Eigen::Infinity>()));
+  }
+  return worst;
+}
 
 ComSolveInfo ComMotionOptimizer::solve(const ComProblem& problem, ComPlan& plan, const ComPlan* warm,
                                        double warm_shift) {

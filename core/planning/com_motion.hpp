@@ -131,6 +131,11 @@ class ComMotionOptimizer {
   ComSolverKind kind() const { return kind_; }
   const ComOptions& options() const { return options_; }
 
+  // Largest difference between the analytic gradients of the ZMP rows in the reduced variables
+  // (what both solvers use) and central differences, at a point `scale` away from the
+  // equality-constrained minimum in random directions (seeded). For tests; allocates.
+  double zmpGradientError(const ComProblem& problem, double scale = 0.05, unsigned seed = 1);
+
   // The path regularizer of a problem at time t (for tests and plots).
   static Eigen::Vector3d regularizer(const ComProblem& problem, double t);
 

@@ -191,6 +191,16 @@ INSTANTIATE_TEST_SUITE_P(ComMotion, BothSolvers,
                            return param_info.param == ComSolverKind::kSqpEiquadprog ? "sqp" : "slsqp";
                          });
 
+// The ZMP rows' gradients in the solvers' variables (chain rule through the basis, the time
+// scaling and the equality elimination) against central differences, on every gait.
+TEST(ComMotion, ZmpRowGradientsMatchFiniteDifferences) {
+  for (const char* name : {"static_walk", "trot", "flying_trot", "bound", "pronk"}) {
+    Case c = makeCase(name, 0.3);
+    ComMotionOptimizer opt;
+    EXPECT_LT(opt.zmpGradientError(c.problem), 1e-6) << name;
+  }
+}
+
 TEST(ComMotion, BothSolversFindTheSamePlan) {
   for (const char* name : {"static_walk", "trot", "flying_trot"}) {
     Case c = makeCase(name, 0.3);
