@@ -49,3 +49,18 @@ add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_planning PUBLIC pronk::model pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)
 pronk_target_warnings(pronk_planning)
+
+# core/estimation: the base state estimator (IMU + leg kinematics Kalman filter).
+add_library(pronk_estimation estimation/state_estimator.cpp)
+add_library(pronk::estimation ALIAS pronk_estimation)
+target_include_directories(pronk_estimation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_estimation PUBLIC pronk::model Eigen3::Eigen)
+pronk_target_warnings(pronk_estimation)
+
+# core/runtime: the safety state machine, operator command validation (the fixed-rate loop and
+# telemetry to come).
+add_library(pronk_runtime runtime/operator_command.cpp runtime/safety.cpp)
+add_library(pronk::runtime ALIAS pronk_runtime)
+target_include_directories(pronk_runtime PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_runtime PUBLIC pronk::lcm)
+pronk_target_warnings(pronk_runtime)

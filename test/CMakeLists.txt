@@ -139,6 +139,11 @@ pronk_unit_test(test_planning
   SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
           unit/test_planner.cpp support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support)
+pronk_unit_test(test_estimation
+  SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
+  LIBS pronk::estimation pronk::planning pronk_test_support)
+pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp support/alloc_counter.cpp
+  LIBS pronk::runtime pronk_test_support)
 pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planning pronk_test_support)
 # pronk-plan's LCM log, read back independently and drawn by tools/plot-plan.
 add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py

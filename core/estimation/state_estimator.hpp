@@ -1,0 +1,99 @@
+// Base state estimation (issue 5 item 4): orientation and angular rate from the IMU, base
+// position and linear velocity from a linear Kalman filter that fuses the IMU's acceleration
+// (process) with the leg kinematics of the stance feet (measurements).
+//
+// State x = [p_WB, v_WB, p_WF1..p_WF4] (18). With the orientation R_WB from the IMU the model is
+// linear: p ← p + v dt + ½a dt², v ← v + a dt, feet still, a = R_WB f_B + g. Per foot the
+// kinematics give r_BF = p_BF(q) (base frame) and its rate; the measurements are
+//   p_WF − p_WB = R_WB r_BF,   v_WB = −R_WB (ω_B × r_BF + J_BF q̇)  (stance feet)
+// Absolute position is not observable: it drifts slowly, as on every legged robot without
+// exteroception; the velocity is what the controller needs.
+// A swing foot's process noise and measurement noise are made huge, so it neither drives nor
+// follows the base; a foot that lands re-enters with its kinematic position. Fixed-size
+// matrices throughout: an update allocates nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+#include "core/model/data.hpp"
+#include "core/model/robot_config.hpp"
+
+namespace pronk::estimation {
+
+inline constexpr int kFeet = 4;
+inline constexpr int kStates = 6 + 3 * kFeet;
+inline constexpr int kMeasurements = 3 * kFeet + 3 * kFeet;
+
+struct EstimatorNoise {
+  double accel = 0.5;              // m/s² (IMU specific force, white), process
+  double foot_stance = 0.002;      // m/√s, stance foot drift, process
+  double foot_swing = 10.0;        // m/√s, a swing foot's "drift": effectively free
+  double kinematics = 0.005;       // m, foot position relative to the base
+  double foot_velocity = 0.05;     // m/s, stance foot velocity (the base velocity measurement)
+  double swing_measurement = 1e3;  // the same measurements of a swing foot: ignored
+  double gate = 100.0;             // a stance foot's normalized innovation beyond this: left out
+  double reject_time = 0.05;       // s out of the gate (one foot, or all) before `diverged`
+};
+
+struct EstimatorInput {
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // IMU orientation
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();         // IMU rate
+  Eigen::Vector3d f_B = Eigen::Vector3d::Zero();             // IMU specific force
+  Eigen::VectorXd q_j, qd_j;                                 // joint states (model order)
+  std::array<bool, kFeet> contact{};                         // stance per foot (legs in config order)
+};
+
+struct BaseEstimate {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kFeet> p_WF{};
+  double innovation = 0.0;  // normalized innovation squared of the accepted feet, per measurement
+  bool diverged = false;    // non-finite state, or stance feet out of the gate for too long
+};
+
+class StateEstimator {
+ public:
+  explicit StateEstimator(const model::Robot& robot, const EstimatorNoise& noise = {});
+
+  // Starts at p_WB0, at rest, with the feet where the kinematics put them.
+  void reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB0);
+  void update(const EstimatorInput& in, double dt);
+  const BaseEstimate& estimate() const { return est_; }
+  // The model state q, u of the estimate (for the controller's model update).
+  void fullState(const EstimatorInput& in, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> u) const;
+
+ private:
+  using StateVector = Eigen::Matrix<double, kStates, 1>;
+  using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
+  using MeasVector = Eigen::Matrix<double, kMeasurements, 1>;
+  using MeasMatrix = Eigen::Matrix<double, kMeasurements, kMeasurements>;
+  using ObsMatrix = Eigen::Matrix<double, kMeasurements, kStates>;
+
+  // Foot positions and velocities relative to the base, base frame, from the joints.
+  void legKinematics(const EstimatorInput& in);
+
+  const model::Robot& robot_;
+  EstimatorNoise noise_;
+  model::Data data_;
+  Eigen::VectorXd q_, u_;
+  Eigen::MatrixXd J_;
+  std::array<Eigen::Vector3d, kFeet> r_BF_{}, rd_BF_{};
+  StateVector x_ = StateVector::Zero();
+  StateMatrix P_ = StateMatrix::Identity();
+  StateMatrix F_, Q_;
+  ObsMatrix H_;
+  MeasVector z_, y_;
+  MeasMatrix R_, S_;
+  Eigen::Matrix<double, kStates, kMeasurements> K_;
+  double nis_filtered_ = 0.0;
+  std::array<double, kFeet> rejected_s_{};
+  double all_rejected_s_ = 0.0;
+  std::array<bool, kFeet> was_contact_{};
+  BaseEstimate est_;
+};
+
+}  // namespace pronk::estimation

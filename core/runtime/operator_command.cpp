@@ -1,0 +1,77 @@
+#include "core/runtime/operator_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pronk::runtime {
+
+const char* rejectionName(Rejection r) {
+  switch (r) {
+    case Rejection::kNonFinite:
+      return "non-finite field";
+    case Rejection::kMode:
+      return "unknown mode";
+    case Rejection::kGait:
+      return "unknown gait";
+    case Rejection::kStale:
+      return "stale";
+    case Rejection::kFuture:
+      return "from the future";
+    case Rejection::kReordered:
+      return "older than the last";
+    case Rejection::kCount:
+      break;
+  }
+  return "?";
+}
+
+CommandValidator::CommandValidator(const CommandLimits& limits, std::vector<std::string> gait_names)
+    : limits_(limits), gaits_(std::move(gait_names)) {}
+
+std::uint64_t CommandValidator::rejectedTotal() const {
+  std::uint64_t n = 0;
+  for (std::uint64_t r : rejected_) n += r;
+  return n;
+}
+
+bool CommandValidator::reject(Rejection r) {
+  ++rejected_[static_cast<int>(r)];
+  return false;
+}
+
+bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t receipt_us, OperatorCommand& out,
+                                bool& estop_seen) {
+  estop_seen = m.estop;
+  if (!std::isfinite(m.v_x) || !std::isfinite(m.v_y) || !std::isfinite(m.yaw_rate) || !std::isfinite(m.body_height))
+    return reject(Rejection::kNonFinite);
+  if (m.mode < 0 || m.mode > 3) return reject(Rejection::kMode);
+  const double age = static_cast<double>(receipt_us - m.utime) * 1e-6;
+  if (age > limits_.max_age) return reject(Rejection::kStale);
+  if (age < -limits_.max_future) return reject(Rejection::kFuture);
+  if (m.sequence <= last_sequence_) return reject(Rejection::kReordered);
+  int gait = -1;
+  if (!m.gait.empty()) {
+    const auto it = std::find(gaits_.begin(), gaits_.end(), m.gait);
+    if (it == gaits_.end()) return reject(Rejection::kGait);
+    gait = static_cast<int>(it - gaits_.begin());
+  }
+  last_sequence_ = m.sequence;
+  bool clamped = false;
+  auto clamp = [&](double v, double lo, double hi) {
+    const double c = std::clamp(v, lo, hi);
+    clamped |= c != v;
+    return c;
+  };
+  out.mode = static_cast<CommandMode>(m.mode);
+  out.estop = m.estop;
+  out.v_x = clamp(m.v_x, -limits_.v_x, limits_.v_x);
+  out.v_y = clamp(m.v_y, -limits_.v_y, limits_.v_y);
+  out.yaw_rate = clamp(m.yaw_rate, -limits_.yaw_rate, limits_.yaw_rate);
+  out.body_height = m.body_height == 0.0 ? 0.0 : clamp(m.body_height, limits_.height_min, limits_.height_max);
+  out.gait = gait;
+  clamped_ += clamped ? 1 : 0;
+  ++accepted_;
+  return true;
+}
+
+}  // namespace pronk::runtime

@@ -1,0 +1,60 @@
+// Operator commands (issue 5 item 6): a command_t received over LCM becomes the controller's
+// command only if every field is sane. Non-finite numbers, unknown modes or gaits, stale or
+// reordered messages are rejected and counted by reason; motion fields out of range are
+// clamped (and counted as clamped). An e-stop is taken even from a message whose other fields
+// are rejected: stopping must never depend on the rest of a message being right.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pronk_lcm/command_t.hpp"
+
+namespace pronk::runtime {
+
+struct CommandLimits {
+  double v_x = 1.0, v_y = 0.5, yaw_rate = 1.0;  // |·| ≤, m/s and rad/s
+  double height_min = 0.3, height_max = 0.55;   // m, when not 0 (nominal)
+  double max_age = 0.25;                        // s between sending and receipt
+  double max_future = 0.05;                     // s a sender's clock may run ahead
+};
+
+enum class CommandMode : std::uint8_t { kKeep = 0, kStand = 1, kWalk = 2, kReset = 3 };
+
+struct OperatorCommand {
+  CommandMode mode = CommandMode::kKeep;
+  bool estop = false;
+  double v_x = 0.0, v_y = 0.0, yaw_rate = 0.0, body_height = 0.0;
+  int gait = -1;  // index into the gait names; −1 = keep
+};
+
+enum class Rejection : std::uint8_t { kNonFinite, kMode, kGait, kStale, kFuture, kReordered, kCount };
+const char* rejectionName(Rejection r);
+
+class CommandValidator {
+ public:
+  CommandValidator(const CommandLimits& limits, std::vector<std::string> gait_names);
+
+  // receipt_us: the receiver's clock (µs since the epoch) when the message arrived. False if
+  // rejected; `out` is written only when accepted. estop_seen is set for any message asking
+  // for an e-stop, accepted or not.
+  bool validate(const pronk_lcm::command_t& msg, std::int64_t receipt_us, OperatorCommand& out, bool& estop_seen);
+
+  std::uint64_t accepted() const { return accepted_; }
+  std::uint64_t clamped() const { return clamped_; }
+  std::uint64_t rejected(Rejection r) const { return rejected_[static_cast<int>(r)]; }
+  std::uint64_t rejectedTotal() const;
+
+ private:
+  bool reject(Rejection r);
+
+  CommandLimits limits_;
+  std::vector<std::string> gaits_;
+  std::int64_t last_sequence_ = -1;
+  std::uint64_t accepted_ = 0, clamped_ = 0;
+  std::array<std::uint64_t, static_cast<int>(Rejection::kCount)> rejected_{};
+};
+
+}  // namespace pronk::runtime

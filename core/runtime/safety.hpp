@@ -1,0 +1,76 @@
+// The safety state machine (issue 5 item 5):
+//
+//   PASSIVE ──stand──▶ STAND_UP ──done──▶ STAND ──walk──▶ LOCOMOTION ──stand──▶ STAND
+//      ▲
+//      └──reset── DAMPING ◀── any fault, from any active state
+//      └──reset── E_STOP  ◀── operator e-stop, from any state; latched until reset
+//
+// Faults: a motor that missed K replies in a row, a joint beyond its limits, base roll or pitch
+// beyond limits, estimator divergence, and (in LOCOMOTION, where the robot moves on the
+// operator's word) a command timeout. Every transition carries its reason; the last ones are
+// kept in a ring for telemetry. Fixed-size throughout: a step allocates nothing.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace pronk::runtime {
+
+enum class Mode : std::uint8_t { kPassive, kStandUp, kStand, kLocomotion, kDamping, kEStop };
+const char* modeName(Mode m);
+
+struct SafetyLimits {
+  int missed_replies = 3;        // K: a motor silent this many periods in a row is lost
+  double max_roll = 0.7;         // rad
+  double max_pitch = 0.7;        // rad
+  double joint_margin = 0.02;    // rad beyond the config's limits before it is a fault
+  double command_timeout = 0.5;  // s without a valid command in LOCOMOTION
+};
+
+struct SafetyInputs {
+  double time = 0.0;                    // s, controller clock
+  const int* missed_replies = nullptr;  // per motor, consecutive periods without a reply
+  const double* q_j = nullptr;          // joint angles, config order
+  const double* q_min = nullptr;        // joint limits, config order
+  const double* q_max = nullptr;
+  int joints = 0;
+  double roll = 0.0, pitch = 0.0;
+  bool estimator_diverged = false;
+  double last_command_time = 0.0;  // s, of the last valid operator command
+  bool estop = false;              // operator e-stop (latches)
+  bool reset = false;              // operator reset (leaves DAMPING and E_STOP for PASSIVE)
+  bool request_stand = false;      // PASSIVE → STAND_UP, LOCOMOTION → STAND
+  bool request_walk = false;       // STAND → LOCOMOTION
+  bool stand_up_done = false;      // the stand-up trajectory reached the nominal stance
+};
+
+struct Transition {
+  double time = 0.0;
+  Mode from = Mode::kPassive, to = Mode::kPassive;
+  const char* reason = "";  // a string literal
+  int detail = -1;          // the motor or joint concerned, or −1
+};
+
+class SafetyMonitor {
+ public:
+  explicit SafetyMonitor(const SafetyLimits& limits = {});
+
+  Mode step(const SafetyInputs& in);
+  Mode mode() const { return mode_; }
+
+  std::uint64_t transitions() const { return count_; }  // since construction
+  // The newest transitions, newest last (at most kHistory).
+  static constexpr int kHistory = 16;
+  const Transition& transition(int back) const;  // 0 = the newest
+  std::uint64_t refusedRequests() const { return refused_; }
+
+ private:
+  void go(Mode to, double time, const char* reason, int detail = -1);
+
+  SafetyLimits limits_;
+  Mode mode_ = Mode::kPassive;
+  std::array<Transition, kHistory> ring_{};
+  std::uint64_t count_ = 0, refused_ = 0;
+};
+
+}  // namespace pronk::runtime

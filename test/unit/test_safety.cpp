@@ -1,0 +1,201 @@
+// The safety state machine: the normal sequence, every fault from every powered mode, the
+// latching e-stop, refused requests, and the recorded reasons.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "core/runtime/safety.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace pronk::runtime {
+namespace {
+
+struct Bench {
+  std::array<int, 12> missed{};
+  std::array<double, 12> q{}, q_min{}, q_max{};
+  SafetyInputs in;
+  Bench() {
+    q_min.fill(-1.0);
+    q_max.fill(1.0);
+    in.missed_replies = missed.data();
+    in.q_j = q.data();
+    in.q_min = q_min.data();
+    in.q_max = q_max.data();
+    in.joints = 12;
+  }
+  // One step with the given one-off requests, then the requests cleared.
+  Mode step(SafetyMonitor& s, double dt = 0.001) {
+    in.time += dt;
+    const Mode m = s.step(in);
+    in.request_stand = in.request_walk = in.reset = in.stand_up_done = false;
+    return m;
+  }
+};
+
+// Drives a fresh monitor to `target` through the normal sequence.
+void driveTo(SafetyMonitor& s, Bench& b, Mode target) {
+  if (target == Mode::kPassive) return;
+  b.in.request_stand = true;
+  ASSERT_EQ(b.step(s), Mode::kStandUp);
+  if (target == Mode::kStandUp) return;
+  b.in.stand_up_done = true;
+  ASSERT_EQ(b.step(s), Mode::kStand);
+  if (target == Mode::kStand) return;
+  b.in.request_walk = true;
+  b.in.last_command_time = b.in.time;
+  ASSERT_EQ(b.step(s), Mode::kLocomotion);
+}
+
+TEST(Safety, TheNormalSequenceAndItsReasons) {
+  SafetyMonitor s;
+  Bench b;
+  EXPECT_EQ(b.step(s), Mode::kPassive);
+  driveTo(s, b, Mode::kLocomotion);
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kStand);
+  EXPECT_EQ(s.transitions(), 4u);
+  EXPECT_STREQ(s.transition(0).reason, "operator: stand");
+  EXPECT_EQ(s.transition(0).from, Mode::kLocomotion);
+  EXPECT_STREQ(s.transition(1).reason, "operator: walk");
+  EXPECT_STREQ(s.transition(3).reason, "operator: stand");
+  EXPECT_EQ(s.transition(3).from, Mode::kPassive);
+}
+
+TEST(Safety, WalkingIsRefusedUntilStanding) {
+  SafetyMonitor s;
+  Bench b;
+  b.in.request_walk = true;
+  EXPECT_EQ(b.step(s), Mode::kPassive);
+  EXPECT_EQ(s.refusedRequests(), 1u);
+  EXPECT_EQ(s.transitions(), 0u);
+}
+
+// Each fault, from each powered mode, goes to DAMPING with its reason; PASSIVE ignores them.
+TEST(Safety, EveryFaultFromEveryPoweredModeGoesToDamping) {
+  struct FaultCase {
+    const char* reason;
+    void (*apply)(Bench&);
+  };
+  const FaultCase faults[] = {
+      {"motor lost: no reply", [](Bench& b) { b.missed[7] = 3; }},
+      {"joint beyond its limits", [](Bench& b) { b.q[4] = 1.05; }},
+      {"base roll or pitch beyond limits", [](Bench& b) { b.in.pitch = -0.8; }},
+      {"state estimator diverged", [](Bench& b) { b.in.estimator_diverged = true; }},
+  };
+  for (Mode start : {Mode::kStandUp, Mode::kStand, Mode::kLocomotion}) {
+    for (const FaultCase& f : faults) {
+      SafetyMonitor s;
+      Bench b;
+      driveTo(s, b, start);
+      b.in.last_command_time = b.in.time;
+      f.apply(b);
+      EXPECT_EQ(b.step(s), Mode::kDamping) << modeName(start) << " " << f.reason;
+      EXPECT_STREQ(s.transition(0).reason, f.reason);
+      EXPECT_EQ(s.transition(0).from, start);
+      // It stays there whatever is asked, until a reset.
+      b.in.request_stand = true;
+      EXPECT_EQ(b.step(s), Mode::kDamping);
+      b.in.reset = true;
+      EXPECT_EQ(b.step(s), Mode::kPassive);
+    }
+  }
+  for (const FaultCase& f : faults) {
+    SafetyMonitor s;
+    Bench b;
+    f.apply(b);
+    EXPECT_EQ(b.step(s), Mode::kPassive) << "unpowered: " << f.reason;
+  }
+}
+
+TEST(Safety, AMotorIsLostAfterKMissedRepliesNotBefore) {
+  SafetyMonitor s(SafetyLimits{});
+  Bench b;
+  driveTo(s, b, Mode::kStand);
+  b.missed[2] = 2;
+  EXPECT_EQ(b.step(s), Mode::kStand);
+  b.missed[2] = 3;
+  EXPECT_EQ(b.step(s), Mode::kDamping);
+  EXPECT_EQ(s.transition(0).detail, 2);
+}
+
+TEST(Safety, ACommandTimeoutOnlyMattersWhileWalking) {
+  SafetyMonitor s;
+  Bench b;
+  driveTo(s, b, Mode::kStand);
+  b.in.last_command_time = -10.0;
+  EXPECT_EQ(b.step(s), Mode::kStand) << "standing needs no operator";
+  b.in.request_walk = true;
+  b.in.last_command_time = b.in.time;
+  EXPECT_EQ(b.step(s), Mode::kLocomotion);
+  EXPECT_EQ(b.step(s, 0.4), Mode::kLocomotion);
+  EXPECT_EQ(b.step(s, 0.2), Mode::kDamping);
+  EXPECT_STREQ(s.transition(0).reason, "command timeout");
+}
+
+TEST(Safety, TheEStopLatchesUntilAnExplicitReset) {
+  for (Mode start : {Mode::kPassive, Mode::kStand, Mode::kLocomotion}) {
+    SafetyMonitor s;
+    Bench b;
+    driveTo(s, b, start);
+    b.in.estop = true;
+    EXPECT_EQ(b.step(s), Mode::kEStop);
+    b.in.estop = false;
+    b.in.request_stand = true;
+    EXPECT_EQ(b.step(s), Mode::kEStop) << "released but not reset: still stopped";
+    // A reset while the e-stop is still pressed does nothing.
+    b.in.estop = true;
+    b.in.reset = true;
+    EXPECT_EQ(b.step(s), Mode::kEStop);
+    b.in.estop = false;
+    b.in.reset = true;
+    EXPECT_EQ(b.step(s), Mode::kPassive);
+    EXPECT_STREQ(s.transition(0).reason, "operator reset");
+  }
+  // From DAMPING too.
+  SafetyMonitor s;
+  Bench b;
+  driveTo(s, b, Mode::kStand);
+  b.in.estimator_diverged = true;
+  EXPECT_EQ(b.step(s), Mode::kDamping);
+  b.in.estop = true;
+  EXPECT_EQ(b.step(s), Mode::kEStop);
+}
+
+TEST(Safety, NonFiniteInputsAreFaultsNotPasses) {
+  SafetyMonitor s;
+  Bench b;
+  driveTo(s, b, Mode::kStand);
+  b.in.roll = std::nan("");
+  EXPECT_EQ(b.step(s), Mode::kDamping);
+  SafetyMonitor s2;
+  Bench b2;
+  driveTo(s2, b2, Mode::kStand);
+  b2.q[0] = std::nan("");
+  EXPECT_EQ(b2.step(s2), Mode::kDamping);
+}
+
+TEST(Safety, TheRingKeepsTheNewestTransitionsAndAStepAllocatesNothing) {
+  SafetyMonitor s;
+  Bench b;
+  for (int i = 0; i < 30; ++i) {
+    driveTo(s, b, Mode::kStand);
+    b.in.estimator_diverged = true;
+    b.step(s);
+    b.in.estimator_diverged = false;
+    b.in.reset = true;
+    b.step(s);
+  }
+  EXPECT_EQ(s.transitions(), 120u);
+  EXPECT_STREQ(s.transition(0).reason, "operator reset");
+  EXPECT_STREQ(s.transition(1).reason, "state estimator diverged");
+  EXPECT_STREQ(s.transition(SafetyMonitor::kHistory).reason, "") << "older than the ring";
+  if (!test::allocationCountingAvailable()) GTEST_SKIP();
+  test::AllocationScope scope;
+  for (int i = 0; i < 1000; ++i) b.step(s);
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace pronk::runtime

@@ -1,0 +1,221 @@
+// The base estimator on synthetic motions whose truth is known exactly: the base sways and
+// turns over feet held in the world (joint angles by the leg IK, so the kinematics are the
+// model's own), or trots with feet that lift and land; the IMU and joints are sampled from the
+// truth with noise. Checked: velocity and position error, consistency, divergence detection,
+// and that an update allocates nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/estimation/state_estimator.hpp"
+#include "core/model/algorithms.hpp"
+#include "core/planning/leg_ik.hpp"
+#include "core/planning/swing.hpp"
+#include "test/support/alloc_counter.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::estimation {
+namespace {
+
+const model::Robot& robot() {
+  static const model::Robot r = model::loadRobot(test::robotConfigPath("a30"));
+  return r;
+}
+
+// The true motion: base pose and its derivatives at t, and the foot frames in the world.
+struct Truth {
+  Eigen::Vector3d p, v, a;
+  Eigen::Quaterniond q;
+  std::array<Eigen::Vector3d, kFeet> feet;
+  std::array<bool, kFeet> contact;
+};
+
+class Motion {
+ public:
+  explicit Motion(bool trot) : trot_(trot), ik_(robot()) {
+    model::Data d(robot().model);
+    const Eigen::VectorXd q = robot().nominalConfiguration();
+    model::forwardKinematics(robot().model, d, q);
+    p0_ = q.head<3>();
+    for (int f = 0; f < kFeet; ++f) nominal_[f] = d.p_WF[robot().config.legs[f].foot_frame];
+  }
+
+  // Sway of a few cm and a few degrees; in the trot also 0.3 m/s forward.
+  void base(double t, Eigen::Vector3d& p, Eigen::Vector3d& v, Eigen::Vector3d& a, Eigen::Quaterniond& q) const {
+    const double w = 2 * M_PI * 0.8;
+    const double vx = trot_ ? 0.3 : 0.0;
+    p = p0_ + Eigen::Vector3d(vx * t + 0.03 * std::sin(w * t), 0.02 * std::sin(2 * w * t), 0.015 * std::sin(w * t));
+    v = Eigen::Vector3d(vx + 0.03 * w * std::cos(w * t), 0.04 * w * std::cos(2 * w * t), 0.015 * w * std::cos(w * t));
+    a = Eigen::Vector3d(-0.03 * w * w * std::sin(w * t), -0.08 * w * w * std::sin(2 * w * t),
+                        -0.015 * w * w * std::sin(w * t));
+    q = Eigen::AngleAxisd(0.05 * std::sin(w * t), Eigen::Vector3d::UnitZ()) *
+        Eigen::AngleAxisd(0.03 * std::sin(2 * w * t), Eigen::Vector3d::UnitY()) *
+        Eigen::AngleAxisd(0.02 * std::cos(w * t), Eigen::Vector3d::UnitX());
+  }
+
+  Truth at(double t) const {
+    Truth tr;
+    base(t, tr.p, tr.v, tr.a, tr.q);
+    const double cycle = 0.6;
+    for (int f = 0; f < kFeet; ++f) {
+      tr.feet[f] = nominal_[f];
+      tr.contact[f] = true;
+      if (!trot_) continue;
+      // Diagonal pairs LF+RH (0, 3) and RF+LH (1, 2) swing in turn: each foot 0.25 s in every
+      // 0.6 s, a step of 0.3 m/s × 0.6 s forward each time.
+      const double tc = t - ((f == 0 || f == 3) ? 0.0 : 0.3);
+      if (tc < 0) continue;
+      const double step = 0.3 * cycle, k = std::floor(tc / cycle), ph = tc - k * cycle;
+      const Eigen::Vector3d from = nominal_[f] + Eigen::Vector3d(k * step, 0, 0);
+      if (ph < 0.25) {
+        const planning::SwingSpec s{from, from + Eigen::Vector3d(step, 0, 0), 0.0, 0.25, 0.08};
+        tr.feet[f] = planning::swingState(s, ph).p;
+        tr.contact[f] = false;
+      } else {
+        tr.feet[f] = from + Eigen::Vector3d(step, 0, 0);
+      }
+    }
+    return tr;
+  }
+
+  // Joint angles that put the feet at the truth's positions (warm-started from the last).
+  Eigen::VectorXd joints(const Truth& tr) {
+    const auto& cfg = robot().config;
+    if (q_.size() == 0) q_ = cfg.nominal_joints;
+    for (int f = 0; f < kFeet; ++f) {
+      const model::Leg& l = cfg.legs[f];
+      Eigen::Vector3d ql(q_[l.joints[0]], q_[l.joints[1]], q_[l.joints[2]]);
+      ik_.solve(f, tr.q.inverse() * (tr.feet[f] - tr.p), ql);
+      for (int i = 0; i < 3; ++i) q_[l.joints[i]] = ql[i];
+    }
+    return q_;
+  }
+
+  Eigen::Vector3d p0() const { return p0_; }
+
+ private:
+  bool trot_;
+  planning::LegIk ik_;
+  Eigen::Vector3d p0_;
+  std::array<Eigen::Vector3d, kFeet> nominal_{};
+  Eigen::VectorXd q_;
+};
+
+struct RunResult {
+  double v_rms = 0, v_max = 0, p_final = 0, nis_mean = 0;
+  bool diverged = false;
+};
+
+// 1 kHz, the IMU and joints sampled with noise; accel_bias added to the IMU's specific force;
+// with `glitch`, joint 1 reads 1 rad off for 0.2 s from t = 1 s (a broken encoder or reply).
+RunResult run(bool trot, double seconds, const Eigen::Vector3d& accel_bias = Eigen::Vector3d::Zero(),
+              bool glitch = false) {
+  Motion m(trot);
+  StateEstimator est(robot());
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double dt = 0.001;
+  EstimatorInput in;
+  Truth tr = m.at(0.0);
+  Eigen::VectorXd q_now = m.joints(tr);
+  in.q_j = q_now;
+  in.qd_j = Eigen::VectorXd::Zero(12);
+  in.q_WB = tr.q;
+  in.contact = tr.contact;
+  est.reset(in, tr.p);
+  RunResult r;
+  double sum = 0, nis = 0;
+  int samples = 0;
+  for (int k = 1; k <= static_cast<int>(seconds / dt); ++k) {
+    const double t = k * dt;
+    tr = m.at(t);
+    const Eigen::VectorXd q = m.joints(tr);
+    // IMU: orientation, body rate from the rotation over the step, specific force.
+    const Truth before = m.at(t - 1e-6), after = m.at(t + 1e-6);
+    const Eigen::AngleAxisd dq(before.q.inverse() * after.q);
+    in.q_WB = tr.q;
+    in.omega_B = dq.axis() * dq.angle() / 2e-6 + 0.005 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    in.f_B =
+        tr.q.inverse() * (tr.a - robot().model.gravity_W) + accel_bias + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    for (int j = 0; j < 12; ++j) {
+      in.qd_j[j] = (q[j] - q_now[j]) / dt + 0.01 * n(rng);
+      in.q_j[j] = q[j] + 2e-4 * n(rng);
+    }
+    if (glitch && t >= 1.0 && t < 1.2) in.q_j[1] += 1.0;
+    q_now = q;
+    in.contact = tr.contact;
+    est.update(in, dt);
+    const BaseEstimate& e = est.estimate();
+    r.diverged |= e.diverged;
+    if (t > 0.5) {  // after the start-up transient
+      const double ev = (e.v_WB - tr.v).norm();
+      sum += ev * ev;
+      r.v_max = std::max(r.v_max, ev);
+      nis += e.innovation;
+      ++samples;
+    }
+    r.p_final = (e.p_WB - tr.p).norm();
+  }
+  r.v_rms = std::sqrt(sum / samples);
+  r.nis_mean = nis / samples;
+  return r;
+}
+
+TEST(StateEstimator, TracksASwayingBaseOverStillFeet) {
+  const RunResult r = run(false, 4.0);
+  EXPECT_LT(r.v_rms, 0.02);
+  EXPECT_LT(r.p_final, 0.02);
+  EXPECT_FALSE(r.diverged);
+  // The innovation stays inside what the filter's (conservative) noise model expects.
+  EXPECT_LT(r.nis_mean, 1.0);
+  std::printf("sway: v rms %.4f m/s, max %.4f, final position error %.4f m, NIS %.2f\n", r.v_rms, r.v_max, r.p_final,
+              r.nis_mean);
+}
+
+TEST(StateEstimator, TracksATrotWithFeetLiftingAndLanding) {
+  const RunResult r = run(true, 4.0);
+  EXPECT_LT(r.v_rms, 0.05) << "the issue's goal while trotting";
+  EXPECT_LT(r.p_final, 0.05);
+  EXPECT_FALSE(r.diverged);
+  std::printf("trot: v rms %.4f m/s, max %.4f, final position error %.4f m, NIS %.2f\n", r.v_rms, r.v_max, r.p_final,
+              r.nis_mean);
+}
+
+TEST(StateEstimator, FlagsDivergenceWhenALegsKinematicsBreak) {
+  // A leg whose kinematics jump by a radian: the innovation leaves its distribution.
+  EXPECT_TRUE(run(false, 2.0, Eigen::Vector3d::Zero(), true).diverged);
+  // An accelerometer bias of 1 m/s² is not divergence: the legs hold the velocity.
+  const RunResult biased = run(false, 2.0, Eigen::Vector3d(1.0, 0, 0));
+  EXPECT_FALSE(biased.diverged);
+  EXPECT_LT(biased.v_rms, 0.02);
+  StateEstimator est(robot());
+  EstimatorInput in;
+  in.q_j = robot().config.nominal_joints;
+  in.qd_j = Eigen::VectorXd::Zero(12);
+  in.contact = {true, true, true, true};
+  est.reset(in, Eigen::Vector3d(0, 0, 0.5));
+  in.f_B = Eigen::Vector3d(0, 0, std::nan(""));
+  est.update(in, 0.001);
+  EXPECT_TRUE(est.estimate().diverged);
+}
+
+TEST(StateEstimator, AnUpdateAllocatesNothing) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  StateEstimator est(robot());
+  EstimatorInput in;
+  in.q_j = robot().config.nominal_joints;
+  in.qd_j = Eigen::VectorXd::Zero(12);
+  in.contact = {true, true, true, true};
+  in.f_B = Eigen::Vector3d(0, 0, 9.81);
+  est.reset(in, Eigen::Vector3d(0, 0, 0.5));
+  test::AllocationScope scope;
+  for (int k = 0; k < 100; ++k) {
+    in.contact[k % 4] = k % 8 < 4;
+    est.update(in, 0.001);
+  }
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace pronk::estimation
