@@ -57,10 +57,15 @@ target_include_directories(pronk_estimation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_estimation PUBLIC pronk::model Eigen3::Eigen)
 pronk_target_warnings(pronk_estimation)
 
-# core/runtime: the safety state machine, operator command validation (the fixed-rate loop and
-# telemetry to come).
-add_library(pronk_runtime runtime/operator_command.cpp runtime/safety.cpp)
+# core/runtime: robot I/O over CAN, the controller's period, safety, operator commands, telemetry.
+add_library(pronk_runtime
+  runtime/controller.cpp
+  runtime/operator_command.cpp
+  runtime/robot_io.cpp
+  runtime/safety.cpp
+  runtime/telemetry.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_runtime PUBLIC pronk::lcm)
+target_link_libraries(pronk_runtime PUBLIC pronk::lcm pronk::estimation pronk::wbc pronk::model pronk::firmware_if
+                                     Threads::Threads)
 pronk_target_warnings(pronk_runtime)

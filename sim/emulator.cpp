@@ -43,7 +43,17 @@ Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig&
     double lowest = 1e9;
     for (const model::Collision& c : m.collisions) {
       const Eigen::Vector3d p = data.p_WA + data.p_AB[c.body] + data.R_WB[c.body] * c.p_BG;
-      const double reach = c.shape == model::Collision::Shape::kSphere ? c.size.x() : 0.5 * c.size.norm();
+      // How far the shape reaches below its centre: exact for each shape (a bound such as the
+      // box's half-diagonal would start the robot in the air, and it would drop).
+      const Eigen::Matrix3d R_WG = data.R_WB[c.body] * c.R_BG;
+      double reach = c.size.x();
+      if (c.shape == model::Collision::Shape::kBox) {
+        reach = 0.5 * (std::abs(R_WG(2, 0)) * c.size.x() + std::abs(R_WG(2, 1)) * c.size.y() +
+                       std::abs(R_WG(2, 2)) * c.size.z());
+      } else if (c.shape == model::Collision::Shape::kCylinder) {
+        const double cz = std::abs(R_WG(2, 2));
+        reach = 0.5 * c.size.y() * cz + c.size.x() * std::sqrt(std::max(0.0, 1.0 - cz * cz));
+      }
       lowest = std::min(lowest, p.z() - reach);
     }
     q[2] = 0.01 - lowest;

@@ -15,3 +15,7 @@ pronk_target_warnings(pronk-emulator)
 add_executable(pronk-plan pronk_plan_main.cpp)
 target_link_libraries(pronk-plan PRIVATE pronk::planning pronk::lcm CLI11::CLI11)
 pronk_target_warnings(pronk-plan)
+
+add_executable(pronk-controller pronk_controller_main.cpp)
+target_link_libraries(pronk-controller PRIVATE pronk::runtime pronk::planning CLI11::CLI11)
+pronk_target_warnings(pronk-controller)

@@ -10,40 +10,12 @@
 #include <cstdint>
 #include <thread>
 
+#include "core/common/triple_buffer.hpp"
 #include "core/planning/planner.hpp"
 
 namespace pronk::planning {
 
-// Single-producer single-consumer hand-off of the newest T. The writer fills writeSlot() and
-// publish()es it; the reader calls update() and then reads read(). Slots are never shared
-// between a writing and a reading thread; no call blocks or allocates.
-template <typename T>
-class TripleBuffer {
- public:
-  T& writeSlot() { return slots_[w_]; }
-  // The slot last published (the writer may read it; the reader never writes).
-  const T& lastPublished() const { return slots_[last_]; }
-  bool hasPublished() const { return published_; }
-  void publish() {
-    last_ = w_;
-    published_ = true;
-    w_ = state_.exchange(static_cast<std::uint8_t>(w_ | kFresh), std::memory_order_acq_rel) & kIndex;
-  }
-  // True if a newer slot was taken.
-  bool update() {
-    if ((state_.load(std::memory_order_acquire) & kFresh) == 0) return false;
-    r_ = state_.exchange(r_, std::memory_order_acq_rel) & kIndex;
-    return true;
-  }
-  const T& read() const { return slots_[r_]; }
-
- private:
-  static constexpr std::uint8_t kFresh = 4, kIndex = 3;
-  std::array<T, 3> slots_{};
-  std::atomic<std::uint8_t> state_{1};  // the middle slot, and whether it is fresh
-  std::uint8_t w_ = 0, r_ = 2, last_ = 0;
-  bool published_ = false;  // writer side only
-};
+using pronk::TripleBuffer;
 
 struct PlannerThreadStats {
   std::uint64_t published = 0, failed = 0, late = 0;

@@ -1,0 +1,242 @@
+#include "core/runtime/controller.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "core/model/algorithms.hpp"
+
+namespace pronk::runtime {
+
+Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options)
+    : robot_(robot),
+      io_(io),
+      opt_(options),
+      est_(robot, options.noise),
+      safety_(options.safety),
+      wbc_(robot, options.wbc),
+      data_(robot.model),
+      q_(robot.nominalConfiguration()),
+      u_(Eigen::VectorXd::Zero(robot.model.nu)),
+      q_stand_start_(robot.config.nominal_joints),
+      J_(3, robot.model.nu) {
+  const int nj = robot.model.nj;
+  cmd_.resize(static_cast<std::size_t>(nj));
+  double effort = 1e9;
+  for (int k = 0; k < nj; ++k) {
+    q_min_.push_back(robot.config.joint_limits[k].q_min);
+    q_max_.push_back(robot.config.joint_limits[k].q_max);
+    effort = std::min(effort, robot.config.joint_limits[k].effort);
+  }
+  qj_.assign(static_cast<std::size_t>(nj), 0.0);
+  if (!std::isfinite(effort)) effort = 30.0;
+  kp_up_ = opt_.stand_up_kp > 0 ? opt_.stand_up_kp : effort / 3.0 / 0.1;
+  kd_up_ = opt_.stand_up_kd > 0 ? opt_.stand_up_kd : kp_up_ / 40.0;
+  kd_damp_ = opt_.damping_kd > 0 ? opt_.damping_kd : kp_up_ / 60.0;
+  ein_.q_j = Eigen::VectorXd::Zero(nj);
+  ein_.qd_j = Eigen::VectorXd::Zero(nj);
+  sin_.joints = nj;
+  sin_.q_min = q_min_.data();
+  sin_.q_max = q_max_.data();
+  sin_.q_j = qj_.data();
+  sin_.missed_replies = io.readings().missed.data();
+}
+
+bool Controller::bringUp(double timeout_s, std::string& why) {
+  const std::int64_t end = can::monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
+  // Enter motor mode until every driver answered once (a driver answers every frame it takes).
+  std::vector<bool> seen(static_cast<std::size_t>(robot_.model.nj), false);
+  while (can::monotonicNs() < end) {
+    io_.sendSpecial(can::mit::Special::kEnterMotorMode);
+    io_.collect(std::min(end, can::monotonicNs() + 200000000));
+    for (std::size_t k = 0; k < seen.size(); ++k) seen[k] = seen[k] || io_.readings().answered[k];
+    if (std::all_of(seen.begin(), seen.end(), [](bool s) { return s; })) break;
+  }
+  why.clear();
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    if (!seen[k]) why += (why.empty() ? "" : ", ") + robot_.model.joint_names[k];
+  if (!why.empty()) {
+    why = "no answer from " + why;
+    return false;
+  }
+  // Zero commands until the operator asks for more; the readings are the initial joint state.
+  uniform(0.0, 0.0);
+  io_.sendCommands(cmd_);
+  return true;
+}
+
+void Controller::command(const OperatorCommand& c, double received_s) {
+  last_command_s_ = received_s;
+  if (c.estop) estop_ = true;
+  if (c.mode == CommandMode::kStand) request_stand_ = true;
+  if (c.mode == CommandMode::kWalk) request_walk_ = true;
+  if (c.mode == CommandMode::kReset) {
+    reset_ = true;
+    estop_ = false;  // the latch itself is the safety monitor's: a reset releases the request
+  }
+}
+
+void Controller::uniform(double kp, double kd) {
+  for (std::size_t k = 0; k < cmd_.size(); ++k) {
+    cmd_[k].q_des = io_.readings().q[static_cast<Eigen::Index>(k)];
+    cmd_[k].qd_des = 0.0;
+    cmd_[k].tau_ff = 0.0;
+    cmd_[k].kp = kp;
+    cmd_[k].kd = kd;
+  }
+}
+
+// Contact from the estimated foot force: F = −(J_leg)⁻ᵀ τ_leg (gravity of the leg neglected).
+void Controller::fillContacts() {
+  const JointReadings& r = io_.readings();
+  model::forwardKinematics(robot_.model, data_, q_);
+  for (int f = 0; f < 4; ++f) {
+    const model::Leg& l = robot_.config.legs[f];
+    model::frameTranslationJacobian(robot_.model, data_, l.foot_frame, J_);
+    Eigen::Matrix3d Jl;
+    Eigen::Vector3d tau;
+    for (int i = 0; i < 3; ++i) {
+      Jl.col(i) = J_.col(6 + l.joints[i]);
+      tau[i] = r.tau[l.joints[i]];
+    }
+    J_leg_[f] = Jl;
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(Jl.transpose());
+    const Eigen::Vector3d F = lu.isInvertible() ? Eigen::Vector3d(-lu.solve(tau)) : Eigen::Vector3d::Zero();
+    rec_.normal_force[f] = F.z();
+    ein_.contact[f] = F.z() > opt_.contact_force;
+  }
+}
+
+void Controller::controlStandUp(double now_s) {
+  if (stand_up_start_ < 0) {
+    stand_up_start_ = now_s;
+    q_stand_start_ = io_.readings().q;
+  }
+  const double s = std::clamp((now_s - stand_up_start_) / opt_.stand_up_time, 0.0, 1.0);
+  const double b = s * s * s * (10 - 15 * s + 6 * s * s);
+  const double db = 30 * s * s * (1 - s) * (1 - s) / opt_.stand_up_time;
+  for (std::size_t k = 0; k < cmd_.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    const double d = robot_.config.nominal_joints[i] - q_stand_start_[i];
+    cmd_[k] = {q_stand_start_[i] + b * d, db * d, 0.0, kp_up_, kd_up_};
+  }
+  // The weight shared by the four feet, as feed-forward: τ = −J_legᵀ λ, λ = (0, 0, m g / 4) on
+  // each foot, so the PD only corrects the path instead of carrying the robot.
+  const Eigen::Vector3d lambda(0, 0, -robot_.model.total_mass * robot_.model.gravity_W.z() / 4);
+  for (int f = 0; f < 4; ++f) {
+    const model::Leg& l = robot_.config.legs[f];
+    const Eigen::Vector3d tau = -J_leg_[f].transpose() * lambda;
+    for (int i = 0; i < 3; ++i) cmd_[static_cast<std::size_t>(l.joints[i])].tau_ff = tau[i];
+  }
+}
+
+void Controller::controlStand() {
+  const wbc::WbcOutput& out = wbc_.update(q_, u_, ref_);
+  rec_.wbc_status = static_cast<int>(out.status);
+  if (out.status == wbc::QpStatus::kFailed) {
+    // Hold the joints where they are: better than a torque from a failed solve.
+    for (std::size_t k = 0; k < cmd_.size(); ++k)
+      cmd_[k] = {robot_.config.nominal_joints[static_cast<Eigen::Index>(k)], 0.0, 0.0, kp_up_, kd_up_};
+    return;
+  }
+  for (std::size_t k = 0; k < cmd_.size(); ++k) cmd_[k] = out.commands[k];
+}
+
+void Controller::tick(double now_s, std::int64_t deadline_ns) {
+  rec_ = TickRecord{};
+  rec_.time = now_s;
+  rec_.wbc_status = -1;
+  rec_.all_answered = io_.collect(deadline_ns);
+  const JointReadings& r = io_.readings();
+  const double dt = 1.0 / opt_.rate;
+
+  // Estimate.
+  ein_.q_j = r.q;
+  ein_.qd_j = r.qd;
+  if (r.imu.status & can::imu::kValid) {
+    ein_.q_WB = r.imu.q_WB;
+    ein_.omega_B = r.imu.omega_B;
+    ein_.f_B = r.imu.f_B;
+  }
+  q_.segment<4>(3) = ein_.q_WB.coeffs();
+  q_.tail(robot_.model.nj) = r.q;
+  fillContacts();
+  if (!estimator_started_) {
+    // The base above the feet: the lowest foot on the ground (height 0), x and y at the origin.
+    double lowest = 0.0;
+    for (int f = 0; f < 4; ++f) lowest = std::min(lowest, data_.p_WF[robot_.config.legs[f].foot_frame].z() - q_[2]);
+    est_.reset(ein_, Eigen::Vector3d(0, 0, -lowest + robot_.config.foot_radius));
+    estimator_started_ = true;
+  } else {
+    est_.update(ein_, dt);
+  }
+  est_.fullState(ein_, q_, u_);
+
+  // Safety.
+  for (std::size_t k = 0; k < qj_.size(); ++k) qj_[k] = r.q[static_cast<Eigen::Index>(k)];
+  // Roll and pitch from the gravity direction in the base frame (no Euler wrap-around).
+  const Eigen::Vector3d z_B = ein_.q_WB.conjugate() * Eigen::Vector3d::UnitZ();
+  sin_.time = now_s;
+  sin_.roll = std::atan2(z_B.y(), z_B.z());
+  sin_.pitch = -std::asin(std::clamp(z_B.x(), -1.0, 1.0));
+  sin_.estimator_diverged = est_.estimate().diverged && last_mode_ != Mode::kPassive;
+  sin_.last_command_time = last_command_s_;
+  sin_.estop = estop_;
+  sin_.reset = reset_;
+  sin_.request_stand = request_stand_;
+  sin_.request_walk = request_walk_;
+  sin_.stand_up_done = stand_up_start_ >= 0 && now_s - stand_up_start_ >= opt_.stand_up_time;
+  const Mode mode = safety_.step(sin_);
+  reset_ = request_stand_ = request_walk_ = false;
+  if (mode == Mode::kEStop) estop_ = false;  // latched there now
+
+  // Entering STAND: hold the base where the stand-up left it, level, at the nominal height.
+  if (mode == Mode::kStand && last_mode_ != Mode::kStand && last_mode_ != Mode::kLocomotion) {
+    ref_ = wbc::WbcReference{};
+    ref_.p_WB = est_.estimate().p_WB;
+    ref_.p_WB.z() = robot_.config.nominal_base_height;
+    const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
+    ref_.yaw = std::atan2(x.y(), x.x());
+    ref_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()));
+  }
+  if (mode != Mode::kStandUp) stand_up_start_ = -1.0;
+  switch (mode) {
+    case Mode::kPassive:
+      uniform(0.0, 0.0);
+      break;
+    case Mode::kStandUp:
+      controlStandUp(now_s);
+      break;
+    case Mode::kStand:
+    case Mode::kLocomotion:
+      controlStand();
+      break;
+    case Mode::kDamping:
+    case Mode::kEStop:
+      uniform(0.0, kd_damp_);
+      break;
+  }
+  last_mode_ = mode;
+  io_.sendCommands(cmd_);
+
+  // The record.
+  rec_.mode = mode;
+  const estimation::BaseEstimate& e = est_.estimate();
+  for (int k = 0; k < 12 && k < robot_.model.nj; ++k) {
+    rec_.q[k] = r.q[k];
+    rec_.qd[k] = r.qd[k];
+    rec_.tau_measured[k] = r.tau[k];
+    rec_.tau_command[k] = cmd_[static_cast<std::size_t>(k)].tau_ff;
+    rec_.missed_max = std::max(rec_.missed_max, r.missed[static_cast<std::size_t>(k)]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    rec_.p_WB[i] = e.p_WB[i];
+    rec_.v_WB[i] = e.v_WB[i];
+    rec_.omega_B[i] = e.omega_B[i];
+  }
+  for (int i = 0; i < 4; ++i) rec_.q_WB[i] = e.q_WB.coeffs()[i];
+  rec_.contact = ein_.contact;
+  rec_.estimator_innovation = e.innovation;
+}
+
+}  // namespace pronk::runtime

@@ -1,0 +1,104 @@
+// One control period of the robot (issue 5): read the replies and the IMU, estimate, run the
+// safety state machine, control for the mode, send every command. The controller owns no
+// thread and no clock: pronk-controller calls tick() at its rate (real time or lockstep), and
+// a test or benchmark can call it directly. After bringUp() a tick allocates nothing.
+//
+// Modes: PASSIVE sends zero commands; STAND_UP moves the joints from where they are to the
+// nominal stance along a minimum-jerk path under joint PD; STAND holds the base at the nominal
+// height with the whole-body controller (gravity carried by the contact forces, low joint gains
+// as backup); LOCOMOTION holds the stance until the locomotion work lands; DAMPING and E_STOP
+// send damping only.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/estimation/state_estimator.hpp"
+#include "core/model/data.hpp"
+#include "core/model/robot_config.hpp"
+#include "core/runtime/operator_command.hpp"
+#include "core/runtime/robot_io.hpp"
+#include "core/runtime/safety.hpp"
+#include "core/wbc/whole_body_controller.hpp"
+
+namespace pronk::runtime {
+
+struct ControllerOptions {
+  double rate = 1000.0;         // Hz, 400..1000
+  double stand_up_time = 2.0;   // s, lying to the nominal stance
+  double stand_up_kp = 0.0;     // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
+  double stand_up_kd = 0.0;     // N·m·s/rad; 0 = kp / 40
+  double damping_kd = 0.0;      // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 60
+  double contact_force = 30.0;  // N of estimated normal force above which a foot is in contact
+  SafetyLimits safety;
+  wbc::WbcGains wbc;
+  estimation::EstimatorNoise noise;
+};
+
+// What one tick did, for telemetry (fixed size: copied into a lock-free queue).
+struct TickRecord {
+  double time = 0.0;
+  Mode mode = Mode::kPassive;
+  std::array<double, 12> q{}, qd{}, tau_measured{}, tau_command{};
+  std::array<double, 3> p_WB{}, v_WB{}, omega_B{};
+  std::array<double, 4> q_WB{};  // x y z w
+  std::array<bool, 4> contact{};
+  std::array<double, 4> normal_force{};
+  int wbc_status = 0;  // 0 ok, 1 slack used, 2 failed, −1 not run
+  int missed_max = 0;  // the most consecutive periods a motor has missed
+  bool all_answered = false;
+  double estimator_innovation = 0.0;
+};
+
+class Controller {
+ public:
+  Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options);
+
+  // Motor mode on every driver; true once every one answered (why says who did not).
+  bool bringUp(double timeout_s, std::string& why);
+
+  // One period. now_s: the controller clock; deadline_ns: when to stop waiting for replies.
+  void tick(double now_s, std::int64_t deadline_ns);
+
+  // The operator's side (set from the loop's thread, from what the command thread handed over).
+  void command(const OperatorCommand& c, double received_s);
+  void estop() { estop_ = true; }
+
+  const TickRecord& record() const { return rec_; }
+  const SafetyMonitor& safety() const { return safety_; }
+  const estimation::StateEstimator& estimator() const { return est_; }
+  const RobotIo& io() const { return io_; }
+
+ private:
+  void fillContacts();
+  void controlStandUp(double now_s);
+  void controlStand();
+  void uniform(double kp, double kd);
+
+  const model::Robot& robot_;
+  RobotIo& io_;
+  ControllerOptions opt_;
+  estimation::StateEstimator est_;
+  estimation::EstimatorInput ein_;
+  SafetyMonitor safety_;
+  SafetyInputs sin_;
+  wbc::WholeBodyController wbc_;
+  wbc::WbcReference ref_;
+  model::Data data_;
+  Eigen::VectorXd q_, u_, q_stand_start_;
+  Eigen::MatrixXd J_;
+  std::array<Eigen::Matrix3d, 4> J_leg_{};  // foot Jacobians in the leg's joints, base level
+  std::vector<wbc::JointCommand> cmd_;
+  std::vector<double> q_min_, q_max_, qj_;
+  double stand_up_start_ = -1.0, last_command_s_ = -1e9;
+  double kp_up_ = 0.0, kd_up_ = 0.0, kd_damp_ = 0.0;
+  bool estop_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;
+  bool estimator_started_ = false;
+  Mode last_mode_ = Mode::kPassive;
+  TickRecord rec_;
+};
+
+}  // namespace pronk::runtime

@@ -1,0 +1,125 @@
+#include "core/runtime/robot_io.hpp"
+
+#include <algorithm>
+
+#include "core/common/error.hpp"
+#include "firmware_if/bus_factory.hpp"
+#include "firmware_if/sync_protocol.hpp"
+
+namespace pronk::runtime {
+
+RobotIo::RobotIo(const model::Robot& robot, const std::string& bus_base, bool lockstep)
+    : robot_(robot), lockstep_(lockstep) {
+  const int nj = robot.model.nj;
+  auto slot = [&](int bus) {
+    const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
+    if (it != bus_index_.end()) return static_cast<std::size_t>(it - bus_index_.begin());
+    bus_index_.push_back(bus);
+    buses_.push_back(can::openBus(can::busSpec(bus_base, bus)));
+    return buses_.size() - 1;
+  };
+  for (int k = 0; k < nj; ++k) {
+    const model::MotorMapEntry& m = robot.config.motors[k];
+    motor_slot_.push_back(slot(m.bus));
+    range_.push_back(can::mit::findActuator(m.model));
+    if (range_.back() == nullptr) throw InputError(robot.config.config_path, "unknown actuator model " + m.model);
+  }
+  imu_slot_ = slot(robot.config.imu_bus);
+  for (const auto& b : buses_) fds_.push_back({b->fd(), POLLIN, 0});
+  r_.q = Eigen::VectorXd::Zero(nj);
+  r_.qd = Eigen::VectorXd::Zero(nj);
+  r_.tau = Eigen::VectorXd::Zero(nj);
+  r_.missed.assign(static_cast<std::size_t>(nj), 0);
+  r_.answered.assign(static_cast<std::size_t>(nj), 0);
+}
+
+void RobotIo::sendSpecial(can::mit::Special s) {
+  for (std::size_t k = 0; k < motor_slot_.size(); ++k) {
+    const auto id = static_cast<std::uint32_t>(robot_.config.motors[k].id);
+    if (!buses_[motor_slot_[k]]->send(can::mit::specialFrame(s, id))) ++stats_.send_failures;
+    ++sent_;
+  }
+}
+
+void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
+  for (std::size_t k = 0; k < motor_slot_.size() && k < commands.size(); ++k) {
+    const model::MotorMapEntry& m = robot_.config.motors[k];
+    const wbc::JointCommand& c = commands[k];
+    // Joint side → motor side: angle = direction · (motor − zero) ⇒ motor = direction · angle + zero.
+    const can::mit::Command mc{m.direction * c.q_des + m.zero_offset, m.direction * c.qd_des, c.kp, c.kd,
+                               m.direction * c.tau_ff};
+    can::CanFrame f;
+    if (can::mit::encodeCommand(mc, *range_[k], static_cast<std::uint32_t>(m.id), f) ==
+        can::mit::EncodeStatus::kRefusedNonFinite) {
+      // Never send garbage: a zero-torque, damping-only frame instead.
+      can::mit::encodeCommand({0.0, 0.0, 0.0, c.kd > 0 ? c.kd : 1.0, 0.0}, *range_[k], static_cast<std::uint32_t>(m.id),
+                              f);
+      ++stats_.send_failures;
+    }
+    if (!buses_[motor_slot_[k]]->send(f)) ++stats_.send_failures;
+    ++sent_;
+  }
+}
+
+void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
+  if (slot == imu_slot_ && assembler_.add(f)) {
+    if (auto s = assembler_.take()) {
+      r_.imu = *s;
+      r_.imu_fresh = true;
+    }
+    return;
+  }
+  // MIT replies go to the master id 0 and carry the motor id in byte 0.
+  if (f.id == 0 && f.len >= 1) {
+    for (std::size_t k = 0; k < motor_slot_.size(); ++k) {
+      const model::MotorMapEntry& m = robot_.config.motors[k];
+      if (motor_slot_[k] != slot || f.data[0] != m.id) continue;
+      const auto rep = can::mit::decodeReply(f, *range_[k]);
+      if (!rep) {
+        ++stats_.malformed_replies;
+        return;
+      }
+      r_.q[static_cast<Eigen::Index>(k)] = m.direction * (rep->p - m.zero_offset);
+      r_.qd[static_cast<Eigen::Index>(k)] = m.direction * rep->v;
+      r_.tau[static_cast<Eigen::Index>(k)] = m.direction * rep->t;
+      r_.answered[k] = 1;
+      return;
+    }
+  }
+  ++stats_.unknown_frames;
+}
+
+bool RobotIo::collect(std::int64_t deadline_ns) {
+  if (lockstep_) {
+    if (!buses_[imu_slot_]->send(can::sync::encode({period_, sent_}))) ++stats_.send_failures;
+  }
+  ++period_;
+  sent_ = 0;
+  std::fill(r_.answered.begin(), r_.answered.end(), 0);
+  r_.imu_fresh = false;
+  auto all = [&] {
+    return r_.imu_fresh && std::all_of(r_.answered.begin(), r_.answered.end(), [](std::uint8_t a) { return a; });
+  };
+  can::CanFrame f;
+  while (true) {
+    for (std::size_t s = 0; s < buses_.size(); ++s)
+      while (buses_[s]->receive(f, 0)) handle(s, f);
+    if (all()) break;
+    const std::int64_t now = can::monotonicNs();
+    if (now >= deadline_ns) break;
+    const std::int64_t wait = std::min<std::int64_t>(deadline_ns - now, 1000000000);
+    const timespec ts{static_cast<time_t>(wait / 1000000000), static_cast<long>(wait % 1000000000)};
+    for (pollfd& p : fds_) p.revents = 0;
+    ppoll(fds_.data(), fds_.size(), &ts, nullptr);
+  }
+  bool every = true;
+  for (std::size_t k = 0; k < r_.answered.size(); ++k) {
+    r_.missed[k] = r_.answered[k] ? 0 : r_.missed[k] + 1;
+    every = every && r_.answered[k];
+  }
+  r_.imu_missed = r_.imu_fresh ? 0 : r_.imu_missed + 1;
+  ++stats_.periods;
+  return every;
+}
+
+}  // namespace pronk::runtime

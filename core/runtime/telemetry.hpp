@@ -1,0 +1,83 @@
+// The controller's non-real-time side (issue 5 item 6): one thread that publishes what the loop
+// hands it (through a lock-free queue, decimated) and receives the operator's commands
+// (validated, then handed to the loop through a triple buffer). The loop never waits for it.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/common/triple_buffer.hpp"
+#include "core/runtime/controller.hpp"
+#include "core/runtime/operator_command.hpp"
+
+namespace lcm {
+class LCM;
+class ReceiveBuffer;
+}  // namespace lcm
+
+namespace pronk::runtime {
+
+// One period, as the loop hands it over.
+struct TelemetryItem {
+  TickRecord rec;
+  double compute_us = 0.0, wake_jitter_us = 0.0;
+  std::int64_t deadline_misses = 0, periods = 0;
+  IoStats io;
+  bool has_transition = false;
+  Transition transition;
+};
+
+struct ReceivedCommand {
+  OperatorCommand command;
+  bool accepted = false;  // false: only an e-stop seen in a rejected message
+  bool estop = false;
+  std::uint64_t serial = 0;
+};
+
+class Telemetry {
+ public:
+  // url "" or "none": no LCM at all (the loop still runs). decimation: publish the state every
+  // this many periods (safety events always).
+  Telemetry(const std::string& url, const CommandLimits& limits, std::vector<std::string> gaits, int decimation);
+  ~Telemetry();
+  Telemetry(const Telemetry&) = delete;
+  Telemetry& operator=(const Telemetry&) = delete;
+
+  void start();
+  void stop();
+
+  // Loop side.
+  void push(const TelemetryItem& item) { ring_.push(item); }
+  // The newest command since the last call, if any.
+  bool takeCommand(ReceivedCommand& out);
+
+  std::uint64_t dropped() const { return ring_.dropped(); }
+  const CommandValidator& validator() const { return validator_; }
+  bool active() const { return lcm_ != nullptr; }
+
+ private:
+  void run();
+  void publish(const TelemetryItem& item);
+  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::command_t* m);
+
+  std::unique_ptr<lcm::LCM> lcm_;
+  CommandValidator validator_;
+  int decimation_;
+  SpscRing<TelemetryItem, 1024> ring_;
+  TripleBuffer<ReceivedCommand> commands_;
+  std::uint64_t serial_ = 0, taken_ = 0;
+  std::atomic<std::uint64_t> accepted_{0}, rejected_{0}, clamped_{0};
+  double compute_max_ = 0.0, jitter_max_ = 0.0;
+  std::int64_t count_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// Microseconds since the epoch (CLOCK_REALTIME): what command_t.utime is measured against.
+std::int64_t wallMicros();
+
+}  // namespace pronk::runtime
