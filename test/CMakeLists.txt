@@ -118,6 +118,21 @@ add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-v
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
+# HIL: emulator and controller as two processes over CAN in lockstep, one scenario run checked
+# phase by phase; over the userspace bus (netns) and over real vcan (in a netns of its own,
+# natively or in the VM).
+add_executable(test_hil hil/test_standing.cpp)
+target_link_libraries(test_hil PRIVATE pronk::lcm pronk_test_process pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_hil)
+add_dependencies(test_hil pronk-emulator pronk-controller)
+add_test(NAME hil.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_hil>)
+set_tests_properties(hil.udp PROPERTIES LABELS hil TIMEOUT 600 ENVIRONMENT "${PRONK_TEST_ENV}")
+add_test(NAME hil.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan
+                               ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
+                               ${CMAKE_CURRENT_SOURCE_DIR}/support/with-vcan $<TARGET_FILE:test_hil>)
+set_tests_properties(hil.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
+
 # bench_sim needs the userspace bus, so it runs in a namespace of its own.
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE pronk::sim pronk_test_support benchmark::benchmark)

@@ -168,7 +168,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       } else {
         wake = monoNs();
       }
-      const double now_s = static_cast<double>(k) / rate;
+      // The controller's clock: wall time since start, or in lockstep the simulated time of the
+      // state this tick reads (one period per SYNC), so both processes tell the same time.
+      const double now_s =
+          lockstep ? static_cast<double>(io.stats().periods + 1) / rate : static_cast<double>(next - t0) * 1e-9;
       if (telemetry.takeCommand(rc)) {
         if (rc.accepted) controller.command(rc.command, now_s);
         if (rc.estop) controller.estop();

@@ -101,11 +101,19 @@ bool RobotIo::collect(std::int64_t deadline_ns) {
     return r_.imu_fresh && std::all_of(r_.answered.begin(), r_.answered.end(), [](std::uint8_t a) { return a; });
   };
   can::CanFrame f;
+  bool grace = false;
   while (true) {
     for (std::size_t s = 0; s < buses_.size(); ++s)
       while (buses_[s]->receive(f, 0)) handle(s, f);
     if (all()) break;
     const std::int64_t now = can::monotonicNs();
+    // In lockstep the emulator sends the IMU sample after every reply of the period: once it is
+    // here, a reply still missing is lost (a dead driver), not late. A few ms for the other
+    // buses' sockets, then the period goes on without it.
+    if (lockstep_ && r_.imu_fresh && !grace) {
+      grace = true;
+      deadline_ns = std::min(deadline_ns, now + 5000000);
+    }
     if (now >= deadline_ns) break;
     const std::int64_t wait = std::min<std::int64_t>(deadline_ns - now, 1000000000);
     const timespec ts{static_cast<time_t>(wait / 1000000000), static_cast<long>(wait % 1000000000)};
