@@ -118,6 +118,13 @@ add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-v
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
+# The controller's periodic path beside an in-process emulator: no allocation after start-up.
+add_executable(test_controller_loop bus/test_controller_loop.cpp support/alloc_counter.cpp)
+target_link_libraries(test_controller_loop PRIVATE pronk::runtime pronk::sim pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_controller_loop)
+add_test(NAME controller_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_controller_loop>)
+set_tests_properties(controller_loop PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT "${PRONK_TEST_ENV}")
+
 # HIL: emulator and controller as two processes over CAN in lockstep, one scenario run checked
 # phase by phase; over the userspace bus (netns) and over real vcan (in a netns of its own,
 # natively or in the VM).

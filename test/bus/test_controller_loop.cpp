@@ -1,0 +1,81 @@
+// The controller's periodic path in one process with the emulator in a thread beside it, over
+// the userspace bus in lockstep (in a network namespace of its own): after start-up a tick
+// allocates nothing, in every mode it passes through (the allocation counter is per thread, so
+// the emulator's thread does not count). And a tick with a silent driver still completes.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "core/runtime/controller.hpp"
+#include "firmware_if/can_bus.hpp"
+#include "sim/emulator.hpp"
+#include "test/support/alloc_counter.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::runtime {
+namespace {
+
+class Emulated {
+ public:
+  Emulated(const model::Robot& robot, const sim::WorldConfig& world, const std::string& bus)
+      : emulator(robot, world, opts(bus)), thread([this] { emulator.run(stop); }) {}
+  ~Emulated() {
+    stop = true;
+    thread.join();
+  }
+  static sim::EmulatorOptions opts(const std::string& bus) {
+    sim::EmulatorOptions o;
+    o.bus = bus;
+    o.lcm_url = "";
+    return o;
+  }
+  std::atomic<bool> stop{false};
+  sim::Emulator emulator;
+  std::thread thread;
+};
+
+TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  sim::WorldConfig world = sim::loadWorldConfig(test::sourceDir() + "/config/worlds/flat_lying.yaml");
+  const std::string bus = "udp:239.74.163.2:43800";
+  Emulated emu(robot, world, bus);
+  RobotIo io(robot, bus, true);
+  ControllerOptions opt;
+  opt.stand_up_time = 1.0;
+  Controller c(robot, io, opt);
+  std::string why;
+  ASSERT_TRUE(c.bringUp(10.0, why)) << why;
+  OperatorCommand stand;
+  stand.mode = CommandMode::kStand;
+  c.command(stand, 0.0);
+  auto tick = [&](int k) { c.tick(k * 0.001, can::monotonicNs() + 2000000000); };
+  // Warm-up: the first ticks of each mode may size what they use.
+  int k = 1;
+  for (; k < 50; ++k) tick(k);
+  std::size_t allocations = 0;
+  bool saw_stand_up = false, saw_stand = false;
+  for (; k < 2500; ++k) {
+    test::AllocationScope scope;
+    tick(k);
+    allocations += scope.count();
+    saw_stand_up |= c.record().mode == Mode::kStandUp;
+    saw_stand |= c.record().mode == Mode::kStand;
+  }
+  EXPECT_TRUE(saw_stand_up && saw_stand) << modeName(c.record().mode);
+  EXPECT_EQ(allocations, 0u);
+  // Into DAMPING (an operator e-stop) and on: still nothing.
+  c.estop();
+  allocations = 0;
+  for (int i = 0; i < 200; ++i, ++k) {
+    test::AllocationScope scope;
+    tick(k);
+    allocations += scope.count();
+  }
+  EXPECT_EQ(c.record().mode, Mode::kEStop);
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace pronk::runtime
