@@ -19,3 +19,7 @@ pronk_target_warnings(pronk-plan)
 add_executable(pronk-controller pronk_controller_main.cpp)
 target_link_libraries(pronk-controller PRIVATE pronk::runtime pronk::planning CLI11::CLI11)
 pronk_target_warnings(pronk-controller)
+
+add_executable(pronkctl pronkctl_main.cpp)
+target_link_libraries(pronkctl PRIVATE pronk::lcm CLI11::CLI11)
+pronk_target_warnings(pronkctl)

@@ -36,8 +36,10 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
   ein_.q_j = Eigen::VectorXd::Zero(nj);
   ein_.qd_j = Eigen::VectorXd::Zero(nj);
   sin_.joints = nj;
-  sin_.q_min = q_min_.data();
-  sin_.q_max = q_max_.data();
+  lim_min_ = q_min_;
+  lim_max_ = q_max_;
+  sin_.q_min = lim_min_.data();
+  sin_.q_max = lim_max_.data();
   sin_.q_j = qj_.data();
   sin_.missed_replies = io.readings().missed.data();
 }
@@ -200,6 +202,16 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     ref_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()));
   }
   if (mode != Mode::kStandUp) stand_up_start_ = -1.0;
+  // Joint limits for the fault check: the config's, except that a stand-up may start from a
+  // collapsed posture beyond them (inside the hardware's); it is then held to where it started.
+  if (mode != last_mode_) {
+    for (std::size_t k = 0; k < qj_.size(); ++k) {
+      const model::JointLimits& lim = robot_.config.joint_limits[k];
+      const bool up = mode == Mode::kStandUp;
+      lim_min_[k] = up ? std::min(lim.q_min, qj_[k]) : lim.q_min;
+      lim_max_[k] = up ? std::max(lim.q_max, qj_[k]) : lim.q_max;
+    }
+  }
   switch (mode) {
     case Mode::kPassive:
       uniform(0.0, 0.0);
