@@ -35,3 +35,23 @@ add_library(pronk::lcm ALIAS pronk_lcm)
 add_dependencies(pronk_lcm pronk_lcm_gen)
 target_include_directories(pronk_lcm SYSTEM INTERFACE ${PRONK_LCM_OUT})
 target_link_libraries(pronk_lcm INTERFACE PkgConfig::LCM)
+
+# The same types for Java, in one jar beside lcm.jar, so lcm-spy decodes every channel
+# (tools/lcm-spy puts both on its class path). Built with the firmware_if target set.
+find_program(JAVAC javac REQUIRED)
+find_program(JAR jar REQUIRED)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java REQUIRED)
+set(PRONK_LCM_JAR ${CMAKE_CURRENT_BINARY_DIR}/pronk_lcm.jar)
+set(PRONK_LCM_JAVA)
+foreach(type ${PRONK_LCM_TYPES})
+  get_filename_component(name ${type} NAME_WE)  # each file holds the struct of its name
+  list(APPEND PRONK_LCM_JAVA ${PRONK_LCM_OUT}/java/pronk_lcm/${name}.java)
+endforeach()
+add_custom_command(OUTPUT ${PRONK_LCM_JAR}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${PRONK_LCM_OUT}/java ${PRONK_LCM_OUT}/classes
+  COMMAND ${LCM_GEN} --java --jpath ${PRONK_LCM_OUT}/java ${PRONK_LCM_TYPES}
+  COMMAND ${JAVAC} --release 8 -nowarn -cp ${LCM_JAR} -d ${PRONK_LCM_OUT}/classes ${PRONK_LCM_JAVA}
+  COMMAND ${JAR} cf ${PRONK_LCM_JAR} -C ${PRONK_LCM_OUT}/classes .
+  DEPENDS ${PRONK_LCM_TYPES}
+  COMMENT "lcm-gen --java, javac, jar: pronk_lcm.jar for lcm-spy")
+add_custom_target(pronk_lcm_jar ALL DEPENDS ${PRONK_LCM_JAR})

@@ -125,6 +125,11 @@ pronk_target_warnings(test_controller_loop)
 add_test(NAME controller_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_controller_loop>)
 set_tests_properties(controller_loop PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT "${PRONK_TEST_ENV}")
 
+# lcm-spy's Java types against the Python and C++ ones.
+add_test(NAME lcm_jar COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_lcm_jar.py ${PROJECT_SOURCE_DIR}
+                              ${PROJECT_BINARY_DIR})
+set_tests_properties(lcm_jar PROPERTIES LABELS unit)
+
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
 add_test(NAME operator_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_operator_commands.py $<TARGET_FILE_DIR:pronk-controller>
