@@ -136,6 +136,15 @@ add_test(NAME operator_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-n
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(operator_commands PROPERTIES LABELS bus TIMEOUT 300)
 
+# bench_loop: the periodic path on recorded inputs (recorded live on the userspace bus: netns).
+add_executable(bench_loop bench/bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE pronk::runtime pronk::sim pronk_test_support benchmark::benchmark)
+target_include_directories(bench_loop PRIVATE ${PROJECT_SOURCE_DIR})
+pronk_target_warnings(bench_loop)
+add_test(NAME bench_loop.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:bench_loop>
+         --benchmark_min_time=0.05)
+set_tests_properties(bench_loop.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRONK_TEST_ENV}")
+
 # HIL: emulator and controller as two processes over CAN in lockstep, one scenario run checked
 # phase by phase; over the userspace bus (netns) and over real vcan (in a netns of its own,
 # natively or in the VM).

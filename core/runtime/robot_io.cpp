@@ -9,13 +9,16 @@
 namespace pronk::runtime {
 
 RobotIo::RobotIo(const model::Robot& robot, const std::string& bus_base, bool lockstep)
-    : robot_(robot), lockstep_(lockstep) {
+    : RobotIo(
+          robot, [&](int bus) { return can::openBus(can::busSpec(bus_base, bus)); }, lockstep) {}
+
+RobotIo::RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep) : robot_(robot), lockstep_(lockstep) {
   const int nj = robot.model.nj;
   auto slot = [&](int bus) {
     const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
     if (it != bus_index_.end()) return static_cast<std::size_t>(it - bus_index_.begin());
     bus_index_.push_back(bus);
-    buses_.push_back(can::openBus(can::busSpec(bus_base, bus)));
+    buses_.push_back(open(bus));
     return buses_.size() - 1;
   };
   for (int k = 0; k < nj; ++k) {

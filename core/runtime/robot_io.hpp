@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@ class RobotIo {
   // bus_base: "vcan0", "can0", "udp" or "udp:GROUP:PORT": logical bus k is the k-th from it.
   // lockstep: every period ends with a SYNC on the IMU bus.
   RobotIo(const model::Robot& robot, const std::string& bus_base, bool lockstep);
+  // With buses from `open` (logical bus index → bus), e.g. recorded ones for a benchmark.
+  using BusOpener = std::function<std::unique_ptr<can::CanBus>(int bus)>;
+  RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep);
 
   void sendSpecial(can::mit::Special s);
   void sendCommands(const std::vector<wbc::JointCommand>& commands);  // joint side, q_j order
