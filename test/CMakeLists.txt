@@ -136,6 +136,11 @@ add_test(NAME operator_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-n
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(operator_commands PROPERTIES LABELS bus TIMEOUT 300)
 
+# Ten minutes of real time: the controller's resident size stays flat (label slow).
+add_test(NAME memory_flat COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_memory_flat.py $<TARGET_FILE_DIR:pronk-controller> ${PROJECT_SOURCE_DIR})
+set_tests_properties(memory_flat PROPERTIES LABELS "slow;bus" TIMEOUT 900)
+
 # bench_loop: the periodic path on recorded inputs (recorded live on the userspace bus: netns).
 add_executable(bench_loop bench/bench_loop.cpp)
 target_link_libraries(bench_loop PRIVATE pronk::runtime pronk::sim pronk_test_support benchmark::benchmark)

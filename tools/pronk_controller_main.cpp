@@ -178,7 +178,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       }
       // Stop: damping for half a second, then the drivers leave motor mode.
       if ((g_stop || (duration > 0 && now_s >= duration)) && stop_at < 0) {
-        controller.estop();
+        controller.shutdown();
         stop_at = k + static_cast<std::int64_t>(0.5 * rate);
       }
       if (stop_at >= 0 && k >= stop_at) break;

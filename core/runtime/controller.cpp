@@ -184,6 +184,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   sin_.estimator_diverged = est_.estimate().diverged && last_mode_ != Mode::kPassive;
   sin_.last_command_time = last_command_s_;
   sin_.estop = estop_;
+  sin_.shutdown = shutdown_;
   sin_.reset = reset_;
   sin_.request_stand = request_stand_;
   sin_.request_walk = request_walk_;

@@ -66,6 +66,7 @@ class Controller {
   // The operator's side (set from the loop's thread, from what the command thread handed over).
   void command(const OperatorCommand& c, double received_s);
   void estop() { estop_ = true; }
+  void shutdown() { shutdown_ = true; }  // DAMPING for good (reason "controller stopping")
 
   const TickRecord& record() const { return rec_; }
   const SafetyMonitor& safety() const { return safety_; }
@@ -95,7 +96,7 @@ class Controller {
   std::vector<double> q_min_, q_max_, lim_min_, lim_max_, qj_;
   double stand_up_start_ = -1.0, last_command_s_ = -1e9;
   double kp_up_ = 0.0, kd_up_ = 0.0, kd_damp_ = 0.0;
-  bool estop_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;
+  bool estop_ = false, shutdown_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;
   bool estimator_started_ = false;
   Mode last_mode_ = Mode::kPassive;
   TickRecord rec_;

@@ -42,6 +42,10 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
     go(Mode::kEStop, in.time, "operator e-stop");
     return mode_;
   }
+  if (in.shutdown) {
+    if (mode_ != Mode::kDamping && mode_ != Mode::kEStop) go(Mode::kDamping, in.time, "controller stopping");
+    return mode_;
+  }
   if (mode_ == Mode::kEStop || mode_ == Mode::kDamping) {
     if (in.reset && !in.estop) go(Mode::kPassive, in.time, "operator reset");
     return mode_;

@@ -39,6 +39,7 @@ struct SafetyInputs {
   double last_command_time = 0.0;  // s, of the last valid operator command
   bool estop = false;              // operator e-stop (latches)
   bool reset = false;              // operator reset (leaves DAMPING and E_STOP for PASSIVE)
+  bool shutdown = false;           // the controller is stopping: DAMPING, for good
   bool request_stand = false;      // PASSIVE → STAND_UP, LOCOMOTION → STAND
   bool request_walk = false;       // STAND → LOCOMOTION
   bool stand_up_done = false;      // the stand-up trajectory reached the nominal stance

@@ -163,6 +163,17 @@ TEST(Safety, TheEStopLatchesUntilAnExplicitReset) {
   EXPECT_EQ(b.step(s), Mode::kEStop);
 }
 
+TEST(Safety, StoppingTheControllerDampsForGood) {
+  SafetyMonitor s;
+  Bench b;
+  driveTo(s, b, Mode::kLocomotion);
+  b.in.shutdown = true;
+  EXPECT_EQ(b.step(s), Mode::kDamping);
+  EXPECT_STREQ(s.transition(0).reason, "controller stopping");
+  b.in.reset = true;
+  EXPECT_EQ(b.step(s), Mode::kDamping) << "no reset out of a shutdown";
+}
+
 TEST(Safety, NonFiniteInputsAreFaultsNotPasses) {
   SafetyMonitor s;
   Bench b;
