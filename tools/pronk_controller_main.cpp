@@ -138,8 +138,9 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       std::fprintf(stderr, "pronk-controller: bring-up failed: %s\n", why.c_str());
       return 1;
     }
-    if (!lockstep) realtimeSetup(cpu, priority);
+    // The telemetry thread first, so it stays an ordinary thread: only the loop is real time.
     telemetry.start();
+    if (!lockstep) realtimeSetup(cpu, priority);
     const long rss_start = residentKiB();
     std::printf("pronk-controller: running: %s on %s, %s at %.0f Hz, %d motors up\n", robot.config.name.c_str(),
                 bus.c_str(), clock.c_str(), rate, robot.model.nj);
@@ -168,10 +169,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       } else {
         wake = monoNs();
       }
-      // The controller's clock: wall time since start, or in lockstep the simulated time of the
-      // state this tick reads (one period per SYNC), so both processes tell the same time.
+      // The controller's clock: the wake-up time since start (so a stall shows), or in lockstep the simulated time of
+      // the state this tick reads (one period per SYNC), so both processes tell the same time.
       const double now_s =
-          lockstep ? static_cast<double>(io.stats().periods + 1) / rate : static_cast<double>(next - t0) * 1e-9;
+          lockstep ? static_cast<double>(io.stats().periods + 1) / rate : static_cast<double>(wake - t0) * 1e-9;
       if (telemetry.takeCommand(rc)) {
         if (rc.accepted) controller.command(rc.command, now_s);
         if (rc.estop) controller.estop();

@@ -185,6 +185,8 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   sin_.last_command_time = last_command_s_;
   sin_.estop = estop_;
   sin_.shutdown = shutdown_;
+  sin_.loop_stalled = last_tick_s_ >= 0 && now_s - last_tick_s_ > 0.8 * opt_.driver_watchdog;
+  last_tick_s_ = now_s;
   sin_.reset = reset_;
   sin_.request_stand = request_stand_;
   sin_.request_walk = request_walk_;
@@ -229,6 +231,8 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
       uniform(0.0, kd_damp_);
       break;
   }
+  // After a stall the drivers' watchdog has taken them out of motor mode: bring them back.
+  if (sin_.loop_stalled) io_.sendSpecial(can::mit::Special::kEnterMotorMode);
   last_mode_ = mode;
   io_.sendCommands(cmd_);
 

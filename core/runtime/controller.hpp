@@ -7,7 +7,9 @@
 // nominal stance along a minimum-jerk path under joint PD; STAND holds the base at the nominal
 // height with the whole-body controller (gravity carried by the contact forces, low joint gains
 // as backup); LOCOMOTION holds the stance until the locomotion work lands; DAMPING and E_STOP
-// send damping only.
+// send damping only. A tick that comes later than the drivers' watchdog after the one before
+// (the process was stalled) means the drivers have gone limp: DAMPING, and motor mode again so
+// that the damping acts.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,12 +29,13 @@
 namespace pronk::runtime {
 
 struct ControllerOptions {
-  double rate = 1000.0;         // Hz, 400..1000
-  double stand_up_time = 2.0;   // s, lying to the nominal stance
-  double stand_up_kp = 0.0;     // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
-  double stand_up_kd = 0.0;     // N·m·s/rad; 0 = kp / 40
-  double damping_kd = 0.0;      // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 60
-  double contact_force = 30.0;  // N of estimated normal force above which a foot is in contact
+  double rate = 1000.0;          // Hz, 400..1000
+  double stand_up_time = 2.0;    // s, lying to the nominal stance
+  double stand_up_kp = 0.0;      // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
+  double stand_up_kd = 0.0;      // N·m·s/rad; 0 = kp / 40
+  double damping_kd = 0.0;       // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 60
+  double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
+  double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
@@ -94,7 +97,7 @@ class Controller {
   std::array<Eigen::Matrix3d, 4> J_leg_{};  // foot Jacobians in the leg's joints, base level
   std::vector<wbc::JointCommand> cmd_;
   std::vector<double> q_min_, q_max_, lim_min_, lim_max_, qj_;
-  double stand_up_start_ = -1.0, last_command_s_ = -1e9;
+  double stand_up_start_ = -1.0, last_command_s_ = -1e9, last_tick_s_ = -1.0;
   double kp_up_ = 0.0, kd_up_ = 0.0, kd_damp_ = 0.0;
   bool estop_ = false, shutdown_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;
   bool estimator_started_ = false;

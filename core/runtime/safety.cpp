@@ -70,6 +70,10 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "base roll or pitch beyond limits");
       return mode_;
     }
+    if (in.loop_stalled) {
+      go(Mode::kDamping, in.time, "loop stalled past the drivers' watchdog");
+      return mode_;
+    }
     if (in.estimator_diverged) {
       go(Mode::kDamping, in.time, "state estimator diverged");
       return mode_;

@@ -6,9 +6,9 @@
 //      └──reset── E_STOP  ◀── operator e-stop, from any state; latched until reset
 //
 // Faults: a motor that missed K replies in a row, a joint beyond its limits, base roll or pitch
-// beyond limits, estimator divergence, and (in LOCOMOTION, where the robot moves on the
-// operator's word) a command timeout. Every transition carries its reason; the last ones are
-// kept in a ring for telemetry. Fixed-size throughout: a step allocates nothing.
+// beyond limits, estimator divergence, a loop stalled past the drivers' watchdog (they went
+// limp), and (in LOCOMOTION, where the robot moves on the operator's word) a command timeout. Every transition carries
+// its reason; the last ones are kept in a ring for telemetry. Fixed-size throughout: a step allocates nothing.
 #pragma once
 
 #include <array>
@@ -40,6 +40,7 @@ struct SafetyInputs {
   bool estop = false;              // operator e-stop (latches)
   bool reset = false;              // operator reset (leaves DAMPING and E_STOP for PASSIVE)
   bool shutdown = false;           // the controller is stopping: DAMPING, for good
+  bool loop_stalled = false;       // this tick came later than the drivers' watchdog allows
   bool request_stand = false;      // PASSIVE → STAND_UP, LOCOMOTION → STAND
   bool request_walk = false;       // STAND → LOCOMOTION
   bool stand_up_done = false;      // the stand-up trajectory reached the nominal stance

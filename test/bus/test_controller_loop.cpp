@@ -77,5 +77,32 @@ TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
   EXPECT_EQ(allocations, 0u);
 }
 
+// A tick long after the last one (the process was stalled past the drivers' watchdog): DAMPING,
+// and the drivers back in motor mode so that the damping acts. (The emulator waits for the next
+// SYNC when the drivers are read: in lockstep it is idle between periods.)
+TEST(ControllerLoop, AStallPastTheDriversWatchdogDampsAndReArmsTheDrivers) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const std::string bus = "udp:239.74.163.2:43820";
+  Emulated emu(robot, sim::flatWorld(), bus);
+  RobotIo io(robot, bus, true);
+  Controller c(robot, io, ControllerOptions{});
+  std::string why;
+  ASSERT_TRUE(c.bringUp(10.0, why)) << why;
+  OperatorCommand stand;
+  stand.mode = CommandMode::kStand;
+  c.command(stand, 0.0);
+  for (int k = 1; k < 100; ++k) c.tick(k * 0.001, can::monotonicNs() + 2000000000);
+  ASSERT_EQ(c.record().mode, Mode::kStandUp);
+  c.tick(0.099 + 0.2, can::monotonicNs() + 2000000000);  // 200 ms later
+  EXPECT_EQ(c.record().mode, Mode::kDamping);
+  EXPECT_STREQ(c.safety().transition(0).reason, "loop stalled past the drivers' watchdog");
+  // The motor-mode frames went out with the commands: the lockstep period counted them, and
+  // every driver answered, enabled.
+  c.tick(0.300, can::monotonicNs() + 2000000000);
+  EXPECT_TRUE(c.record().all_answered);
+  EXPECT_EQ(io.stats().malformed_replies, 0u);
+  for (const sim::VirtualMotorDriver& d : emu.emulator.drivers()) EXPECT_TRUE(d.enabled());
+}
+
 }  // namespace
 }  // namespace pronk::runtime

@@ -83,6 +83,7 @@ TEST(Safety, EveryFaultFromEveryPoweredModeGoesToDamping) {
       {"joint beyond its limits", [](Bench& b) { b.q[4] = 1.05; }},
       {"base roll or pitch beyond limits", [](Bench& b) { b.in.pitch = -0.8; }},
       {"state estimator diverged", [](Bench& b) { b.in.estimator_diverged = true; }},
+      {"loop stalled past the drivers' watchdog", [](Bench& b) { b.in.loop_stalled = true; }},
   };
   for (Mode start : {Mode::kStandUp, Mode::kStand, Mode::kLocomotion}) {
     for (const FaultCase& f : faults) {
