@@ -6,6 +6,8 @@ the kernel's accounting). Its timing summary is printed. Runs inside test/suppor
 
 usage: test_memory_flat.py <tools dir> <source dir> [seconds]
 """
+import ctypes
+import signal
 import subprocess
 import sys
 import time
@@ -15,11 +17,19 @@ seconds = float(sys.argv[3]) if len(sys.argv) > 3 else 600.0
 robot = f"{src}/config/robots/a30.yaml"
 BUS = "udp:239.74.163.2:44100"
 URL = "udpm://239.255.76.67:7685?ttl=0"
+
+def die_with_this_test():
+    """In the child: SIGKILL when this script dies (a ctest timeout), so nothing is left running."""
+    ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
 emu = subprocess.Popen([f"{tools}/pronk-emulator", robot, "--world", f"{src}/config/worlds/flat_lying.yaml",
-                        "--bus", BUS, "--clock", "realtime", "--lcm", URL], stdout=subprocess.PIPE, text=True)
+                        "--bus", BUS, "--clock", "realtime", "--lcm", URL], stdout=subprocess.PIPE, text=True,
+                       preexec_fn=die_with_this_test)
 assert "ready" in emu.stdout.readline()
 ctl = subprocess.Popen([f"{tools}/pronk-controller", robot, "--bus", BUS, "--clock", "realtime", "--lcm", URL,
-                        "--stand", "--duration", str(seconds)], stdout=subprocess.PIPE, text=True)
+                        "--stand", "--duration", str(seconds)], stdout=subprocess.PIPE, text=True,
+                       preexec_fn=die_with_this_test)
 assert "running" in ctl.stdout.readline()
 
 

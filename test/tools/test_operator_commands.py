@@ -6,6 +6,8 @@ commands are rejected and counted, out-of-range ones clamped. Runs inside test/s
 
 usage: test_operator_commands.py <tools dir> <source dir> <build dir>
 """
+import ctypes
+import signal
 import subprocess
 import sys
 import time
@@ -23,11 +25,19 @@ lc = lcm.LCM(URL)
 lc.subscribe("PRONK_SAFETY", lambda c, d: events.append(safety_event_t.decode(d)))
 lc.subscribe("PRONK_STATE", lambda c, d: states.append(controller_state_t.decode(d)))
 
+
+def die_with_this_test():
+    """In the child: SIGKILL when this script dies (a ctest timeout), so nothing is left running."""
+    ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
 emu = subprocess.Popen([f"{tools}/pronk-emulator", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", "none",
-                        "--idle-timeout", "30"], stdout=subprocess.PIPE, text=True)
+                        "--idle-timeout", "30"], stdout=subprocess.PIPE, text=True,
+                       preexec_fn=die_with_this_test)
 assert "ready" in emu.stdout.readline()
 ctl = subprocess.Popen([f"{tools}/pronk-controller", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
-                        "--gaits", f"{src}/config/gaits.yaml", "--decimation", "50"], stdout=subprocess.PIPE, text=True)
+                        "--gaits", f"{src}/config/gaits.yaml", "--decimation", "50"], stdout=subprocess.PIPE, text=True,
+                       preexec_fn=die_with_this_test)
 assert "running" in ctl.stdout.readline()
 
 
