@@ -21,5 +21,5 @@ target_link_libraries(pronk-controller PRIVATE pronk::runtime pronk::planning CL
 pronk_target_warnings(pronk-controller)
 
 add_executable(pronkctl pronkctl_main.cpp)
-target_link_libraries(pronkctl PRIVATE pronk::lcm CLI11::CLI11)
+target_link_libraries(pronkctl PRIVATE pronk::runtime CLI11::CLI11)
 pronk_target_warnings(pronkctl)

@@ -27,12 +27,6 @@ void onSignal(int) {
   g_stop = true;
 }
 
-std::int64_t monoNs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
-}
-
 long residentKiB() {
   std::ifstream f("/proc/self/statm");
   long pages = 0, resident = 0;
@@ -150,7 +144,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     Histogram compute, jitter;
     std::int64_t misses = 0, k = 0, stop_at = -1;
     std::uint64_t transitions = 0;
-    const std::int64_t t0 = monoNs();
+    const std::int64_t t0 = pronk::can::monotonicNs();
     std::int64_t next = t0;
     ReceivedCommand rc;
     if (stand) {
@@ -164,10 +158,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
         const timespec ts{static_cast<time_t>(next / 1000000000), static_cast<long>(next % 1000000000)};
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
         }
-        wake = monoNs();
+        wake = pronk::can::monotonicNs();
         jitter.add(static_cast<double>(wake - next) * 1e-3);
       } else {
-        wake = monoNs();
+        wake = pronk::can::monotonicNs();
       }
       // The controller's clock: the wake-up time since start (so a stall shows), or in lockstep the simulated time of
       // the state this tick reads (one period per SYNC), so both processes tell the same time.
@@ -187,7 +181,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       const std::int64_t reply_deadline =
           lockstep ? wake + static_cast<std::int64_t>(lockstep_timeout * 1e9) : next + period_ns / 2;
       controller.tick(now_s, reply_deadline);
-      const std::int64_t done = monoNs();
+      const std::int64_t done = pronk::can::monotonicNs();
       compute.add(static_cast<double>(done - wake) * 1e-3);
       if (!lockstep && done > next + period_ns) ++misses;
 
@@ -205,10 +199,11 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       }
       telemetry.push(item);
       next += period_ns;
-      if (!lockstep && monoNs() > next + 10 * period_ns) next = monoNs();  // fell far behind: resync
+      if (!lockstep && pronk::can::monotonicNs() > next + 10 * period_ns)
+        next = pronk::can::monotonicNs();  // fell far behind: resync
     }
     io.sendSpecial(can::mit::Special::kExitMotorMode);
-    io.collect(monoNs() + (lockstep ? static_cast<std::int64_t>(lockstep_timeout * 1e9) : period_ns));
+    io.collect(pronk::can::monotonicNs() + (lockstep ? static_cast<std::int64_t>(lockstep_timeout * 1e9) : period_ns));
     telemetry.stop();
     const long rss_end = residentKiB();
     std::printf(

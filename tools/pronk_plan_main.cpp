@@ -47,18 +47,9 @@ int main(int argc, char** argv) {
     cfg.solver = comSolverKind(solver);
     Planner planner(robot, cfg);
 
-    model::Data data(robot.model);
-    const Eigen::VectorXd q = robot.nominalConfiguration();
-    model::forwardKinematics(robot.model, data, q);
-    PlannerInput in;
-    in.gait = gait;
-    in.p_com = model::centerOfMass(robot.model, data, q);
+    PlannerInput in = standingInput(robot, *gait);
     in.v_ref = Eigen::Vector2d(vx, vy);
     in.yaw_rate = yaw_rate;
-    for (int leg = 0; leg < kLegs; ++leg) {
-      in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
-      in.feet[leg].z() -= robot.config.foot_radius;
-    }
     lcm::LogFile log(log_path, "w");
     if (!log.good()) throw InputError(log_path, "cannot write the log");
     Plan plans[2];

@@ -8,18 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <thread>
 
+#include "core/runtime/telemetry.hpp"
 #include "pronk_lcm/command_t.hpp"
-
-namespace {
-std::int64_t wallMicros() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000 + t.tv_nsec / 1000;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Sends operator commands to pronk-controller over LCM."};
@@ -62,7 +54,7 @@ int main(int argc, char** argv) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   int sent = 0;
   do {
-    m.utime = wallMicros();
+    m.utime = pronk::runtime::wallMicros();
     m.sequence = m.utime;  // increases across invocations without state
     if (lcm.publish("PRONK_COMMAND", &m) != 0) {
       std::fprintf(stderr, "pronkctl: publish failed\n");

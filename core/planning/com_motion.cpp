@@ -4,6 +4,7 @@
 #include <nlopt.hpp>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -31,11 +32,6 @@ Hermite hermite(double s) {
            -12 * s2 + 28 * s3 - 15 * s4},
           {-60 * s + 180 * s2 - 120 * s3, -36 * s + 96 * s2 - 60 * s3, 60 * s - 180 * s2 + 120 * s3,
            -24 * s + 84 * s2 - 60 * s3}};
-}
-
-Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
 ComState ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& g, double t) {
@@ -135,8 +131,8 @@ Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) 
   const double tau = std::max(pr.horizon(), 1e-3);
   const double s = std::clamp(t / tau, 0.0, 1.0);
   const Eigen::Vector2d x0 = pr.footprint_centre, v0 = pr.v_ref;
-  const Eigen::Vector2d x1 = x0 + rotate(tau * pr.yaw_rate, tau * pr.v_ref);
-  const Eigen::Vector2d v1 = rotate(tau * pr.yaw_rate, pr.v_ref);
+  const Eigen::Vector2d x1 = x0 + Eigen::Rotation2Dd(tau * pr.yaw_rate) * (tau * pr.v_ref);
+  const Eigen::Vector2d v1 = Eigen::Rotation2Dd(tau * pr.yaw_rate) * pr.v_ref;
   const Hermite h = hermite(s);
   const Eigen::Vector2d xy = h.h[0] * x0 + h.h[1] * tau * v0 + h.h[2] * x1 + h.h[3] * tau * v1;
   return {xy.x(), xy.y(), pr.ground_height + pr.height};

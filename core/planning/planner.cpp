@@ -1,20 +1,17 @@
 #include "core/planning/planner.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "core/common/error.hpp"
+#include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
 
 namespace pronk::planning {
 namespace {
-
-Eigen::Matrix2d rot(double yaw) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return (Eigen::Matrix2d() << c, -s, s, c).finished();
-}
 
 double wrap01(double x) {
   return x - std::floor(x);
@@ -49,6 +46,20 @@ bool Plan::jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const {
   }
   q = knots.back().q;
   return true;
+}
+
+PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
+  model::Data data(robot.model);
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  model::forwardKinematics(robot.model, data, q);
+  PlannerInput in;
+  in.gait = &gait;
+  in.p_com = model::centerOfMass(robot.model, data, q);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
+    in.feet[leg].z() -= robot.config.foot_radius;  // the contact point, not the sphere's centre
+  }
+  return in;
 }
 
 PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau) {
@@ -180,18 +191,18 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   }
   Eigen::Vector2d v_ref = in.v_ref;
   if (v_ref.norm() > config_.speed_margin * v_max) v_ref *= config_.speed_margin * v_max / v_ref.norm();
-  out.v_ref_world = rot(in.yaw) * v_ref;
+  out.v_ref_world = Eigen::Rotation2Dd(in.yaw) * v_ref;
   const double yaw_rate = any_swing ? in.yaw_rate : 0.0;
 
   // The base (CoM) predicted at the commanded velocity, for the hips at touch-down.
   auto predict = [&](double t) {
     Eigen::Vector2d c = in.p_com.head<2>();
     const int n = 10;
-    for (int i = 0; i < n; ++i) c += rot(in.yaw + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
+    for (int i = 0; i < n; ++i) c += Eigen::Rotation2Dd(in.yaw + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
     return c;
   };
   auto hipAt = [&](int leg, double t) {
-    const Eigen::Matrix2d R = rot(in.yaw + yaw_rate * t);
+    const Eigen::Rotation2Dd R(in.yaw + yaw_rate * t);
     return Eigen::Vector2d(predict(t) + R * (p_BH_[leg].head<2>() - p_BC_nominal_.head<2>()));
   };
 
@@ -252,7 +263,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       } else {
         // Earlier, the new foothold is taken, and the start moved so that the foot target stays
         // where it is now: from' + q(s)(to' − from') = from + q(s)(to − from).
-        const double q = s * s * s * (10 - 15 * s + 6 * s * s);
+        const double q = minJerk(s).q;
         lp.swing.from = was.from + q / (1 - q) * (was.to - lp.swing.to);
       }
     } else {
@@ -301,7 +312,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     if (n_stance == 0 || out.schedule.front().stance[leg]) centre += in.feet[leg].head<2>();
     hips += p_BH_[leg].head<2>() / kLegs;
   }
-  cp.footprint_centre = centre / (n_stance > 0 ? n_stance : kLegs) + rot(in.yaw) * (p_BC_nominal_.head<2>() - hips);
+  cp.footprint_centre =
+      centre / (n_stance > 0 ? n_stance : kLegs) + Eigen::Rotation2Dd(in.yaw) * (p_BC_nominal_.head<2>() - hips);
   cp.v_ref = out.v_ref_world;
   cp.yaw_rate = yaw_rate;
   cp.height = height;
@@ -322,7 +334,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     const double t = std::min(k * config_.knot_interval, out.duration());
     const double yaw = in.yaw + yaw_rate * t;
     Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
-    R_WB.topLeftCorner<2, 2>() = rot(yaw);
+    R_WB.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
     const Eigen::Vector3d p_WB = out.com.at(t).p - R_WB * p_BC_nominal_;
     JointKnot knot;
     knot.t = t;

@@ -82,6 +82,10 @@ struct Plan {
   bool jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const;
 };
 
+// The input of the robot standing still at its nominal stance (CoM and feet from the model),
+// running `gait` from phase 0: where offline plans, tests and benchmarks start.
+PlannerInput standingInput(const model::Robot& robot, const Gait& gait);
+
 // The input a robot that tracks `plan` perfectly gives `tau` later: state from the CoM plan,
 // feet from the foot targets, the gait phase advanced, and at the cycle's end the requested
 // gait (if any) taken over. For offline plans, tools and benchmarks.
@@ -99,8 +103,6 @@ class Planner {
   void plan(const PlannerInput& in, const Plan* previous, Plan& out);
 
   const PlannerConfig& config() const { return config_; }
-  // Hip positions in the base frame (x, y), legs in the config's order.
-  const std::array<Eigen::Vector3d, kLegs>& hips() const { return p_BH_; }
 
  private:
   const model::Robot& robot_;

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 
+#include "core/common/min_jerk.hpp"
+
 namespace pronk::planning {
 
 FootState swingState(const SwingSpec& sw, double t) {
   const double T = std::max(sw.t_touch - sw.t_lift, 1e-6);
   const double s = std::clamp((t - sw.t_lift) / T, 0.0, 1.0);
   const double s2 = s * s, s3 = s2 * s;
-  // Minimum-jerk blend q(s) = 10s³ − 15s⁴ + 6s⁵ and its derivatives in s.
-  const double q = s3 * (10 - 15 * s + 6 * s2), dq = 30 * s2 * (1 - s) * (1 - s), ddq = 60 * s * (1 - s) * (1 - 2 * s);
+  const auto [q, dq, ddq] = minJerk(s);
   // Bump b(s) = 64 s³(1 − s)³: 1 at s = ½, flat to second order at both ends.
   const double u = 1 - s;
   const double b = 64 * s3 * u * u * u, db = 192 * s2 * u * u * (u - s), ddb = 384 * s * u * (u * u - 3 * s * u + s2);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
 
 namespace pronk::runtime {
@@ -24,8 +25,8 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
   cmd_.resize(static_cast<std::size_t>(nj));
   double effort = 1e9;
   for (int k = 0; k < nj; ++k) {
-    q_min_.push_back(robot.config.joint_limits[k].q_min);
-    q_max_.push_back(robot.config.joint_limits[k].q_max);
+    lim_min_.push_back(robot.config.joint_limits[k].q_min);
+    lim_max_.push_back(robot.config.joint_limits[k].q_max);
     effort = std::min(effort, robot.config.joint_limits[k].effort);
   }
   qj_.assign(static_cast<std::size_t>(nj), 0.0);
@@ -36,8 +37,6 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
   ein_.q_j = Eigen::VectorXd::Zero(nj);
   ein_.qd_j = Eigen::VectorXd::Zero(nj);
   sin_.joints = nj;
-  lim_min_ = q_min_;
-  lim_max_ = q_max_;
   sin_.q_min = lim_min_.data();
   sin_.q_max = lim_max_.data();
   sin_.q_j = qj_.data();
@@ -115,8 +114,8 @@ void Controller::controlStandUp(double now_s) {
     q_stand_start_ = io_.readings().q;
   }
   const double s = std::clamp((now_s - stand_up_start_) / opt_.stand_up_time, 0.0, 1.0);
-  const double b = s * s * s * (10 - 15 * s + 6 * s * s);
-  const double db = 30 * s * s * (1 - s) * (1 - s) / opt_.stand_up_time;
+  const MinJerk mj = minJerk(s);
+  const double b = mj.q, db = mj.dq / opt_.stand_up_time;
   for (std::size_t k = 0; k < cmd_.size(); ++k) {
     const auto i = static_cast<Eigen::Index>(k);
     const double d = robot_.config.nominal_joints[i] - q_stand_start_[i];

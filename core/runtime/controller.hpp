@@ -96,7 +96,7 @@ class Controller {
   Eigen::MatrixXd J_;
   std::array<Eigen::Matrix3d, 4> J_leg_{};  // foot Jacobians in the leg's joints, base level
   std::vector<wbc::JointCommand> cmd_;
-  std::vector<double> q_min_, q_max_, lim_min_, lim_max_, qj_;
+  std::vector<double> lim_min_, lim_max_, qj_;  // the fault check's joint limits; joint angles
   double stand_up_start_ = -1.0, last_command_s_ = -1e9, last_tick_s_ = -1.0;
   double kp_up_ = 0.0, kd_up_ = 0.0, kd_damp_ = 0.0;
   bool estop_ = false, shutdown_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;

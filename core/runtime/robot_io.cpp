@@ -28,6 +28,11 @@ RobotIo::RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep
     if (range_.back() == nullptr) throw InputError(robot.config.config_path, "unknown actuator model " + m.model);
   }
   imu_slot_ = slot(robot.config.imu_bus);
+  // Replies carry the motor id in byte 0: which joint each (bus, id) is, decided once.
+  joint_of_.assign(buses_.size(), {});
+  for (auto& table : joint_of_) table.fill(-1);
+  for (int k = 0; k < nj; ++k)
+    joint_of_[motor_slot_[k]][static_cast<std::uint8_t>(robot.config.motors[k].id)] = static_cast<std::int16_t>(k);
   for (const auto& b : buses_) fds_.push_back({b->fd(), POLLIN, 0});
   r_.q = Eigen::VectorXd::Zero(nj);
   r_.qd = Eigen::VectorXd::Zero(nj);
@@ -73,23 +78,21 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
     return;
   }
   // MIT replies go to the master id 0 and carry the motor id in byte 0.
-  if (f.id == 0 && f.len >= 1) {
-    for (std::size_t k = 0; k < motor_slot_.size(); ++k) {
-      const model::MotorMapEntry& m = robot_.config.motors[k];
-      if (motor_slot_[k] != slot || f.data[0] != m.id) continue;
-      const auto rep = can::mit::decodeReply(f, *range_[k]);
-      if (!rep) {
-        ++stats_.malformed_replies;
-        return;
-      }
-      r_.q[static_cast<Eigen::Index>(k)] = m.direction * (rep->p - m.zero_offset);
-      r_.qd[static_cast<Eigen::Index>(k)] = m.direction * rep->v;
-      r_.tau[static_cast<Eigen::Index>(k)] = m.direction * rep->t;
-      r_.answered[k] = 1;
-      return;
-    }
+  const int k = f.id == 0 && f.len >= 1 ? joint_of_[slot][f.data[0]] : -1;
+  if (k < 0) {
+    ++stats_.unknown_frames;
+    return;
   }
-  ++stats_.unknown_frames;
+  const model::MotorMapEntry& m = robot_.config.motors[k];
+  const auto rep = can::mit::decodeReply(f, *range_[k]);
+  if (!rep) {
+    ++stats_.malformed_replies;
+    return;
+  }
+  r_.q[k] = m.direction * (rep->p - m.zero_offset);
+  r_.qd[k] = m.direction * rep->v;
+  r_.tau[k] = m.direction * rep->t;
+  r_.answered[static_cast<std::size_t>(k)] = 1;
 }
 
 bool RobotIo::collect(std::int64_t deadline_ns) {

@@ -64,6 +64,7 @@ class RobotIo {
   std::vector<std::unique_ptr<can::CanBus>> buses_;
   std::vector<std::size_t> motor_slot_;
   std::vector<const can::mit::ActuatorRanges*> range_;
+  std::vector<std::array<std::int16_t, 256>> joint_of_;  // slot → motor id → joint, or −1
   std::size_t imu_slot_ = 0;
   can::imu::Assembler assembler_;
   std::vector<pollfd> fds_;

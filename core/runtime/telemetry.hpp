@@ -70,7 +70,6 @@ class Telemetry {
   SpscRing<TelemetryItem, 1024> ring_;
   TripleBuffer<ReceivedCommand> commands_;
   std::uint64_t serial_ = 0, taken_ = 0;
-  std::atomic<std::uint64_t> accepted_{0}, rejected_{0}, clamped_{0};
   double compute_max_ = 0.0, jitter_max_ = 0.0;
   std::int64_t count_ = 0;
   std::atomic<bool> stop_{false};

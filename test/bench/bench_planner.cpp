@@ -27,18 +27,9 @@ void BM_Replan(benchmark::State& state) {
   if (state.range(2) == 0) cfg.knot_interval = 0.0;
   Planner planner(robot, cfg);
 
-  model::Data data(robot.model);
-  const Eigen::VectorXd q = robot.nominalConfiguration();
-  model::forwardKinematics(robot.model, data, q);
-  PlannerInput in;
-  in.gait = lib.find(gait_name);
-  in.p_com = model::centerOfMass(robot.model, data, q);
+  PlannerInput in = standingInput(robot, *lib.find(gait_name));
   in.v_ref = Eigen::Vector2d(0.5, 0.0);
   in.v_com = Eigen::Vector3d(0.5, 0.0, 0.0);
-  for (int leg = 0; leg < kLegs; ++leg) {
-    in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
-    in.feet[leg].z() -= robot.config.foot_radius;
-  }
   Plan plans[2];
   int cur = 0;
   planner.plan(in, nullptr, plans[cur]);

@@ -96,23 +96,6 @@ TEST(LegIk, AnUnreachableFootGivesTheNearestPointNotNonsense) {
 
 // --- the re-plan -------------------------------------------------------------------------------
 
-// The robot standing at its nominal stance, as the planner's input.
-PlannerInput standing(const Planner& planner, const char* gait_name) {
-  const model::Model& m = robot().model;
-  model::Data data(m);
-  const Eigen::VectorXd q = robot().nominalConfiguration();
-  model::forwardKinematics(m, data, q);
-  PlannerInput in;
-  in.p_com = model::centerOfMass(m, data, q);
-  for (int leg = 0; leg < kLegs; ++leg) {
-    in.feet[leg] = data.p_WF[robot().config.legs[leg].foot_frame];
-    in.feet[leg].z() -= robot().config.foot_radius;
-  }
-  in.gait = &gait(gait_name);
-  (void)planner;
-  return in;
-}
-
 double worstZmp(const Plan& plan) {
   double worst = 1e9;
   for (std::size_t i = 0; i < plan.schedule.size(); ++i) {
@@ -129,7 +112,7 @@ double worstZmp(const Plan& plan) {
 
 TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
   Planner planner(robot());
-  PlannerInput in = standing(planner, "trot");
+  PlannerInput in = standingInput(robot(), gait("trot"));
   in.v_ref = Eigen::Vector2d(0.4, 0.0);
   in.v_com = Eigen::Vector3d(0.4, 0, 0);
   Plan plan;
@@ -150,7 +133,7 @@ TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
 // The knots' joint angles put the feet where the plan says, for the base where the plan says.
 TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
   Planner planner(robot());
-  PlannerInput in = standing(planner, "walking_trot");
+  PlannerInput in = standingInput(robot(), gait("walking_trot"));
   in.v_ref = Eigen::Vector2d(0.3, 0.1);
   in.yaw_rate = 0.2;
   Plan plan;
@@ -182,7 +165,7 @@ TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
 TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
   Planner planner(robot());
   // Too fast: 10 m/s asked of a trot. The command is capped at what the legs reach.
-  PlannerInput in = standing(planner, "trot");
+  PlannerInput in = standingInput(robot(), gait("trot"));
   in.v_ref = Eigen::Vector2d(10.0, 0.0);
   Plan plan;
   ASSERT_NO_THROW(planner.plan(in, nullptr, plan));
@@ -212,7 +195,7 @@ TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
 // change: the CoM, foot and joint references continue without a jump at every hand-over.
 TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   Planner planner(robot());
-  PlannerInput in = standing(planner, "trot");
+  PlannerInput in = standingInput(robot(), gait("trot"));
   in.v_ref = Eigen::Vector2d(0.3, 0.0);
   Plan prev, next;
   planner.plan(in, nullptr, prev);
@@ -287,7 +270,7 @@ TEST(TripleBuffer, TheReaderOnlyEverSeesWholeAndNewerValues) {
 TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) {
   Planner planner(robot());
   PlannerThread thread(planner, 0.01, 1.0);
-  PlannerInput in = standing(planner, "trot");
+  PlannerInput in = standingInput(robot(), gait("trot"));
   EXPECT_EQ(thread.latest(), nullptr);
   EXPECT_FALSE(thread.step()) << "no input yet";
   thread.submit(in);
@@ -317,7 +300,7 @@ TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) 
 TEST(PlannerThread, RunsBesideALoopThatNeverWaitsOrAllocates) {
   Planner planner(robot());
   PlannerThread thread(planner, 0.02, 2.0);
-  PlannerInput in = standing(planner, "trot");
+  PlannerInput in = standingInput(robot(), gait("trot"));
   thread.submit(in);
   thread.start();
   const Plan* p = nullptr;

@@ -92,8 +92,6 @@ class Motion {
     return q_;
   }
 
-  Eigen::Vector3d p0() const { return p0_; }
-
  private:
   bool trot_;
   planning::LegIk ik_;
