@@ -57,7 +57,7 @@ target_include_directories(pronk_estimation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_estimation PUBLIC pronk::model Eigen3::Eigen)
 pronk_target_warnings(pronk_estimation)
 
-# core/runtime: robot I/O over CAN, the controller's period, safety, operator commands, telemetry.
+# core/runtime: robot I/O over CAN, the controller's period (with the planner thread), safety, operator commands, telemetry.
 add_library(pronk_runtime
   runtime/controller.cpp
   runtime/operator_command.cpp
@@ -66,6 +66,6 @@ add_library(pronk_runtime
   runtime/telemetry.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_runtime PUBLIC pronk::lcm pronk::estimation pronk::wbc pronk::model pronk::firmware_if
+target_link_libraries(pronk_runtime PUBLIC pronk::lcm pronk::estimation pronk::wbc pronk::planning pronk::model pronk::firmware_if
                                      Threads::Threads)
 pronk_target_warnings(pronk_runtime)

@@ -12,11 +12,14 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <vector>
 
 #include "core/common/error.hpp"
 #include "core/planning/gait.hpp"
+#include "core/planning/planner_thread.hpp"
 #include "core/runtime/controller.hpp"
 #include "core/runtime/telemetry.hpp"
 
@@ -94,7 +97,9 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_option("--clock", clock, "realtime or lockstep")->capture_default_str();
   app.add_option("--rate", rate, "control rate, Hz (400..1000)")->capture_default_str();
   app.add_option("--lcm", lcm_url, "LCM URL, or 'none'")->capture_default_str();
-  app.add_option("--gaits", gaits_path, "gait library, for validating gait commands");
+  app.add_option("--gaits", gaits_path,
+                 "gait library (default: gaits.yaml beside the robot's folder, e.g. config/gaits.yaml); without one "
+                 "the robot stands but does not walk");
   app.add_option("--duration", duration, "seconds of controller time to run (0: until SIGINT/SIGTERM)");
   app.add_option("--decimation", decimation, "publish the state every N periods")->capture_default_str();
   app.add_option("--cpu", cpu, "pin the loop to this CPU");
@@ -113,16 +118,31 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     const model::Robot robot = model::loadRobot(robot_path);
     const model::BusBudget budget = model::busBudget(robot.config, rate);
     if (!budget.ok) throw InputError(robot_path, budget.message);
+    if (gaits_path.empty()) {
+      const std::filesystem::path beside =
+          std::filesystem::path(robot_path).parent_path().parent_path() / "gaits.yaml";
+      if (std::filesystem::exists(beside)) gaits_path = beside.string();
+    }
     std::vector<std::string> gait_names;
+    std::unique_ptr<planning::GaitLibrary> gaits;
+    std::unique_ptr<planning::Planner> planner;
+    std::unique_ptr<planning::PlannerThread> planner_thread;
+    ControllerOptions opt;
+    opt.rate = rate;
     if (!gaits_path.empty()) {
       std::vector<std::string> legs;
       for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);
-      for (const planning::Gait& g : planning::loadGaits(gaits_path, legs).gaits) gait_names.push_back(g.name);
+      gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, legs));
+      for (const planning::Gait& g : gaits->gaits) gait_names.push_back(g.name);
+      planner = std::make_unique<planning::Planner>(robot);
+      // Real time: a plan later than two re-plan intervals is dropped. Lockstep: the planner runs
+      // between periods, so every plan is on time by construction.
+      planner_thread = std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.replan_period);
+    } else {
+      std::fprintf(stderr, "pronk-controller: no gait library (--gaits): the robot will stand but not walk\n");
     }
     RobotIo io(robot, bus, lockstep);
-    ControllerOptions opt;
-    opt.rate = rate;
-    Controller controller(robot, io, opt);
+    Controller controller(robot, io, opt, gaits.get(), planner_thread.get());
     Telemetry telemetry(lcm_url, CommandLimits{}, gait_names, decimation);
 
     std::signal(SIGINT, onSignal);
@@ -134,6 +154,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     }
     // The telemetry thread first, so it stays an ordinary thread: only the loop is real time.
     telemetry.start();
+    if (planner_thread && !lockstep) planner_thread->start();
     if (!lockstep) realtimeSetup(cpu, priority);
     const long rss_start = residentKiB();
     std::printf("pronk-controller: running: %s on %s, %s at %.0f Hz, %d motors up\n", robot.config.name.c_str(),
@@ -182,6 +203,8 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
           lockstep ? wake + static_cast<std::int64_t>(lockstep_timeout * 1e9) : next + period_ns / 2;
       controller.tick(now_s, reply_deadline);
       const std::int64_t done = pronk::can::monotonicNs();
+      // Lockstep: the re-plan between periods (the emulator waits), so runs repeat exactly.
+      if (planner_thread && lockstep) planner_thread->step();
       compute.add(static_cast<double>(done - wake) * 1e-3);
       if (!lockstep && done > next + period_ns) ++misses;
 
@@ -202,6 +225,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       if (!lockstep && pronk::can::monotonicNs() > next + 10 * period_ns)
         next = pronk::can::monotonicNs();  // fell far behind: resync
     }
+    if (planner_thread) planner_thread->stop();
     io.sendSpecial(can::mit::Special::kExitMotorMode);
     io.collect(pronk::can::monotonicNs() + (lockstep ? static_cast<std::int64_t>(lockstep_timeout * 1e9) : period_ns));
     telemetry.stop();

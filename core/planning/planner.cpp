@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/common/error.hpp"
 #include "core/common/min_jerk.hpp"
@@ -29,6 +30,14 @@ bool Plan::inStance(int leg, double t) const {
   for (const ContactPhase& p : schedule)
     if (t < p.end) return p.stance[leg];
   return schedule.back().stance[leg];
+}
+
+double Plan::nextLiftOff(int leg, double t) const {
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    if (schedule[i].end <= t) continue;
+    if (!schedule[i].stance[leg]) return std::max(t, schedule[i].start);
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 bool Plan::jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const {
@@ -62,6 +71,29 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
   return in;
 }
 
+void advanceGaitClock(PlannerInput& in, double dt) {
+  if (in.gait == nullptr) return;
+  if (in.stance_lead > 0) {  // a transition's full stance runs first
+    const double used = std::min(dt, in.stance_lead);
+    in.stance_lead -= used;
+    dt -= used;
+  }
+  in.phase += dt / in.gait->cycle;
+  if (in.phase < 1.0) return;
+  in.phase -= 1.0;
+  if (in.next == nullptr) return;
+  // The cycle is done: all feet down for the pause, then the new gait from phase 0.
+  const double over = in.phase * in.gait->cycle;
+  in.stance_lead = transitionPause(*in.gait, *in.next) - over;
+  in.gait = in.next;
+  in.next = nullptr;
+  in.phase = 0.0;
+  if (in.stance_lead < 0) {
+    in.phase = -in.stance_lead / in.gait->cycle;
+    in.stance_lead = 0.0;
+  }
+}
+
 PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau) {
   PlannerInput next = in;
   next.time = in.time + tau;
@@ -70,28 +102,7 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
   next.v_com = s.v;
   next.yaw = plan.yaw0 + plan.yaw_rate * tau;
   for (int leg = 0; leg < kLegs; ++leg) next.feet[leg] = plan.foot(leg, tau, in.feet).p;
-  double dt = tau;
-  if (next.stance_lead > 0) {  // a transition's full stance runs first
-    const double used = std::min(dt, next.stance_lead);
-    next.stance_lead -= used;
-    dt -= used;
-  }
-  next.phase = in.phase + dt / in.gait->cycle;
-  if (next.phase >= 1.0) {
-    next.phase -= 1.0;
-    if (in.next != nullptr) {
-      // The cycle is done: all feet down for the pause, then the new gait from phase 0.
-      const double over = next.phase * in.gait->cycle;
-      next.gait = in.next;
-      next.next = nullptr;
-      next.stance_lead = transitionPause(*in.gait, *in.next) - over;
-      next.phase = 0.0;
-      if (next.stance_lead < 0) {
-        next.phase = -next.stance_lead / next.gait->cycle;
-        next.stance_lead = 0.0;
-      }
-    }
-  }
+  advanceGaitClock(next, tau);
   return next;
 }
 

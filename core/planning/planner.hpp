@@ -78,6 +78,8 @@ struct Plan {
   // Foot target of a leg at plan time t: in swing on its trajectory, else at rest.
   FootState foot(int leg, double t, const std::array<Eigen::Vector3d, kLegs>& measured) const;
   bool inStance(int leg, double t) const;
+  // Plan time of the leg's next lift-off at or after t (infinity if it stays down).
+  double nextLiftOff(int leg, double t) const;
   // Joint targets at plan time t, linear between knots (false if there are none).
   bool jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const;
 };
@@ -85,6 +87,10 @@ struct Plan {
 // The input of the robot standing still at its nominal stance (CoM and feet from the model),
 // running `gait` from phase 0: where offline plans, tests and benchmarks start.
 PlannerInput standingInput(const model::Robot& robot, const Gait& gait);
+
+// The gait clock of an input moved on by dt: a transition's full stance first, then the phase;
+// at the cycle's end the requested gait (if any) takes over after the transition pause.
+void advanceGaitClock(PlannerInput& in, double dt);
 
 // The input a robot that tracks `plan` perfectly gives `tau` later: state from the CoM plan,
 // feet from the foot targets, the gait phase advanced, and at the cycle's end the requested
@@ -103,6 +109,8 @@ class Planner {
   void plan(const PlannerInput& in, const Plan* previous, Plan& out);
 
   const PlannerConfig& config() const { return config_; }
+  // The CoM in the base frame at the nominal stance: where the plan's CoM puts the base.
+  const Eigen::Vector3d& comOffset() const { return p_BC_nominal_; }
 
  private:
   const model::Robot& robot_;

@@ -23,7 +23,8 @@ struct PlannerThreadStats {
 
 class PlannerThread {
  public:
-  // period: re-plan interval (the gait period fraction τ), s; deadline: a plan older than this
+  // period: how often the thread looks for a new input, s (the loop submits one every re-plan
+  // interval τ, so a period well below τ re-plans soon after each submission); deadline: a plan older than this
   // (from its input's submission) when done is dropped, s.
   PlannerThread(Planner& planner, double period, double deadline);
   ~PlannerThread();
@@ -42,6 +43,7 @@ class PlannerThread {
   bool step();
 
   PlannerThreadStats stats() const;
+  const Planner& planner() const { return planner_; }
 
  private:
   struct Input {

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/error.hpp"
 #include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
 
 namespace pronk::runtime {
 
-Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options)
+Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options,
+                       const planning::GaitLibrary* gaits, planning::PlannerThread* planner)
     : robot_(robot),
       io_(io),
       opt_(options),
@@ -20,8 +22,15 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
       q_(robot.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(robot.model.nu)),
       q_stand_start_(robot.config.nominal_joints),
-      J_(3, robot.model.nu) {
+      J_(3, robot.model.nu),
+      gaits_(gaits),
+      planner_(gaits != nullptr ? planner : nullptr) {
   const int nj = robot.model.nj;
+  stand_gait_.name = "stand";
+  if (gaits_ != nullptr && gaits_->find("stand") != nullptr) stand_gait_ = *gaits_->find("stand");
+  for (bool sw : stand_gait_.swings)
+    if (sw) throw InputError("gait library", "the gait 'stand' must keep every foot down");
+  if (planner_ != nullptr) p_BC_ = planner_->planner().comOffset();
   cmd_.resize(static_cast<std::size_t>(nj));
   double effort = 1e9;
   for (int k = 0; k < nj; ++k) {
@@ -71,6 +80,11 @@ void Controller::command(const OperatorCommand& c, double received_s) {
   if (c.estop) estop_ = true;
   if (c.mode == CommandMode::kStand) request_stand_ = true;
   if (c.mode == CommandMode::kWalk) request_walk_ = true;
+  op_vx_ = c.v_x;
+  op_vy_ = c.v_y;
+  op_yaw_rate_ = c.yaw_rate;
+  op_height_ = c.body_height;
+  if (c.gait >= 0 && gaits_ != nullptr && c.gait < static_cast<int>(gaits_->gaits.size())) op_gait_ = c.gait;
   if (c.mode == CommandMode::kReset) {
     reset_ = true;
     estop_ = false;  // the latch itself is the safety monitor's: a reset releases the request
@@ -143,6 +157,112 @@ void Controller::controlStand() {
   for (std::size_t k = 0; k < cmd_.size(); ++k) cmd_[k] = out.commands[k];
 }
 
+// The walk: the gait clock moves on, the newest plan is taken (entered where its CoM path is
+// nearest the estimate, so the reference does not jump), and its CoM, heading, contacts and
+// swings become the whole-body controller's reference.
+void Controller::controlLocomotion(double now_s, Mode mode) {
+  const double dt = 1.0 / opt_.rate;
+  if (!walking_) {
+    walking_ = true;
+    pin_ = planning::PlannerInput{};
+    pin_.gait = &stand_gait_;
+    plan_ = nullptr;
+    plan_t0_ = -1.0;
+    next_submit_s_ = now_s;
+    planned_stance_ = {true, true, true, true};
+    touch_down_s_.fill(-1e9);
+  } else {
+    planning::advanceGaitClock(pin_, dt);
+  }
+  // The gait asked for: the operator's in LOCOMOTION, all feet down once the walk is over.
+  const planning::Gait* want = &stand_gait_;
+  if (mode == Mode::kLocomotion)
+    want = op_gait_ >= 0 ? &gaits_->gaits[static_cast<std::size_t>(op_gait_)] : (pin_.next ? pin_.next : pin_.gait);
+  bool from_rest = true;  // from a gait that never lifts a foot, the new one starts at once
+  for (bool sw : pin_.gait->swings) from_rest = from_rest && !sw;
+  if (want != pin_.gait && from_rest && pin_.stance_lead <= 0) {
+    pin_.stance_lead = planning::transitionPause(*pin_.gait, *want);
+    pin_.gait = want;
+    pin_.phase = 0.0;
+    pin_.next = nullptr;
+  } else {
+    pin_.next = want == pin_.gait ? nullptr : want;
+  }
+
+  const planning::Plan* p = planner_->latest();
+  if (p != nullptr && p->t0 != plan_t0_) {
+    // A new plan: entered at the time its CoM is nearest the estimate, within a period or two.
+    plan_t0_ = p->t0;
+    const double t_c = now_s - p->t0;
+    const Eigen::Vector3d p_com = est_.estimate().p_WB + est_.estimate().q_WB * p_BC_;
+    const double t_star = planning::entryTime(p->com, p_com, Eigen::Vector3d(1, 1, 1), t_c);
+    plan_shift_ = std::clamp(t_star - t_c, -2 * dt, 2 * dt);
+  }
+  plan_ = p;
+  rec_.plan_age = p != nullptr ? now_s - p->t0 : -1.0;
+  if (p == nullptr || now_s - p->t0 > opt_.plan_max_age) {
+    // No plan yet, or the planner has stopped delivering: hold the reference, feet where they are.
+    ref_.stance = {true, true, true, true};
+    ref_.load = {1.0, 1.0, 1.0, 1.0};
+    ref_.v_WB.setZero();
+    ref_.a_WB.setZero();
+    ref_.w_WB.setZero();
+    planned_stance_ = ref_.stance;
+    controlStand();
+    return;
+  }
+  const double t = now_s - p->t0;
+  const planning::ComState c = p->com.at(t + plan_shift_);
+  ref_.yaw = p->yaw0 + p->yaw_rate * t;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d w(0, 0, p->yaw_rate);
+  const Eigen::Vector3d r_BC = R * p_BC_;
+  ref_.p_WB = c.p - r_BC;
+  ref_.v_WB = c.v - w.cross(r_BC);
+  ref_.a_WB = c.a - w.cross(w.cross(r_BC));
+  ref_.q_WB = Eigen::Quaterniond(R);
+  ref_.w_WB = w;
+  ref_.dw_WB.setZero();
+  for (int f = 0; f < 4; ++f) {
+    const bool st = p->inStance(f, t);
+    if (st && !planned_stance_[f]) touch_down_s_[f] = now_s;
+    planned_stance_[f] = st;
+    ref_.stance[f] = st;
+    if (st) {
+      const double since = now_s - touch_down_s_[f], until = p->nextLiftOff(f, t) - t;
+      ref_.load[f] = std::clamp(std::min(since, until) / opt_.load_ramp, 0.0, 1.0);
+    } else {
+      const planning::FootState fs = planning::swingState(p->legs[f].swing, t);
+      ref_.p_foot[f] = fs.p + Eigen::Vector3d(0, 0, robot_.config.foot_radius);  // the frame is the sphere's centre
+      ref_.v_foot[f] = fs.v;
+      ref_.a_foot[f] = fs.a;
+    }
+  }
+  controlStand();
+}
+
+// The state this tick (the WBC's kinematics at the estimate) and the command, to the planner.
+void Controller::submitPlannerInput(double now_s, Mode mode) {
+  if (now_s < next_submit_s_) return;
+  next_submit_s_ = std::max(next_submit_s_ + opt_.replan_period, now_s);
+  const model::Data& d = wbc_.data();
+  const Eigen::Quaterniond q_WB(q_.segment<4>(3));
+  pin_.time = now_s;
+  pin_.p_com = q_.head<3>() + q_WB * p_BC_;
+  pin_.v_com = u_.head<3>();
+  const Eigen::Vector3d x = q_WB * Eigen::Vector3d::UnitX();
+  pin_.yaw = std::atan2(x.y(), x.x());
+  for (int f = 0; f < 4; ++f) {
+    pin_.feet[f] = d.p_WF[robot_.config.legs[f].foot_frame];
+    pin_.feet[f].z() -= robot_.config.foot_radius;  // the contact point
+  }
+  const bool go = mode == Mode::kLocomotion;
+  pin_.v_ref = go ? Eigen::Vector2d(op_vx_, op_vy_) : Eigen::Vector2d::Zero();
+  pin_.yaw_rate = go ? op_yaw_rate_ : 0.0;
+  pin_.height = op_height_;  // CoM above the ground; 0 = nominal
+  planner_->submit(pin_);
+}
+
 void Controller::tick(double now_s, std::int64_t deadline_ns) {
   rec_ = TickRecord{};
   rec_.time = now_s;
@@ -162,6 +282,10 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   q_.segment<4>(3) = ein_.q_WB.coeffs();
   q_.tail(robot_.model.nj) = r.q;
   fillContacts();
+  // Walking, a foot counts for the estimator only where the plan has it down (a swing foot's
+  // torques can look like a load).
+  if (walking_)
+    for (int f = 0; f < 4; ++f) ein_.contact[f] = ein_.contact[f] && planned_stance_[f];
   if (!estimator_started_) {
     // The base above the feet: the lowest foot on the ground (height 0), x and y at the origin.
     double lowest = 0.0;
@@ -204,6 +328,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     ref_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()));
   }
   if (mode != Mode::kStandUp) stand_up_start_ = -1.0;
+  if (mode != Mode::kStand && mode != Mode::kLocomotion) walking_ = false;
   // Joint limits for the fault check: the config's, except that a stand-up may start from a
   // collapsed posture beyond them (inside the hardware's); it is then held to where it started.
   if (mode != last_mode_) {
@@ -223,7 +348,12 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
       break;
     case Mode::kStand:
     case Mode::kLocomotion:
-      controlStand();
+      if (planner_ != nullptr && (mode == Mode::kLocomotion || walking_)) {
+        controlLocomotion(now_s, mode);
+        submitPlannerInput(now_s, mode);
+      } else {
+        controlStand();
+      }
       break;
     case Mode::kDamping:
     case Mode::kEStop:
@@ -252,6 +382,16 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   }
   for (int i = 0; i < 4; ++i) rec_.q_WB[i] = e.q_WB.coeffs()[i];
   rec_.contact = ein_.contact;
+  rec_.planned_stance = walking_ ? planned_stance_ : std::array<bool, 4>{true, true, true, true};
+  for (int i = 0; i < 3; ++i) {
+    rec_.p_ref[i] = ref_.p_WB[i];
+    rec_.v_ref[i] = ref_.v_WB[i];
+  }
+  rec_.command = {op_vx_, op_vy_, op_yaw_rate_};
+  rec_.gait = -1;
+  if (walking_ && gaits_ != nullptr)
+    for (std::size_t g = 0; g < gaits_->gaits.size(); ++g)
+      if (&gaits_->gaits[g] == pin_.gait) rec_.gait = static_cast<int>(g);
   rec_.estimator_innovation = e.innovation;
 }
 

@@ -6,7 +6,11 @@
 // Modes: PASSIVE sends zero commands; STAND_UP moves the joints from where they are to the
 // nominal stance along a minimum-jerk path under joint PD; STAND holds the base at the nominal
 // height with the whole-body controller (gravity carried by the contact forces, low joint gains
-// as backup); LOCOMOTION holds the stance until the locomotion work lands; DAMPING and E_STOP
+// as backup); LOCOMOTION runs the gait: the loop hands its state and the operator's command to
+// the planner thread every re-plan interval, takes the newest plan, and has the whole-body
+// controller track its CoM, heading, stance feet and swing trajectories. A walk that ends
+// (operator "stand" or a command timeout) keeps the planner running with the all-feet-down gait
+// and zero velocity, so the swings under way land before the robot stands. DAMPING and E_STOP
 // send damping only. A tick that comes later than the drivers' watchdog after the one before
 // (the process was stalled) means the drivers have gone limp: DAMPING, and motor mode again so
 // that the damping acts.
@@ -21,6 +25,7 @@
 #include "core/estimation/state_estimator.hpp"
 #include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
+#include "core/planning/planner_thread.hpp"
 #include "core/runtime/operator_command.hpp"
 #include "core/runtime/robot_io.hpp"
 #include "core/runtime/safety.hpp"
@@ -36,6 +41,9 @@ struct ControllerOptions {
   double damping_kd = 0.0;       // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 60
   double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
   double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
+  double replan_period = 0.05;   // s, τ: the state goes to the planner this often in LOCOMOTION
+  double load_ramp = 0.04;       // s over which a foot is loaded after touch-down and unloaded before lift-off
+  double plan_max_age = 0.3;     // s: an older plan is not tracked (the feet hold where they are)
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
@@ -54,11 +62,20 @@ struct TickRecord {
   int missed_max = 0;  // the most consecutive periods a motor has missed
   bool all_answered = false;
   double estimator_innovation = 0.0;
+  // Locomotion: the reference tracked and the command behind it.
+  std::array<bool, 4> planned_stance{};
+  std::array<double, 3> p_ref{}, v_ref{};  // base origin, world
+  std::array<double, 3> command{};         // v_x, v_y (heading frame), yaw rate
+  int gait = -1;                           // index into the gait library, −1 not walking
+  double plan_age = -1.0;                  // s since the tracked plan's state, −1 none
 };
 
 class Controller {
  public:
-  Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options);
+  // Without gaits and a planner thread, LOCOMOTION holds the stance. The planner thread is
+  // started (real time) or stepped after each tick (lockstep) by the caller.
+  Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options,
+             const planning::GaitLibrary* gaits = nullptr, planning::PlannerThread* planner = nullptr);
 
   // Motor mode on every driver; true once every one answered (why says who did not).
   bool bringUp(double timeout_s, std::string& why);
@@ -80,6 +97,8 @@ class Controller {
   void fillContacts();
   void controlStandUp(double now_s);
   void controlStand();
+  void controlLocomotion(double now_s, Mode mode);
+  void submitPlannerInput(double now_s, Mode mode);
   void uniform(double kp, double kd);
 
   const model::Robot& robot_;
@@ -103,6 +122,20 @@ class Controller {
   bool estimator_started_ = false;
   Mode last_mode_ = Mode::kPassive;
   TickRecord rec_;
+
+  // Locomotion.
+  const planning::GaitLibrary* gaits_;
+  planning::PlannerThread* planner_;
+  planning::Gait stand_gait_;  // all feet down: where a walk starts and ends
+  planning::PlannerInput pin_;  // the gait clock and the command; the state is filled at each submission
+  const planning::Plan* plan_ = nullptr;
+  double plan_t0_ = -1.0, plan_shift_ = 0.0, next_submit_s_ = 0.0;
+  bool walking_ = false;
+  int op_gait_ = -1;
+  double op_vx_ = 0.0, op_vy_ = 0.0, op_yaw_rate_ = 0.0, op_height_ = 0.0;
+  std::array<bool, 4> planned_stance_{};
+  std::array<double, 4> touch_down_s_{};
+  Eigen::Vector3d p_BC_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace pronk::runtime

@@ -78,8 +78,10 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "state estimator diverged");
       return mode_;
     }
+    // A lost operator is not a fault of the robot: it stops walking and stands (the controller
+    // lands the swings under way first), rather than collapsing in DAMPING mid-stride.
     if (mode_ == Mode::kLocomotion && in.time - in.last_command_time > limits_.command_timeout) {
-      go(Mode::kDamping, in.time, "command timeout");
+      go(Mode::kStand, in.time, "command timeout");
       return mode_;
     }
   }

@@ -7,8 +7,9 @@
 //
 // Faults: a motor that missed K replies in a row, a joint beyond its limits, base roll or pitch
 // beyond limits, estimator divergence, a loop stalled past the drivers' watchdog (they went
-// limp), and (in LOCOMOTION, where the robot moves on the operator's word) a command timeout. Every transition carries
-// its reason; the last ones are kept in a ring for telemetry. Fixed-size throughout: a step allocates nothing.
+// limp). In LOCOMOTION, where the robot moves on the operator's word, a command timeout stops
+// the walk (back to STAND). Every transition carries its reason; the last ones are kept in a
+// ring for telemetry. Fixed-size throughout: a step allocates nothing.
 #pragma once
 
 #include <array>
@@ -24,7 +25,7 @@ struct SafetyLimits {
   double max_roll = 0.7;         // rad
   double max_pitch = 0.7;        // rad
   double joint_margin = 0.02;    // rad beyond the config's limits before it is a fault
-  double command_timeout = 0.5;  // s without a valid command in LOCOMOTION
+  double command_timeout = 0.5;  // s without a valid command in LOCOMOTION: back to STAND
 };
 
 struct SafetyInputs {

@@ -131,7 +131,7 @@ TEST(Safety, ACommandTimeoutOnlyMattersWhileWalking) {
   b.in.last_command_time = b.in.time;
   EXPECT_EQ(b.step(s), Mode::kLocomotion);
   EXPECT_EQ(b.step(s, 0.4), Mode::kLocomotion);
-  EXPECT_EQ(b.step(s, 0.2), Mode::kDamping);
+  EXPECT_EQ(b.step(s, 0.2), Mode::kStand) << "stops walking, does not collapse";
   EXPECT_STREQ(s.transition(0).reason, "command timeout");
 }
 
