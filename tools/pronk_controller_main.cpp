@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +20,7 @@
 
 #include "core/common/error.hpp"
 #include "core/planning/gait.hpp"
+#include "core/planning/plan_telemetry.hpp"
 #include "core/planning/planner_thread.hpp"
 #include "core/runtime/controller.hpp"
 #include "core/runtime/telemetry.hpp"
@@ -140,6 +142,18 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       planner_thread = std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.replan_period);
     } else {
       std::fprintf(stderr, "pronk-controller: no gait library (--gaits): the robot will stand but not walk\n");
+    }
+    // Every plan as PRONK_PLAN, from the planner's side (its own LCM instance).
+    std::unique_ptr<lcm::LCM> plan_lcm;
+    if (planner_thread && lcm_url != "none") {
+      plan_lcm = std::make_unique<lcm::LCM>(lcm_url);
+      if (plan_lcm->good()) {
+        lcm::LCM* out = plan_lcm.get();
+        planner_thread->observe([out](const planning::Plan& p, const planning::PlannerInput& in) {
+          const pronk_lcm::plan_t msg = planning::planMessage(p, in);
+          out->publish("PRONK_PLAN", &msg);
+        });
+      }
     }
     RobotIo io(robot, bus, lockstep);
     Controller controller(robot, io, opt, gaits.get(), planner_thread.get());

@@ -123,23 +123,28 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
   const Eigen::Vector3d p_WC = model::centerOfMass(m, data, q);
   p_BC_nominal_ = p_WC - p_WB;
   double foot_z = 0.0;
-  max_leg_length_ = 0.0;
-  for (int leg = 0; leg < kLegs && leg < static_cast<int>(robot.config.legs.size()); ++leg) {
+  for (int leg = 0; leg < kLegs; ++leg) {
     const model::Leg& l = robot.config.legs[leg];
-    const int hip_body = m.joint_body[l.joints.front()];
-    p_BH_[leg] = data.p_AB[hip_body];
+    // The leg's "hip" for footholds: the nominal foot, under the hip's pitch joint (lateral
+    // offsets in the links included), so the default foothold is where the leg stands.
+    p_BH_[leg] = data.p_WF[l.foot_frame] - p_WB;
+    p_BH_[leg].z() = data.p_AB[m.joint_body[l.joints[1]]].z();
     foot_z += data.p_WF[l.foot_frame].z() / kLegs;
-    // Fully stretched: the sum of the link lengths from the hip to the foot.
-    double len = 0.0;
-    Eigen::Vector3d prev = data.p_AB[hip_body];
-    for (std::size_t k = 1; k < l.joints.size(); ++k) {
-      const Eigen::Vector3d p = data.p_AB[m.joint_body[l.joints[k]]];
-      len += (p - prev).norm();
-      prev = p;
-    }
-    len += (data.p_WF[l.foot_frame] - p_WB - prev).norm();
+  }
+  // The leg's extension: from the hip's pitch joint (the second) to the foot's centre with every
+  // joint at zero, where the bundled robots' legs hang straight down (only the vertical part
+  // counts: lateral offsets in the links do not lengthen the leg).
+  model::Data zero(m);
+  Eigen::VectorXd q0 = q;
+  q0.tail(m.nj).setZero();
+  model::forwardKinematics(m, zero, q0);
+  max_leg_length_ = 0.0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const model::Leg& l = robot.config.legs[leg];
+    const double len = zero.p_AB[m.joint_body[l.joints[1]]].z() - (zero.p_WF[l.foot_frame].z() - p_WB.z());
     max_leg_length_ = leg == 0 ? len : std::min(max_leg_length_, len);
   }
+  hip_pitch_z_ = data.p_AB[m.joint_body[robot.config.legs[0].joints[1]]].z();
   nominal_height_ = p_WC.z() - foot_z + robot.config.foot_radius;
 }
 
@@ -186,9 +191,11 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   ground /= n_stance > 0 ? n_stance : kLegs;
 
   // Cap the command at what the legs reach: the velocity foothold lands half a stance ahead.
-  const double hip_height = std::max(0.05, robot_.config.nominal_base_height + p_BH_[0].z());
+  // Of the hip's pitch joint above the foot's centre at the nominal stance.
+  const double hip_height =
+      std::max(0.05, robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
   FootholdProblem fp;
-  fp.max_leg_length = max_leg_length_;
+  fp.max_leg_length = config_.reach_fraction * max_leg_length_;
   fp.pendulum_gain = config_.pendulum_gain;
   for (FootholdLeg& l : fp.legs) l.hip_height = hip_height;
   double v_max = 0.0;

@@ -32,6 +32,9 @@ struct PlannerConfig {
   ComWeights weights;
   FootholdWeights foothold_weights;
   int reach_vertices = 8;
+  // l_max of the reach polygon as a fraction of the fully stretched leg: a stretched knee is
+  // singular and at its joint limit, so footholds stay short of it.
+  double reach_fraction = 0.9;
   double zmp_margin = 0.02;
 };
 
@@ -115,10 +118,11 @@ class Planner {
  private:
   const model::Robot& robot_;
   PlannerConfig config_;
-  std::array<Eigen::Vector3d, kLegs> p_BH_{};
+  std::array<Eigen::Vector3d, kLegs> p_BH_{};  // base frame: x, y of the nominal foot, z of the hip pitch joint
   Eigen::Vector3d p_BC_nominal_ = Eigen::Vector3d::Zero();  // CoM in the base frame, nominal stance
   double nominal_height_ = 0.45;                            // of the CoM above the feet
   double max_leg_length_ = 0.6;
+  double hip_pitch_z_ = 0.0;  // the hip pitch joint's height in the base frame
   ComMotionOptimizer com_;
   FootholdOptimizer footholds_;
   LegIk ik_;

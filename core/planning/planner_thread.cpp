@@ -55,6 +55,7 @@ bool PlannerThread::step() {
   } else {
     plans_.publish();
     published_.fetch_add(1, std::memory_order_relaxed);
+    if (observer_) observer_(plans_.lastPublished(), input.in);
   }
   return true;
 }

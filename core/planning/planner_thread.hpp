@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <thread>
 
 #include "core/common/triple_buffer.hpp"
@@ -30,6 +31,10 @@ class PlannerThread {
   ~PlannerThread();
   PlannerThread(const PlannerThread&) = delete;
   PlannerThread& operator=(const PlannerThread&) = delete;
+
+  // Called on the planner's side after each plan is published (telemetry); set before start().
+  using PlanObserver = std::function<void(const Plan&, const PlannerInput&)>;
+  void observe(PlanObserver f) { observer_ = std::move(f); }
 
   void start();  // the thread re-plans every period from the newest input
   void stop();
@@ -59,6 +64,7 @@ class PlannerThread {
   bool have_plan_ = false;  // reader side
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> published_{0}, failed_{0}, late_{0};
+  PlanObserver observer_;
   std::thread thread_;
 };
 

@@ -168,6 +168,9 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     pin_.gait = &stand_gait_;
     plan_ = nullptr;
     plan_t0_ = -1.0;
+    v_integral_.setZero();
+    v_filtered_.setZero();
+    v_ramped_.setZero();
     next_submit_s_ = now_s;
     planned_stance_ = {true, true, true, true};
     touch_down_s_.fill(-1e9);
@@ -187,6 +190,32 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     pin_.next = nullptr;
   } else {
     pin_.next = want == pin_.gait ? nullptr : want;
+  }
+
+  // The velocity integral: only while a gait that moves is running and the operator asks.
+  {
+    const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
+    const double yaw = std::atan2(x.y(), x.x());
+    const Eigen::Vector3d& v = est_.estimate().v_WB;
+    const Eigen::Vector3d omega_W = ein_.q_WB * est_.estimate().omega_B;
+    const Eigen::Vector3d v_h(std::cos(yaw) * v.x() + std::sin(yaw) * v.y(), -std::sin(yaw) * v.x() + std::cos(yaw) * v.y(),
+                              omega_W.z());
+    v_filtered_ += std::min(1.0, dt / opt_.velocity_filter) * (v_h - v_filtered_);
+    bool moving = mode == Mode::kLocomotion && pin_.stance_lead <= 0 && pin_.next == nullptr;
+    bool swings = false;
+    for (bool sw : pin_.gait->swings) swings = swings || sw;
+    moving = moving && swings;
+    const Eigen::Vector3d asked = moving ? Eigen::Vector3d(op_vx_, op_vy_, op_yaw_rate_) : Eigen::Vector3d::Zero();
+    const double step = opt_.command_acceleration * dt;
+    v_ramped_ += (asked - v_ramped_).cwiseMax(-step).cwiseMin(step);
+    if (moving && (asked - v_ramped_).isZero(1e-9)) {
+      const Eigen::Vector3d e = v_ramped_ - v_filtered_;
+      for (int i = 0; i < 3; ++i)
+        if (std::abs(e[i]) < opt_.velocity_integral_band) v_integral_[i] += opt_.velocity_integral_gain * dt * e[i];
+      v_integral_ = v_integral_.cwiseMax(-opt_.velocity_integral_limit).cwiseMin(opt_.velocity_integral_limit);
+    } else {
+      v_integral_ *= std::max(0.0, 1.0 - dt / 0.2);  // fades when the walk stops or changes gait
+    }
   }
 
   const planning::Plan* p = planner_->latest();
@@ -257,8 +286,9 @@ void Controller::submitPlannerInput(double now_s, Mode mode) {
     pin_.feet[f].z() -= robot_.config.foot_radius;  // the contact point
   }
   const bool go = mode == Mode::kLocomotion;
-  pin_.v_ref = go ? Eigen::Vector2d(op_vx_, op_vy_) : Eigen::Vector2d::Zero();
-  pin_.yaw_rate = go ? op_yaw_rate_ : 0.0;
+  const Eigen::Vector3d v_ref = go ? Eigen::Vector3d(v_ramped_ + v_integral_) : Eigen::Vector3d::Zero();
+  pin_.v_ref = v_ref.head<2>();
+  pin_.yaw_rate = v_ref.z();
   pin_.height = op_height_;  // CoM above the ground; 0 = nominal
   planner_->submit(pin_);
 }
@@ -302,6 +332,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   // Roll and pitch from the gravity direction in the base frame (no Euler wrap-around).
   const Eigen::Vector3d z_B = ein_.q_WB.conjugate() * Eigen::Vector3d::UnitZ();
   sin_.time = now_s;
+  sin_.imu_missed = r.imu_missed;
   sin_.roll = std::atan2(z_B.y(), z_B.z());
   sin_.pitch = -std::asin(std::clamp(z_B.x(), -1.0, 1.0));
   sin_.estimator_diverged = est_.estimate().diverged && last_mode_ != Mode::kPassive;

@@ -44,6 +44,17 @@ struct ControllerOptions {
   double replan_period = 0.05;   // s, τ: the state goes to the planner this often in LOCOMOTION
   double load_ramp = 0.04;       // s over which a foot is loaded after touch-down and unloaded before lift-off
   double plan_max_age = 0.3;     // s: an older plan is not tracked (the feet hold where they are)
+  // The command to the planner has an integral of the velocity error (heading frame v_x, v_y,
+  // yaw rate) added: each re-plan starts from the measured state, and without it a trot settles
+  // at about 80 % of the speed asked for.
+  // The operator's velocity reaches the planner through an acceleration limit; the integral runs
+  // only once the ramp is done and, per axis, while the error is below integral_band (it is
+  // there for the steady-state deficit, not for transients: no wind-up).
+  double velocity_integral_gain = 0.6;   // 1/s
+  double velocity_integral_band = 0.35;  // m/s, rad/s
+  double velocity_integral_limit = 0.3;  // m/s, rad/s
+  double command_acceleration = 1.0;     // m/s², rad/s² of the ramp
+  double velocity_filter = 0.3;         // s, time constant of the measured velocity's low-pass
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
@@ -136,6 +147,8 @@ class Controller {
   std::array<bool, 4> planned_stance_{};
   std::array<double, 4> touch_down_s_{};
   Eigen::Vector3d p_BC_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero(), v_integral_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_ramped_ = Eigen::Vector3d::Zero();  // the operator's command, acceleration-limited
 };
 
 }  // namespace pronk::runtime

@@ -59,6 +59,11 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
         return mode_;
       }
     }
+    // Without the IMU the orientation is unknown within a few periods: stop.
+    if (in.imu_missed >= limits_.imu_missed) {
+      go(Mode::kDamping, in.time, "IMU lost: no sample");
+      return mode_;
+    }
     for (int k = 0; in.q_j != nullptr && k < in.joints; ++k) {
       const double q = in.q_j[k];
       if (!std::isfinite(q) || q < in.q_min[k] - limits_.joint_margin || q > in.q_max[k] + limits_.joint_margin) {

@@ -5,7 +5,7 @@
 //      └──reset── DAMPING ◀── any fault, from any active state
 //      └──reset── E_STOP  ◀── operator e-stop, from any state; latched until reset
 //
-// Faults: a motor that missed K replies in a row, a joint beyond its limits, base roll or pitch
+// Faults: a motor that missed K replies in a row, the IMU silent, a joint beyond its limits, base roll or pitch
 // beyond limits, estimator divergence, a loop stalled past the drivers' watchdog (they went
 // limp). In LOCOMOTION, where the robot moves on the operator's word, a command timeout stops
 // the walk (back to STAND). Every transition carries its reason; the last ones are kept in a
@@ -22,6 +22,7 @@ const char* modeName(Mode m);
 
 struct SafetyLimits {
   int missed_replies = 3;        // K: a motor silent this many periods in a row is lost
+  int imu_missed = 10;           // periods in a row without an IMU sample: the IMU is lost
   double max_roll = 0.7;         // rad
   double max_pitch = 0.7;        // rad
   double joint_margin = 0.02;    // rad beyond the config's limits before it is a fault
@@ -31,6 +32,7 @@ struct SafetyLimits {
 struct SafetyInputs {
   double time = 0.0;                    // s, controller clock
   const int* missed_replies = nullptr;  // per motor, consecutive periods without a reply
+  int imu_missed = 0;                   // consecutive periods without an IMU sample
   const double* q_j = nullptr;          // joint angles, config order
   const double* q_min = nullptr;        // joint limits, config order
   const double* q_max = nullptr;

@@ -121,6 +121,23 @@ TEST(Safety, AMotorIsLostAfterKMissedRepliesNotBefore) {
   EXPECT_EQ(s.transition(0).detail, 2);
 }
 
+TEST(Safety, ALostImuStopsEveryPoweredModeButNotPassive) {
+  SafetyMonitor passive;
+  Bench p;
+  p.in.imu_missed = 100;
+  EXPECT_EQ(p.step(passive), Mode::kPassive) << "nothing is powered";
+  for (Mode start : {Mode::kStandUp, Mode::kStand, Mode::kLocomotion}) {
+    SafetyMonitor s;
+    Bench b;
+    driveTo(s, b, start);
+    b.in.imu_missed = 9;
+    EXPECT_EQ(b.step(s), start) << "nine periods are tolerated";
+    b.in.imu_missed = 10;
+    EXPECT_EQ(b.step(s), Mode::kDamping);
+    EXPECT_STREQ(s.transition(0).reason, "IMU lost: no sample");
+  }
+}
+
 TEST(Safety, ACommandTimeoutOnlyMattersWhileWalking) {
   SafetyMonitor s;
   Bench b;
