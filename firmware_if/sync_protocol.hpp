@@ -3,6 +3,9 @@
 // answers with that period's state. id 0x07F, 6 bytes little-endian: the period counter (u32) and
 // the number of frames the controller sent this period before the SYNC, on all buses (u16), so
 // the emulator waits for every one of them whatever order the buses deliver in.
+// The emulator ends its answer with DONE (id 0x07E, 4 bytes: the period counter it simulated),
+// after the replies and the IMU sample, so that the controller knows the period's answer is
+// complete even when the IMU is silent (a fault under test) and never waits out its timeout.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +21,20 @@ struct Sync {
   std::uint32_t period = 0;
   std::uint16_t frames = 0;
 };
+
+inline constexpr std::uint32_t kDoneId = 0x07E;
+
+inline CanFrame encodeDone(std::uint32_t period) {
+  CanFrame f;
+  f.id = kDoneId;
+  f.len = 4;
+  for (int i = 0; i < 4; ++i) f.data[i] = static_cast<std::uint8_t>(period >> (8 * i));
+  return f;
+}
+
+inline bool isDone(const CanFrame& f) {
+  return f.id == kDoneId && !f.extended && !f.remote && f.len == 4;
+}
 
 inline CanFrame encode(const Sync& s) {
   CanFrame f;

@@ -317,6 +317,8 @@ void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
     if (drivers_[k].replyDue()) sendReply(drivers_[k], k);
   }
   sendImu();
+  // Lockstep plumbing, not a device's frame: sent whatever the faults, so the controller's period ends.
+  buses_[imu_slot_]->send(can::sync::encodeDone(static_cast<std::uint32_t>(periods_)));
   if (periods_ % static_cast<std::uint64_t>(std::max(1, options_.ground_truth_decimation)) == 0) publishGroundTruth();
 }
 

@@ -23,7 +23,7 @@ SCENARIOS = os.path.join(ROOT, "config", "scenarios")
 MOTION_KEYS = {"vx", "vy", "yaw_rate", "height", "gait"}
 COMMAND_KEYS = {"at", "mode"} | MOTION_KEYS
 MODES = {"keep": 0, "stand": 1, "walk": 2, "reset": 3}
-CRITERIA = {"no_fall", "velocity_rms", "yaw_rate_rms", "min_distance", "top_speed", "final_mode", "mode_reached",
+CRITERIA = {"hard_stop_speed", "no_fall", "velocity_rms", "yaw_rate_rms", "min_distance", "top_speed", "final_mode", "mode_reached",
             "max_tilt", "joint_limit_violation", "estimator_velocity_rms", "max_deadline_misses", "min_height",
             "no_mode"}
 
@@ -64,6 +64,8 @@ def load_scenario(path):
         if "mode" in c and c["mode"] not in MODES:
             raise ScenarioError(f"{path}: commands: mode must be one of {sorted(MODES)}")
         last = c["at"]
+    if "ci" in s and not (isinstance(s["ci"], list) and set(s["ci"]) <= set(s["robots"])):
+        raise ScenarioError(f"{path}: ci: a list of the scenario's robots")
     for k in s["criteria"]:
         if k not in CRITERIA:
             raise ScenarioError(f"{path}: criteria: unknown '{k}'")
@@ -127,8 +129,13 @@ def robot_facts(robot):
     mass = sum(float(m.get("value")) for m in urdf.iter("mass"))
     names = [j for leg in cfg["legs"] for j in leg["joints"]]
     limits = [cfg["joint_limits"][n]["position"] for n in names]
+    hard = {}
+    for j in urdf.iter("joint"):
+        lim = j.find("limit")
+        if lim is not None and j.get("name") in names:
+            hard[j.get("name")] = (float(lim.get("lower")), float(lim.get("upper")))
     return {"config": cfg_path, "mass": mass, "base_height": cfg["nominal_stance"]["base_height"],
-            "joints": names, "limits": limits}
+            "joints": names, "limits": limits, "hard_limits": [hard[n] for n in names]}
 
 
 # -------------------------------------------------------------------------------------------- run
@@ -360,6 +367,8 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
             mo = timeline[k - 1][2]
             cmd[i] = (mo["vx"], mo["vy"], mo["yaw_rate"]) if walking else (0, 0, 0)
         judged[i] = walking and gait not in ("", "stand") and ti >= last_change + settle
+    stop_times = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
+    judged &= t < min(stop_times + [float(s["duration"])])
     window = crit.get("velocity_rms", {}).get("from") if isinstance(crit.get("velocity_rms"), dict) else None
     if window is not None:
         judged &= t >= float(window)
@@ -400,8 +409,20 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     q = np.array([g.q for g in rec.truth])
     lo = np.array([l[0] for l in facts["limits"]])
     hi = np.array([l[1] for l in facts["limits"]])
-    excess = np.maximum(q - hi, lo - q).max(axis=1)
+    # A joint whose driver the scenario kills is limp and cannot be held: it is left out.
+    dead = set(((s.get("world_overrides") or {}).get("faults") or {}).get("silent_joints", []))
+    keep = [j for j, n in enumerate(facts["joints"]) if n not in dead]
+    excess = np.maximum(q - hi, lo - q)[:, keep].max(axis=1)
     m["joint_limit_violation"] = float(max(0.0, excess.max()))
+    m["joints_left_out"] = sorted(dead)
+    # How hard the powered joints reach the hardware's stops (the URDF's limits): the fastest
+    # joint speed within 0.05 rad of a stop. A robot let down gently reaches them slowly or not at all.
+    qd_all = np.array([g.qd for g in rec.truth])
+    hlo = np.array([l[0] for l in facts["hard_limits"]])
+    hhi = np.array([l[1] for l in facts["hard_limits"]])
+    near = (np.minimum(q - hlo, hhi - q) < 0.05)[:, keep]
+    speeds = np.abs(qd_all[:, keep])[near]
+    m["hard_stop_speed"] = float(speeds.max()) if speeds.size else 0.0
 
     # Cost of transport: positive mechanical power of the joints over weight × distance walked.
     tau = np.array([g.tau for g in rec.truth])
@@ -462,6 +483,9 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     if "joint_limit_violation" in crit:
         check("joint_limit_violation", m["joint_limit_violation"] <= crit["joint_limit_violation"],
               f"{m['joint_limit_violation']:.3f} rad")
+    if "hard_stop_speed" in crit:
+        check("hard_stop_speed", m["hard_stop_speed"] <= crit["hard_stop_speed"],
+              f"{m['hard_stop_speed']:.2f} rad/s within 0.05 rad of a hard stop")
     if "estimator_velocity_rms" in crit:
         v = m.get("estimator_velocity_rms")
         check("estimator_velocity_rms", v is not None and v <= crit["estimator_velocity_rms"], f"{v} m/s")
@@ -627,6 +651,8 @@ def main():
         for s in scenarios:
             for robot in s["robots"]:
                 if a.robot and robot not in a.robot:
+                    continue
+                if a.ci and robot not in s["ci"]:
                     continue
                 rep = run_one(s, robot, a, index)
                 index += 1

@@ -15,4 +15,4 @@ criteria:
   max_tilt: 0.4
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
-ci: true
+ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci)

@@ -15,7 +15,7 @@
 namespace pronk::runtime {
 
 struct CommandLimits {
-  double v_x = 1.0, v_y = 0.5, yaw_rate = 1.0;  // |·| ≤, m/s and rad/s
+  double v_x = 2.0, v_y = 0.6, yaw_rate = 1.2;  // |·| ≤, m/s and rad/s
   double height_min = 0.3, height_max = 0.55;   // m, when not 0 (nominal)
   double max_age = 0.25;                        // s between sending and receipt
   double max_future = 0.05;                     // s a sender's clock may run ahead

@@ -70,6 +70,10 @@ void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
 }
 
 void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
+  if (slot == imu_slot_ && lockstep_ && can::sync::isDone(f)) {
+    done_ = true;
+    return;
+  }
   if (slot == imu_slot_ && assembler_.add(f)) {
     if (auto s = assembler_.take()) {
       r_.imu = *s;
@@ -103,6 +107,7 @@ bool RobotIo::collect(std::int64_t deadline_ns) {
   sent_ = 0;
   std::fill(r_.answered.begin(), r_.answered.end(), 0);
   r_.imu_fresh = false;
+  done_ = false;
   auto all = [&] {
     return r_.imu_fresh && std::all_of(r_.answered.begin(), r_.answered.end(), [](std::uint8_t a) { return a; });
   };
@@ -113,12 +118,12 @@ bool RobotIo::collect(std::int64_t deadline_ns) {
       while (buses_[s]->receive(f, 0)) handle(s, f);
     if (all()) break;
     const std::int64_t now = can::monotonicNs();
-    // In lockstep the emulator sends the IMU sample after every reply of the period: once it is
-    // here, a reply still missing is lost (a dead driver), not late. A few ms for the other
-    // buses' sockets, then the period goes on without it.
-    if (lockstep_ && r_.imu_fresh && !grace) {
+    // In lockstep the emulator sends the IMU sample and then DONE after every reply of the
+    // period: once either is here, a reply still missing is lost (a dead driver), not late. A few
+    // ms for the other buses' sockets, then the period goes on without it.
+    if (lockstep_ && (r_.imu_fresh || done_) && !grace) {
       grace = true;
-      deadline_ns = std::min(deadline_ns, now + 5000000);
+      deadline_ns = std::min(deadline_ns, now + 2000000);
     }
     if (now >= deadline_ns) break;
     const std::int64_t wait = std::min<std::int64_t>(deadline_ns - now, 1000000000);

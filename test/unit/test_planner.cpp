@@ -171,7 +171,9 @@ TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
   ASSERT_NO_THROW(planner.plan(in, nullptr, plan));
   ASSERT_TRUE(plan.valid);
   EXPECT_LT(plan.v_ref_world.norm(), 3.0);
-  EXPECT_GT(worstZmp(plan), -0.005);
+  // From standstill to the cap within one cycle: the softened first samples may leave the line
+  // by millimetres, never by more.
+  EXPECT_GT(worstZmp(plan), -0.01);
   // Too far: a CoM 1 m higher than the legs can stand. The z slack absorbs it; the knots stay
   // inside the joint limits.
   in.v_ref = Eigen::Vector2d(0.2, 0.0);

@@ -79,7 +79,8 @@ TEST(Safety, EveryFaultFromEveryPoweredModeGoesToDamping) {
     void (*apply)(Bench&);
   };
   const FaultCase faults[] = {
-      {"motor lost: no reply", [](Bench& b) { b.missed[7] = 3; }},
+      {"motor lost: no reply", [](Bench& b) { b.missed[7] = SafetyLimits{}.missed_replies; }},
+      {"IMU lost: no sample", [](Bench& b) { b.in.imu_missed = SafetyLimits{}.imu_missed; }},
       {"joint beyond its limits", [](Bench& b) { b.q[4] = 1.05; }},
       {"base roll or pitch beyond limits", [](Bench& b) { b.in.pitch = -0.8; }},
       {"state estimator diverged", [](Bench& b) { b.in.estimator_diverged = true; }},
@@ -114,9 +115,10 @@ TEST(Safety, AMotorIsLostAfterKMissedRepliesNotBefore) {
   SafetyMonitor s(SafetyLimits{});
   Bench b;
   driveTo(s, b, Mode::kStand);
-  b.missed[2] = 2;
+  const int k = SafetyLimits{}.missed_replies;
+  b.missed[2] = k - 1;
   EXPECT_EQ(b.step(s), Mode::kStand);
-  b.missed[2] = 3;
+  b.missed[2] = k;
   EXPECT_EQ(b.step(s), Mode::kDamping);
   EXPECT_EQ(s.transition(0).detail, 2);
 }

@@ -1,0 +1,14 @@
+description: The IMU stops sending mid-trot, which must end in a safe stop (DAMPING) within a few periods.
+robots: [a30, m9]
+world: flat
+world_overrides:
+  faults: {imu_dropout_after: 7.0}
+duration: 10
+commands:
+  - {at: 0.0, mode: stand}
+  - {at: 2.3, mode: walk, gait: trot}
+  - {at: 3.0, vx: 0.4}
+criteria:
+  mode_reached: {mode: DAMPING, after: 7.0, before: 7.02, reason: "IMU lost: no sample"}
+  hard_stop_speed: 1.5      # rad/s: the powered joints do not slam into their stops
+ci: [a30]

@@ -1,0 +1,17 @@
+description: A 100 N, 0.2 s sideways push on the base while trotting at 0.4 m/s.
+robots: [a30, m9]
+world: flat
+world_overrides:
+  disturbances:
+    - {start: 8.0, duration: 0.2, force: [0, 100, 0]}
+duration: 14
+commands:
+  - {at: 0.0, mode: stand}
+  - {at: 2.3, mode: walk, gait: trot}
+  - {at: 3.0, vx: 0.4}
+criteria:
+  no_fall: true
+  max_tilt: 0.5
+  no_mode: [DAMPING, E_STOP]
+  final_mode: LOCOMOTION
+ci: [a30]

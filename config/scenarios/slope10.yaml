@@ -1,0 +1,13 @@
+description: Trotting up a 10 degree slope at 0.3 m/s (the controller assumes flat ground).
+robots: [a30, m9]
+world: slope10
+duration: 14
+commands:
+  - {at: 0.0, mode: stand}
+  - {at: 2.3, mode: walk, gait: trot}
+  - {at: 3.0, vx: 0.3}
+criteria:
+  no_fall: true
+  min_distance: 2.0
+  max_tilt: 0.5
+  no_mode: [DAMPING, E_STOP]
