@@ -165,6 +165,25 @@ add_test(NAME hil.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan
 set_tests_properties(hil.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
+# Locomotion scenarios (config/scenarios) by tools/pronk-hil: the CI subset (ci: in each file)
+# natively on the userspace bus, and a short trot over real vcan (natively or in the VM). The
+# full suite is `tools/pronk-hil --all` (label slow here).
+add_test(NAME hil.scenarios.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
+                                        ${PROJECT_SOURCE_DIR}/tools/pronk-hil --ci --out ${CMAKE_CURRENT_BINARY_DIR}/hil-ci)
+set_tests_properties(hil.scenarios.udp PROPERTIES LABELS hil TIMEOUT 1500 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+add_test(NAME hil.scenario.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/support/with-vcan
+                                        ${PROJECT_SOURCE_DIR}/tools/pronk-hil trot_short --bus vcan0 --wall-limit 1200
+                                        --out ${CMAKE_CURRENT_BINARY_DIR}/hil-vcan)
+set_tests_properties(hil.scenario.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+add_test(NAME hil.scenarios.all COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
+                                        ${PROJECT_SOURCE_DIR}/tools/pronk-hil --all --out ${CMAKE_CURRENT_BINARY_DIR}/hil-all)
+set_tests_properties(hil.scenarios.all PROPERTIES LABELS "hil;slow" TIMEOUT 3600 RUN_SERIAL ON
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+
 # bench_sim needs the userspace bus, so it runs in a namespace of its own.
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE pronk::sim pronk_test_support benchmark::benchmark)

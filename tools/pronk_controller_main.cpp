@@ -91,7 +91,7 @@ LCM: the default URL has ttl=0, so telemetry and commands stay on this machine. 
 ttl above 0) lets anything on that network read the telemetry and command the robot.
 Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or configuration.)");
   std::string robot_path, bus = "udp", clock = "realtime", lcm_url = "udpm://239.255.76.67:7667?ttl=0", gaits_path;
-  double rate = 1000.0, duration = 0.0, bring_up_timeout = 10.0, lockstep_timeout = 2.0;
+  double rate = 1000.0, duration = 0.0, command_timeout = 0.5, bring_up_timeout = 10.0, lockstep_timeout = 2.0;
   int decimation = 10, cpu = -1, priority = 80;
   bool stand = false;
   app.add_option("robot", robot_path, "robot config, e.g. config/robots/a30.yaml")->required();
@@ -108,6 +108,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_option("--priority", priority, "SCHED_FIFO priority")->capture_default_str();
   app.add_option("--bring-up-timeout", bring_up_timeout, "s to wait for every motor")->capture_default_str();
   app.add_option("--lockstep-timeout", lockstep_timeout, "lockstep: wall s to wait for a period's replies")
+      ->capture_default_str();
+  app.add_option("--command-timeout", command_timeout,
+                 "s without an operator command before a walk stops (lockstep test harnesses whose commands come on "
+                 "the wall clock may need more)")
       ->capture_default_str();
   app.add_flag("--stand", stand, "stand up at start (as if the operator asked)");
   CLI11_PARSE(app, argc, argv);
@@ -129,8 +133,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     std::unique_ptr<planning::GaitLibrary> gaits;
     std::unique_ptr<planning::Planner> planner;
     std::unique_ptr<planning::PlannerThread> planner_thread;
+    if (!(command_timeout >= 0.05 && command_timeout <= 10)) throw InputError("--command-timeout", "must be 0.05..10 s");
     ControllerOptions opt;
     opt.rate = rate;
+    opt.safety.command_timeout = command_timeout;
     if (!gaits_path.empty()) {
       std::vector<std::string> legs;
       for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);

@@ -140,26 +140,49 @@ def robot_facts(robot):
 
 # -------------------------------------------------------------------------------------------- run
 class Recorder:
+    """The run's LCM traffic: lcm-logger (C, never falls behind) writes the log; this process
+    follows only the controller's state live, for the simulated clock the commands go by, and
+    reads everything back from the log when the run is over."""
+
     def __init__(self, url, log_path):
         self.lc = lcm.LCM(url)
-        self.log = lcm.EventLog(log_path, "w", overwrite=True)
+        self.log_path = log_path
+        self.logger = subprocess.Popen(["lcm-logger", "-q", "--lcm-url=" + url, "-f", log_path, "--force"],
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                       preexec_fn=_die_with_parent)
         self.truth, self.state, self.events = [], [], []
         self.sim_time = 0.0
-        self.lc.subscribe(".*", self.on_message)
+        self.live_states = 0
+        self.lc.subscribe("PRONK_STATE", self.on_state)
 
-    def on_message(self, channel, data):
-        self.log.write_event(int(time.time() * 1e6), channel, data)
+    def on_state(self, channel, data):
         try:
-            if channel == "PRONK_GROUND_TRUTH":
-                g = ground_truth_t.decode(data)
-                self.truth.append(g)
-                self.sim_time = g.utime * 1e-6
-            elif channel == "PRONK_STATE":
-                self.state.append(controller_state_t.decode(data))
-            elif channel == "PRONK_SAFETY":
-                self.events.append(safety_event_t.decode(data))
-        except ValueError as e:
-            print(f"pronk-hil: skipped a malformed {channel} message: {e}", file=sys.stderr)
+            self.sim_time = controller_state_t.decode(data).utime * 1e-6
+            self.live_states += 1
+        except ValueError:
+            pass
+
+    def finish(self):
+        time.sleep(0.3)  # the last messages in flight
+        self.logger.send_signal(signal.SIGINT)
+        try:
+            self.logger.wait(10)
+        except subprocess.TimeoutExpired:
+            self.logger.kill()
+        decoders = {"PRONK_GROUND_TRUTH": (ground_truth_t, self.truth), "PRONK_STATE": (controller_state_t, self.state),
+                    "PRONK_SAFETY": (safety_event_t, self.events)}
+        try:
+            log = lcm.EventLog(self.log_path, "r")
+        except OSError as e:
+            raise ScenarioError(f"{self.log_path}: {e}")
+        for ev in log:
+            d = decoders.get(ev.channel)
+            if d is None:
+                continue
+            try:
+                d[1].append(d[0].decode(ev.data))
+            except ValueError as e:
+                print(f"pronk-hil: skipped a malformed {ev.channel} message: {e}", file=sys.stderr)
 
 
 def spawn(argv, log_path):
@@ -206,18 +229,22 @@ def run_one(s, robot, args, index):
     os.makedirs(out_dir, exist_ok=True)
     facts = robot_facts(robot)
     world = merged_world(s, out_dir)
-    port = args.lcm_port + index
-    url = f"udpm://239.255.76.67:{port}?ttl=0"
+    url = args.lcm_url or f"udpm://239.255.76.67:{args.lcm_port + index}?ttl=0"
     bus = args.bus
     if bus == "udp":
         bus = f"udp:239.74.164.{1 + index % 200}:{44000 + index}"
     tools = os.path.join(args.build, "tools")
+    print(f"pronk-hil: {s['name']} on {robot}: {args.bus}, {args.clock}, LCM {url}, reports in {out_dir}", flush=True)
     rec = Recorder(url, os.path.join(out_dir, "log.lcm"))
     emu_argv = [os.path.join(tools, "pronk-emulator"), facts["config"], "--world", world, "--bus", bus, "--clock",
                 args.clock, "--lcm", url, "--ground-truth-every", "5", "--idle-timeout", "60"]
     ctl_argv = [os.path.join(tools, "pronk-controller"), facts["config"], "--bus", bus, "--clock", args.clock,
                 "--lcm", url, "--decimation", "5", "--duration", str(s["duration"]), "--lockstep-timeout", "60",
                 "--gaits", os.path.join(ROOT, "config", "gaits.yaml")]
+    if args.clock == "lockstep":
+        # The commands come on the wall clock into a controller on the simulated one, which runs
+        # faster than real time here: a hiccup of this process must not read as a lost operator.
+        ctl_argv += ["--command-timeout", "2.0"]
     emu, emu_log = spawn(emu_argv, os.path.join(out_dir, "emulator.log"))
     ctl = None
     summary = ""
@@ -240,7 +267,7 @@ def run_one(s, robot, args, index):
                 break
             if time.monotonic() - wall0 > wall_limit:
                 raise ScenarioError(f"wall-clock limit of {wall_limit:.0f} s reached at simulated {rec.sim_time:.2f} s")
-            if not rec.state:
+            if not rec.live_states:
                 continue  # the controller is not up yet
             t = rec.sim_time
             current = None
@@ -267,8 +294,6 @@ def run_one(s, robot, args, index):
                 if fresh_mode:
                     sent_modes.add(k)
                 next_send = now + 0.03
-        for _ in range(40):
-            rec.lc.handle_timeout(10)
     finally:
         for p in (ctl, emu):
             if p is not None and p.poll() is None:
@@ -278,6 +303,7 @@ def run_one(s, robot, args, index):
                 except subprocess.TimeoutExpired:
                     p.kill()
         emu_log.close()
+        rec.finish()
         if ctl is not None:
             with open(os.path.join(out_dir, "controller.log"), "a") as f:
                 f.write(summary)
@@ -626,7 +652,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "hil"), help="report folder")
     ap.add_argument("--build", default=os.environ.get("PRONK_BUILD_DIR", os.path.join(ROOT, "build", "release")))
     ap.add_argument("--plots", action="store_true", help="velocity, footholds/ZMP, torques and timing PNGs")
-    ap.add_argument("--lcm-port", type=int, default=7720)
+    ap.add_argument("--lcm-port", type=int, default=7720, help="runs use LCM on ports from this one up (ttl=0)")
+    ap.add_argument("--lcm-url", help="one LCM URL for every run instead, e.g. the default one lcm-spy listens on")
     ap.add_argument("--wall-limit", type=float, default=0, help="wall s per run (0: 120 + 40 × duration)")
     ap.add_argument("--list", action="store_true")
     a = ap.parse_args()

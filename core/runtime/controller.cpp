@@ -43,6 +43,8 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
   kp_up_ = opt_.stand_up_kp > 0 ? opt_.stand_up_kp : effort / 3.0 / 0.1;
   kd_up_ = opt_.stand_up_kd > 0 ? opt_.stand_up_kd : kp_up_ / 40.0;
   kd_damp_ = opt_.damping_kd > 0 ? opt_.damping_kd : kp_up_ / 20.0;
+  knot_q_ = Eigen::VectorXd::Zero(nj);
+  knot_q_next_ = Eigen::VectorXd::Zero(nj);
   ein_.q_j = Eigen::VectorXd::Zero(nj);
   ein_.qd_j = Eigen::VectorXd::Zero(nj);
   sin_.joints = nj;
@@ -268,6 +270,21 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     }
   }
   controlStand();
+  if (rec_.wbc_status == static_cast<int>(wbc::QpStatus::kFailed)) return;
+  // Swing legs: the joint PD on the plan's IK targets.
+  if (p->jointTargets(t, knot_q_) && p->jointTargets(t + dt, knot_q_next_)) {
+    for (int f = 0; f < 4; ++f) {
+      if (ref_.stance[f]) continue;
+      for (int j : robot_.config.legs[f].joints) {
+        wbc::JointCommand& jc = cmd_[static_cast<std::size_t>(j)];
+        const double effort = robot_.config.joint_limits[static_cast<std::size_t>(j)].effort;
+        jc.q_des = knot_q_[j];
+        jc.qd_des = (knot_q_next_[j] - knot_q_[j]) / dt;
+        jc.kp = opt_.swing_joint_kp * effort;
+        jc.kd = opt_.swing_joint_kd * effort;
+      }
+    }
+  }
 }
 
 // The state this tick (the WBC's kinematics at the estimate) and the command, to the planner.

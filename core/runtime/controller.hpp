@@ -54,6 +54,11 @@ struct ControllerOptions {
   double velocity_integral_band = 0.35;  // m/s, rad/s
   double velocity_integral_limit = 0.3;  // m/s, rad/s
   double command_acceleration = 1.0;     // m/s², rad/s² of the ramp
+  // Swing legs: the drivers' PD follows the plan's joint targets (its IK of the swing), so a leg
+  // in the air keeps a sane posture whatever the task-space tracking does; kp per N·m of the
+  // joint's torque limit.
+  double swing_joint_kp = 1.0;  // 1/rad: kp = this × effort
+  double swing_joint_kd = 0.05;  // s/rad: kd = this × effort
   double velocity_filter = 0.3;         // s, time constant of the measured velocity's low-pass
   SafetyLimits safety;
   wbc::WbcGains wbc;
@@ -146,6 +151,7 @@ class Controller {
   double op_vx_ = 0.0, op_vy_ = 0.0, op_yaw_rate_ = 0.0, op_height_ = 0.0;
   std::array<bool, 4> planned_stance_{};
   std::array<double, 4> touch_down_s_{};
+  Eigen::VectorXd knot_q_, knot_q_next_;  // the plan's joint targets now and a period later
   Eigen::Vector3d p_BC_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero(), v_integral_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_ramped_ = Eigen::Vector3d::Zero();  // the operator's command, acceleration-limited
