@@ -120,7 +120,7 @@ set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TI
 
 # The controller's periodic path beside an in-process emulator: no allocation after start-up.
 add_executable(test_controller_loop bus/test_controller_loop.cpp support/alloc_counter.cpp)
-target_link_libraries(test_controller_loop PRIVATE pronk::runtime pronk::sim pronk_test_support GTest::gtest_main)
+target_link_libraries(test_controller_loop PRIVATE pronk::runtime pronk::planning pronk::sim pronk_test_support GTest::gtest_main)
 pronk_target_warnings(test_controller_loop)
 add_test(NAME controller_loop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_controller_loop>)
 set_tests_properties(controller_loop PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT "${PRONK_TEST_ENV}")

@@ -208,7 +208,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       // the state this tick reads (one period per SYNC), so both processes tell the same time.
       const double now_s =
           lockstep ? static_cast<double>(io.stats().periods + 1) / rate : static_cast<double>(wake - t0) * 1e-9;
-      if (telemetry.takeCommand(rc)) {
+      while (telemetry.takeCommand(rc)) {
         if (rc.accepted) controller.command(rc.command, now_s);
         if (rc.estop) controller.estop();
       }

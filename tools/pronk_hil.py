@@ -425,7 +425,17 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     stops = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
     up = (t > 3.0) & (t < (stops[0] if stops else 1e9))
     tipped = (np.abs(rp[:, 0]) > 1.0) | (np.abs(rp[:, 1]) > 1.0)
-    sunk = height < 0.5 * facts["base_height"]
+    # Sunk: below half the nominal height for half a second on end (a hard landing that
+    # recovers is not a fall).
+    low = up & (height < 0.5 * facts["base_height"])
+    sunk = np.zeros(len(t), dtype=bool)
+    start = None
+    for i in range(len(t)):
+        if low[i]:
+            start = t[i] if start is None else start
+            sunk[i] = t[i] - start >= 0.5
+        else:
+            start = None
     fall_idx = np.where(up & (tipped | sunk))[0]
     m["falls"] = 0 if len(fall_idx) == 0 else 1
     m["fall_time"] = float(t[fall_idx[0]]) if len(fall_idx) else None

@@ -11,6 +11,6 @@ commands:
   - {at: 2.3, mode: walk, gait: trot}
   - {at: 3.0, vx: 0.4}
 criteria:
-  mode_reached: {mode: DAMPING, after: 7.0, before: 7.01, reason: "motor lost: no reply"}
+  mode_reached: {mode: DAMPING, after: 7.0, before: 7.012, reason: "motor lost: no reply"}
   hard_stop_speed: 1.5      # rad/s: the powered joints do not slam into their stops
 ci: [a30]

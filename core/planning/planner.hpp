@@ -23,7 +23,7 @@ struct PlannerConfig {
   double horizon_cycles = 1.0;   // horizon = this many cycles of the current gait
   double max_segment = 0.15;     // s, longest CoM spline segment
   double swing_height = 0.08;    // m
-  double pendulum_gain = 1.0;    // k of the inverted-pendulum foothold term
+  double pendulum_gain = 2.0;    // k of the inverted-pendulum foothold term (its weight is 2 of 4.5 in the QP)
   double speed_margin = 0.8;     // v_ref is capped at this fraction of what the legs can reach
   double knot_interval = 0.025;  // s, spacing of the joint-target knots; ≤ 0: none
   double foothold_freeze = 0.6;  // fraction of a swing after which its foothold no longer moves

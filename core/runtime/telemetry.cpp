@@ -36,12 +36,12 @@ void Telemetry::onCommand(const lcm::ReceiveBuffer*, const std::string&, const p
   bool estop = false;
   const bool ok = validator_.validate(*m, wallMicros(), c, estop);
   if (!ok && !estop) return;
-  ReceivedCommand& slot = commands_.writeSlot();
-  slot.command = ok ? c : OperatorCommand{};
-  slot.accepted = ok;
-  slot.estop = estop;
-  slot.serial = ++serial_;
-  commands_.publish();
+  ReceivedCommand rc;
+  rc.command = ok ? c : OperatorCommand{};
+  rc.accepted = ok;
+  rc.estop = estop;
+  rc.serial = ++serial_;
+  commands_.push(rc);  // full (the loop stopped taking them): dropped and counted
 }
 
 Telemetry::~Telemetry() {
@@ -65,12 +65,7 @@ void Telemetry::stop() {
 }
 
 bool Telemetry::takeCommand(ReceivedCommand& out) {
-  if (!commands_.update()) return false;
-  const ReceivedCommand& c = commands_.read();
-  if (c.serial == taken_) return false;
-  taken_ = c.serial;
-  out = c;
-  return true;
+  return commands_.pop(out);
 }
 
 void Telemetry::run() {

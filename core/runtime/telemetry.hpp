@@ -52,7 +52,7 @@ class Telemetry {
 
   // Loop side.
   void push(const TelemetryItem& item) { ring_.push(item); }
-  // The newest command since the last call, if any.
+  // The oldest command not yet taken, if any (call until false: every one, in order).
   bool takeCommand(ReceivedCommand& out);
 
   std::uint64_t dropped() const { return ring_.dropped(); }
@@ -68,8 +68,10 @@ class Telemetry {
   CommandValidator validator_;
   int decimation_;
   SpscRing<TelemetryItem, 1024> ring_;
-  TripleBuffer<ReceivedCommand> commands_;
-  std::uint64_t serial_ = 0, taken_ = 0;
+  // Every accepted command in order (a queue, not a latest-value slot): a mode request followed
+  // closely by a plain motion update must not be overwritten by it before the loop sees it.
+  SpscRing<ReceivedCommand, 32> commands_;
+  std::uint64_t serial_ = 0;
   double compute_max_ = 0.0, jitter_max_ = 0.0;
   std::int64_t count_ = 0;
   std::atomic<bool> stop_{false};

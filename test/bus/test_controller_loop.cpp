@@ -7,6 +7,7 @@
 #include <atomic>
 #include <thread>
 
+#include "core/planning/planner_thread.hpp"
 #include "core/runtime/controller.hpp"
 #include "firmware_if/can_bus.hpp"
 #include "sim/emulator.hpp"
@@ -75,6 +76,75 @@ TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
   }
   EXPECT_EQ(c.record().mode, Mode::kEStop);
   EXPECT_EQ(allocations, 0u);
+}
+
+// Walking: a trot commanded after the stand-up. The ticks allocate nothing (the planner runs
+// between them, as pronk-controller runs it in lockstep, and is not counted), the robot moves
+// forward as asked, and every tick tracks a plan no older than two re-plan intervals.
+TEST(ControllerLoop, TrottingTicksAllocateNothingAndTheRobotGoesWhereItIsSent) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  std::vector<std::string> legs;
+  for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);
+  const planning::GaitLibrary gaits = planning::loadGaits(test::sourceDir() + "/config/gaits.yaml", legs);
+  planning::Planner planner(robot);
+  planning::PlannerThread thread(planner, 0.001, 1e9);
+  sim::WorldConfig world = sim::flatWorld();
+  const std::string bus = "udp:239.74.163.2:43820";
+  Emulated emu(robot, world, bus);
+  RobotIo io(robot, bus, true);
+  ControllerOptions opt;
+  opt.stand_up_time = 1.0;
+  Controller c(robot, io, opt, &gaits, &thread);
+  std::string why;
+  ASSERT_TRUE(c.bringUp(10.0, why)) << why;
+  OperatorCommand cmd;
+  cmd.mode = CommandMode::kStand;
+  c.command(cmd, 0.0);
+  int k = 1;
+  auto tick = [&] {
+    c.tick(k * 0.001, can::monotonicNs() + 2000000000);
+    thread.step();
+    ++k;
+  };
+  for (; k < 1300;) tick();
+  ASSERT_EQ(c.record().mode, Mode::kStand);
+  cmd.mode = CommandMode::kWalk;
+  cmd.v_x = 0.3;
+  for (int g = 0; g < static_cast<int>(gaits.gaits.size()); ++g)
+    if (gaits.gaits[static_cast<std::size_t>(g)].name == "trot") cmd.gait = g;
+  ASSERT_GE(cmd.gait, 0);
+  c.command(cmd, k * 0.001);
+  cmd.mode = CommandMode::kKeep;
+  // Warm-up: the walk's first plan and first swings.
+  for (; k < 2300;) {
+    if (k % 100 == 0) c.command(cmd, k * 0.001);
+    tick();
+  }
+  const double x0 = c.estimator().estimate().p_WB.x();
+  std::size_t allocations = 0;
+  double oldest = 0.0;
+  bool swung = false;
+  for (; k < 5300;) {
+    if (k % 100 == 0) c.command(cmd, k * 0.001);
+    {
+      test::AllocationScope scope;
+      c.tick(k * 0.001, can::monotonicNs() + 2000000000);
+      allocations += scope.count();
+    }
+    thread.step();
+    ++k;
+    ASSERT_EQ(c.record().mode, Mode::kLocomotion) << "at " << k * 0.001 << " s";
+    oldest = std::max(oldest, c.record().plan_age);
+    for (bool st : c.record().planned_stance) swung |= !st;
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(swung);
+  EXPECT_LE(oldest, 2 * opt.replan_period + 0.002);
+  const double moved = c.estimator().estimate().p_WB.x() - x0;
+  EXPECT_GT(moved, 0.6) << "3 s at 0.3 m/s";
+  EXPECT_LT(moved, 1.2);
+  EXPECT_EQ(thread.stats().failed, 0u);
 }
 
 // A tick long after the last one (the process was stalled past the drivers' watchdog): DAMPING,

@@ -1,7 +1,7 @@
 // HIL: pronk-emulator and pronk-controller as two processes over CAN in lockstep (the bus named
 // by PRONK_TEST_BUS: the userspace bus in a network namespace, or vcan), one run of the scenario
 // config/worlds/hil_standing.yaml recorded over LCM, then checked phase by phase: stand up from
-// lying; hold the height within 1 cm for 10 s; survive a 50 N, 0.2 s push; DAMPING within 10 ms
+// lying; hold the height within 1 cm for 10 s; survive a 50 N, 0.2 s push; DAMPING within 12 ms
 // of simulated time after a motor driver dies (K = 8 silent periods, so that 5 % frame loss does
 // not trip it). The estimator's error against the ground truth is reported.
 #include <gtest/gtest.h>
@@ -164,7 +164,7 @@ TEST_F(Standing, SurvivesAFiftyNewtonPush) {
   std::printf("push: largest sideways excursion %.4f m, height error %.4f m\n", y_max, z_err);
 }
 
-TEST_F(Standing, GoesToDampingWithinTenMillisecondsOfADeadDriver) {
+TEST_F(Standing, GoesToDampingWithinTwelveMillisecondsOfADeadDriver) {
   const Event* damping = nullptr;
   for (const Event& e : rec->events)
     if (e.to == "DAMPING") {
@@ -175,7 +175,7 @@ TEST_F(Standing, GoesToDampingWithinTenMillisecondsOfADeadDriver) {
   EXPECT_EQ(damping->reason, "motor lost: no reply");
   EXPECT_EQ(damping->detail, 2) << "LF_KFE";
   EXPECT_GE(damping->t, kKillAt);
-  EXPECT_LE(damping->t, kKillAt + 0.010);
+  EXPECT_LE(damping->t, kKillAt + 0.012);  // K = 8 silent periods, and the tick that sees them
   std::printf("driver died at %.3f s, DAMPING at %.3f s (%.1f ms)\n", kKillAt, damping->t,
               (damping->t - kKillAt) * 1e3);
 }

@@ -82,9 +82,10 @@ TEST(ContactSchedule, FollowsTheGaitAndMergesShortPhases) {
     }
   }
   // A trot's two swing phases per cycle, each half the cycle.
-  const auto trot = contactSchedule(gait("trot"), 0.0, 0.6);
+  const double cycle = gait("trot").cycle;
+  const auto trot = contactSchedule(gait("trot"), 0.0, cycle);
   ASSERT_EQ(trot.size(), 2u);
-  EXPECT_NEAR(trot[0].end, 0.3, 1e-12);
+  EXPECT_NEAR(trot[0].end, cycle / 2, 1e-12);
 }
 
 // A trot whose pairs overlap by 0.07 of a 0.6 s cycle: 42 ms of four-foot stance, shorter than

@@ -2,6 +2,8 @@
 // kinematics, and the planner thread's hand-off.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <Eigen/Geometry>
 #include <chrono>
 #include <random>
@@ -195,6 +197,53 @@ TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
 
 // Re-planning every 50 ms from the plan's own prediction (perfect tracking) through a gait
 // change: the CoM, foot and joint references continue without a jump at every hand-over.
+// The lift-off times the controller ramps loads by, against the schedule read independently.
+TEST(Planner, NextLiftOffIsWhereTheScheduleFirstHasTheLegUp) {
+  Planner planner(robot());
+  const PlannerInput in = standingInput(robot(), gait("trot"));
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    for (double t = 0.0; t < plan.duration(); t += 0.013) {
+      double expected = std::numeric_limits<double>::infinity();
+      for (double u = t; u < plan.duration() + 1.0; u += 1e-4)
+        if (!plan.inStance(leg, u)) {
+          expected = u;
+          break;
+        }
+      if (!std::isfinite(expected)) {
+        EXPECT_FALSE(std::isfinite(plan.nextLiftOff(leg, t)));
+      } else {
+        EXPECT_NEAR(plan.nextLiftOff(leg, t), expected, 2e-4) << leg << " at " << t;
+      }
+    }
+  }
+}
+
+// The gait clock: phase advances by dt / cycle; a requested gait starts after the transition's
+// full stance, from phase 0, whatever the step size.
+TEST(Planner, TheGaitClockAdvancesAndSwitchesAtTheCycleEnd) {
+  for (double dt : {0.001, 0.013, 0.05}) {
+    PlannerInput in;
+    in.gait = &gait("trot");
+    in.next = &gait("static_walk");
+    in.phase = 0.9;
+    double t = 0.0;
+    const double end = (1.0 - 0.9) * gait("trot").cycle;
+    const double pause = transitionPause(gait("trot"), gait("static_walk"));
+    while (in.gait == &gait("trot")) {
+      advanceGaitClock(in, dt);
+      t += dt;
+    }
+    EXPECT_GE(t, end - 1e-9);
+    EXPECT_LT(t, end + dt + 1e-9);
+    // Time since the cycle end is in the pause or, past it, in the new gait's phase.
+    EXPECT_NEAR(pause - in.stance_lead + in.phase * gait("static_walk").cycle, t - end, 1e-9) << dt;
+    EXPECT_EQ(in.next, nullptr);
+  }
+}
+
 TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   Planner planner(robot());
   PlannerInput in = standingInput(robot(), gait("trot"));
