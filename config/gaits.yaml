@@ -4,7 +4,7 @@
 # A gait starts at phase 0 after a transition's full stance, so phase 0 is never a flight.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
-  static_walk:  {cycle: 2.4,  legs: {LH: [0.00, 0.20], LF: [0.25, 0.45], RH: [0.50, 0.70], RF: [0.75, 0.95]}}
+  static_walk:  {cycle: 1.6,  legs: {LH: [0.00, 0.20], LF: [0.25, 0.45], RH: [0.50, 0.70], RF: [0.75, 0.95]}}
   walking_trot: {cycle: 0.8,  legs: {LF: [0.00, 0.35], RH: [0.00, 0.35], RF: [0.50, 0.85], LH: [0.50, 0.85]}}
   trot:         {cycle: 0.5,  legs: {LF: [0.00, 0.50], RH: [0.00, 0.50], RF: [0.50, 0.00], LH: [0.50, 0.00]}}
   flying_trot:  {cycle: 0.5,  legs: {LF: [0.10, 0.70], RH: [0.10, 0.70], RF: [0.60, 0.20], LH: [0.60, 0.20]}}

@@ -23,8 +23,22 @@ std::vector<int> footFrames(const model::Robot& robot) {
   return f;
 }
 
-// The start pose: the robot's nominal stance at the world's start position (z < 0: nominal height),
-// or lying: knees folded, hips level, resting 1 cm above the ground.
+// The terrain's height at (x, y): the highest patch there (planes everywhere, boxes over their
+// footprint).
+double terrainHeight(const WorldConfig& w, double x, double y) {
+  double h = -1e9;
+  for (const TerrainPatch& p : w.terrain) {
+    if (p.kind == TerrainPatch::Kind::kPlane) {
+      h = std::max(h, std::tan(p.slope_rad) * x);
+    } else if (std::abs(x - p.center.x()) <= 0.5 * p.size.x() && std::abs(y - p.center.y()) <= 0.5 * p.size.y()) {
+      h = std::max(h, p.center.z() + 0.5 * p.size.z());
+    }
+  }
+  return h > -1e9 ? h : 0.0;
+}
+
+// The start pose: the robot's nominal stance at the world's start position (z < 0: the nominal
+// height above the terrain there), or lying: knees folded, hips level, resting 1 cm above the ground.
 Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig& w) {
   const model::Model& m = robot.model;
   Eigen::VectorXd q = robot.nominalConfiguration();
@@ -58,7 +72,8 @@ Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig&
     }
     q[2] = 0.01 - lowest;
   } else {
-    q[2] = w.start_position.z() < 0 ? robot.config.nominal_base_height + 0.002 : w.start_position.z();
+    q[2] = w.start_position.z() < 0 ? terrainHeight(w, q[0], q[1]) + robot.config.nominal_base_height + 0.002
+                                     : w.start_position.z();
   }
   return q;
 }

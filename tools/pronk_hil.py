@@ -241,6 +241,9 @@ def run_one(s, robot, args, index):
     ctl_argv = [os.path.join(tools, "pronk-controller"), facts["config"], "--bus", bus, "--clock", args.clock,
                 "--lcm", url, "--decimation", "5", "--duration", str(s["duration"]), "--lockstep-timeout", "60",
                 "--gaits", os.path.join(ROOT, "config", "gaits.yaml")]
+    timeline0 = command_timeline(s)
+    if timeline0 and timeline0[0][0] <= 0.0 and timeline0[0][1] == "stand":
+        ctl_argv.append("--stand")  # from the first period, not when the first message arrives
     if args.clock == "lockstep":
         # The commands come on the wall clock into a controller on the simulated one, which runs
         # faster than real time here: a hiccup of this process must not read as a lost operator.

@@ -4,4 +4,4 @@ contact: {stiffness: 1.0e5, damping: 2000}
 terrain:
   - {plane: {slope_deg: 0}, friction: 0.8}
   - {box: {center: [-1.4, 0, 0.05], size: [4.0, 4.0, 0.1]}, friction: 0.8}
-start: {position: [0, 0, 0.584]}
+start: {position: [0, 0, -1]}   # z < 0: the nominal height above the platform

@@ -488,13 +488,14 @@ struct ComMotionOptimizer::Impl {
     } else {
       linearizeAt(xi);
     }
-    bool have_iterate = warm == nullptr;
+    bool have_iterate = warm == nullptr, converged = false;
+    double lin_err = 0.0;
     for (int it = 0; it < o.max_iterations; ++it) {
       info.iterations = it + 1;
       if (!solveQp(p_lin, a_lin)) return info;
       Eigen::VectorXd xi_new = xiOf(y_qp);
       // How far the linearization was from the constraint at the new point.
-      double lin_err = 0.0;
+      lin_err = 0.0;
       int r = static_cast<int>(Glin.rows());
       {
         Eigen::VectorXd lin = CI * y_qp + ci0;  // ≥ 0 rows; the ZMP part is −(linearized row)
@@ -513,10 +514,14 @@ struct ComMotionOptimizer::Impl {
       xi = xiOf(y);
       have_iterate = true;
       linearizeAt(xi);
-      if (lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) break;
-      if (dy < o.tolerance) break;
+      if ((lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) || dy < o.tolerance) {
+        converged = true;
+        break;
+      }
     }
-    info.ok = true;
+    // Out of iterations with the linearization still far off: not a plan to track (the one in
+    // force stays; the next re-plan starts afresh).
+    info.ok = converged || lin_err < 10 * o.zmp_tolerance * problem->gravity;
     return finish(info, xi);
   }
 

@@ -383,8 +383,9 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     for (std::size_t k = 0; k < qj_.size(); ++k) {
       const model::JointLimits& lim = robot_.config.joint_limits[k];
       const bool up = mode == Mode::kStandUp;
-      lim_min_[k] = up ? std::min(lim.q_min, qj_[k]) : lim.q_min;
-      lim_max_[k] = up ? std::max(lim.q_max, qj_[k]) : lim.q_max;
+      // A robot still collapsing when the stand-up starts moves on a little: 0.2 rad of room.
+      lim_min_[k] = up ? std::min(lim.q_min, qj_[k] - 0.2) : lim.q_min;
+      lim_max_[k] = up ? std::max(lim.q_max, qj_[k] + 0.2) : lim.q_max;
     }
   }
   switch (mode) {

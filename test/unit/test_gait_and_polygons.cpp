@@ -50,7 +50,7 @@ TEST(Gaits, EachHasItsCharacter) {
   EXPECT_NEAR(gait("walking_trot").fullStance(), 0.15 * 0.8, 1e-12);
   EXPECT_NEAR(gait("trot").fullStance(), 0.0, 1e-12);
   EXPECT_NEAR(gait("stand").fullStance(), 1.0, 1e-12);
-  EXPECT_NEAR(gait("static_walk").fullStance(), 0.05 * 2.4, 1e-12);
+  EXPECT_NEAR(gait("static_walk").fullStance(), 0.05 * gait("static_walk").cycle, 1e-12);
 }
 
 void expectWellFormed(const std::vector<ContactPhase>& s, double horizon, double min_duration) {
