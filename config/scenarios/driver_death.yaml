@@ -13,4 +13,4 @@ commands:
 criteria:
   mode_reached: {mode: DAMPING, after: 7.0, before: 7.012, reason: "motor lost: no reply"}
   hard_stop_speed: 1.5      # rad/s: the powered joints do not slam into their stops
-ci: [a30]
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

@@ -14,4 +14,4 @@ criteria:
   max_tilt: 0.5
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
-ci: [a30]
+ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci); m9: 100 N is 2.2 m/s of sideways velocity for 9 kg

@@ -18,4 +18,4 @@ criteria:
   min_distance: 3.0
   no_mode: [DAMPING, E_STOP]
   final_mode: STAND
-ci: [a30]
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

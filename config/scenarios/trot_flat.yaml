@@ -3,7 +3,7 @@ description: >
   published figure on the real ANYmal under random commands: 0.23 m/s).
 robots: [a30, m9]
 world: flat
-duration: 16
+duration: 20
 commands:
   - {at: 0.0, mode: stand}
   - {at: 2.3, mode: walk, gait: trot}

@@ -13,4 +13,4 @@ criteria:
   velocity_rms: {max: 0.1, settle: 2.5}
   max_tilt: 0.4
   no_mode: [DAMPING, E_STOP]
-ci: [a30]
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

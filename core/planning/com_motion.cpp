@@ -519,9 +519,10 @@ struct ComMotionOptimizer::Impl {
         break;
       }
     }
-    // Out of iterations with the linearization still far off: not a plan to track (the one in
-    // force stays; the next re-plan starts afresh).
-    info.ok = converged || lin_err < 10 * o.zmp_tolerance * problem->gravity;
+    // Out of iterations the last iterate is still the best there is; the planner judges it by
+    // its ZMP violation and overshoot (planner.hpp), not by how the iterations ended.
+    info.converged = converged || lin_err < 10 * o.zmp_tolerance * problem->gravity;
+    info.ok = true;
     return finish(info, xi);
   }
 

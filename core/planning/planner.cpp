@@ -340,7 +340,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   cp.zmp_margin = config_.zmp_margin;
   const bool warm = previous != nullptr && previous->valid;
   out.info = com_.solve(cp, out.com, warm ? &previous->com : nullptr, warm ? in.time - previous->t0 : 0.0);
-  if (!out.info.ok) return;
+  if (!out.info.ok || out.info.max_violation > config_.max_zmp_violation || out.info.overshoot > config_.max_overshoot)
+    return;
 
   // Joint targets along the plan, each knot's IK warm-started from the one before.
   out.knots.clear();

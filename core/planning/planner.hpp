@@ -36,6 +36,11 @@ struct PlannerConfig {
   // singular and at its joint limit, so footholds stay short of it.
   double reach_fraction = 0.9;
   double zmp_margin = 0.02;
+  // A CoM plan this far outside its hard ZMP rows (c units), or with the CoM this far above the
+  // nominal height (m), is not tracked: the solver has traded the ZMP for vertical acceleration,
+  // and the plan in force is better than it.
+  double max_zmp_violation = 0.1;
+  double max_overshoot = 0.08;
 };
 
 // The state and command one re-plan starts from (world frame W, z up, flat ground).

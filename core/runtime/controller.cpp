@@ -370,7 +370,11 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   if (mode == Mode::kStand && last_mode_ != Mode::kStand && last_mode_ != Mode::kLocomotion) {
     ref_ = wbc::WbcReference{};
     ref_.p_WB = est_.estimate().p_WB;
-    ref_.p_WB.z() = robot_.config.nominal_base_height;
+    // The nominal height above the feet (their mean contact height): on a slope the ground
+    // under the hind feet is not the ground under the front ones.
+    double ground = 0.0;
+    for (int f = 0; f < 4; ++f) ground += (data_.p_WF[robot_.config.legs[f].foot_frame].z() - robot_.config.foot_radius) / 4;
+    ref_.p_WB.z() = ground + robot_.config.nominal_base_height;
     const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
     ref_.yaw = std::atan2(x.y(), x.x());
     ref_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()));
