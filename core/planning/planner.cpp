@@ -179,7 +179,14 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.t0 = in.time;
   out.yaw0 = in.yaw;
   out.yaw_rate = in.yaw_rate;
-  const double height = in.height > 0 ? in.height : nominal_height_;
+  // The CoM height asked for, within what the legs reach (they stretch to reach_fraction of
+  // their length) and above half the nominal height.
+  const double stretch =
+      config_.reach_fraction * max_leg_length_ -
+      (robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
+  const double height =
+      in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_, nominal_height_ + std::max(0.0, stretch))
+                    : nominal_height_;
 
   // Ground: flat, at the mean height of the feet in stance now (all feet in flight).
   double ground = 0.0;

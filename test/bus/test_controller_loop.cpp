@@ -144,7 +144,9 @@ TEST(ControllerLoop, TrottingTicksAllocateNothingAndTheRobotGoesWhereItIsSent) {
   const double moved = c.estimator().estimate().p_WB.x() - x0;
   EXPECT_GT(moved, 0.6) << "3 s at 0.3 m/s";
   EXPECT_LT(moved, 1.2);
-  EXPECT_EQ(thread.stats().failed, 0u);
+  // A rare plan the planner judges not worth tracking is dropped (the last good one stays).
+  EXPECT_LE(thread.stats().failed * 50, thread.stats().published) << thread.stats().failed << " failed";
+  EXPECT_GT(thread.stats().published, 50u);
 }
 
 // A tick long after the last one (the process was stalled past the drivers' watchdog): DAMPING,

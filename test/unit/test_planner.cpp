@@ -176,13 +176,16 @@ TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {
   // From standstill to the cap within one cycle: the softened first samples may leave the line
   // by millimetres, never by more.
   EXPECT_GT(worstZmp(plan), -0.01);
-  // Too far: a CoM 1 m higher than the legs can stand. The z slack absorbs it; the knots stay
-  // inside the joint limits.
+  // Too far: a CoM 1 m higher than the legs can stand. The height is capped at what they
+  // reach: the CoM stays within a few cm of the nominal height and the knots inside the joint
+  // limits.
   in.v_ref = Eigen::Vector2d(0.2, 0.0);
+  const double nominal_z = in.p_com.z();
   in.height = 1.5;
   ASSERT_NO_THROW(planner.plan(in, nullptr, plan));
   ASSERT_TRUE(plan.valid);
-  EXPECT_GT(plan.info.overshoot, 0.0);
+  EXPECT_LE(plan.info.overshoot, PlannerConfig{}.max_overshoot);
+  for (double t = 0; t < plan.duration(); t += 0.01) EXPECT_LT(plan.com.at(t).p.z(), nominal_z + 0.08) << t;
   const auto& cfg = robot().config;
   for (const JointKnot& k : plan.knots)
     for (int j = 0; j < 12; ++j) {
