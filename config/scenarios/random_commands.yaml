@@ -12,3 +12,4 @@ criteria:
   no_fall: true
   velocity_rms: {max: 0.25, settle: 2.0}
   no_mode: [DAMPING, E_STOP]
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

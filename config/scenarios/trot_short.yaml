@@ -13,3 +13,4 @@ criteria:
   min_distance: 0.8
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
+ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci)
