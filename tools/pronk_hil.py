@@ -359,6 +359,9 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
         r["error"] = "no ground truth recorded"
         return r
     t = np.array([g.utime * 1e-6 for g in rec.truth])
+    # Until the controller's own stop (then it damps and lets the robot down).
+    stop_times = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
+    running = t < min(stop_times + [float(s["duration"])])
     p = np.array([g.position for g in rec.truth])
     v_w = np.array([g.linear_velocity for g in rec.truth])
     quat = [g.quaternion for g in rec.truth]
@@ -396,8 +399,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
             mo = timeline[k - 1][2]
             cmd[i] = (mo["vx"], mo["vy"], mo["yaw_rate"]) if walking else (0, 0, 0)
         judged[i] = walking and gait not in ("", "stand") and ti >= last_change + settle
-    stop_times = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
-    judged &= t < min(stop_times + [float(s["duration"])])
+    judged &= running
     window = crit.get("velocity_rms", {}).get("from") if isinstance(crit.get("velocity_rms"), dict) else None
     if window is not None:
         judged &= t >= float(window)
@@ -415,8 +417,9 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     m["judged_seconds"] = round(float(np.sum(judged)) * float(np.median(np.diff(t))), 2)
     m["average_window"] = avg
     m["top_speed"] = float(np.max(np.linalg.norm(v_avg, axis=1)))
-    m["max_roll"] = float(np.max(np.abs(rp[:, 0])))
-    m["max_pitch"] = float(np.max(np.abs(rp[:, 1])))
+    # Roll and pitch while the controller runs (after its own stop the robot is let down).
+    m["max_roll"] = float(np.max(np.abs(rp[running, 0]))) if np.any(running) else 0.0
+    m["max_pitch"] = float(np.max(np.abs(rp[running, 1]))) if np.any(running) else 0.0
     m["distance"] = float(np.sum(np.linalg.norm(np.diff(p[::20, :2], axis=0), axis=1)))
     m["final_position"] = [round(float(x), 3) for x in p[-1]]
 
@@ -425,8 +428,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     ground = np.array([np.sort(f[:, 2])[:2].mean() if len(f) else 0.0 for f in feet])
     height = p[:, 2] - ground
     # From the end of the stand-up to the controller's own stop (it then lets the robot down).
-    stops = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
-    up = (t > 3.0) & (t < (stops[0] if stops else 1e9))
+    up = (t > 3.0) & running
     tipped = (np.abs(rp[:, 0]) > 1.0) | (np.abs(rp[:, 1]) > 1.0)
     # Sunk: below half the nominal height for half a second on end (a hard landing that
     # recovers is not a fall).
