@@ -53,8 +53,15 @@ UdpMulticastBus::UdpMulticastBus(const UdpBusOptions& o)
   }
 
   // Send: its own socket on an ephemeral port, which is how our own datagrams are recognized.
+  // The ephemeral port may be one that another bus of this process binds next (they are all in
+  // the kernel's ephemeral range): so it shares its port like the receivers do, and takes no
+  // multicast (IP_MULTICAST_ALL off, no group joined), or that bus's traffic would queue here.
   tx_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (tx_ < 0) fail(name_, "cannot create a UDP socket");
+  const int zero = 0;
+  setsockopt(tx_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  setsockopt(tx_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
+  setsockopt(tx_, IPPROTO_IP, IP_MULTICAST_ALL, &zero, sizeof zero);
   const unsigned char ttl = static_cast<unsigned char>(o.ttl);
   const unsigned char loop = 1;
   setsockopt(tx_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);

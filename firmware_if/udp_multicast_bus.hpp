@@ -29,6 +29,8 @@ class UdpMulticastBus final : public CanBus {
   bool receive(CanFrame& frame, std::int64_t deadline_ns) override;
   void setFilters(std::span<const CanFilter> filters) override { storeFilters(filters); }
   int fd() const override { return rx_; }
+  std::uint16_t sendPort() const { return tx_port_; }  // the ephemeral port our datagrams come from
+  int sendFd() const { return tx_; }
 
  private:
   std::string name_;

@@ -8,6 +8,7 @@
 #include <linux/can/error.h>
 #include <net/if.h>
 #include <netinet/in.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/mit_protocol.hpp"
 #include "firmware_if/socketcan_bus.hpp"
+#include "firmware_if/udp_multicast_bus.hpp"
 #include "test/support/child_process.hpp"
 
 namespace pronk::can {
@@ -174,6 +176,36 @@ TEST(UdpBus, ForeignMalformedDatagramsAreCountedAndSkipped) {
   ASSERT_TRUE(bus->receive(got, in(2.0)));
   EXPECT_EQ(got.id, 0x42u);
   EXPECT_EQ(bus->stats().malformed, 1u);
+}
+
+// The kernel picks a bus's send port from the ephemeral range, where the buses' own ports are:
+// a bus opened later on that very port must still come up, and carry its traffic to its peers
+// and not into the other bus's send socket.
+TEST(UdpBus, ABusOnAnotherBussSendPortStillWorks) {
+  if (!isUdp()) GTEST_SKIP() << "userspace bus only";
+  UdpBusOptions o;
+  o.group = "239.74.163.2";
+  o.port = 43990;
+  UdpMulticastBus first(o);
+  UdpBusOptions on_its_port = o;
+  on_its_port.group = "239.74.163.3";
+  on_its_port.port = first.sendPort();
+  std::unique_ptr<UdpMulticastBus> a, b;
+  ASSERT_NO_THROW(a = std::make_unique<UdpMulticastBus>(on_its_port));
+  ASSERT_NO_THROW(b = std::make_unique<UdpMulticastBus>(on_its_port));
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(a->send(frame(0x10 + static_cast<std::uint32_t>(i % 8), {1})));
+  CanFrame got;
+  int n = 0;
+  while (b->receive(got, in(0.2))) ++n;
+  EXPECT_EQ(n, 50);
+  // The first bus's send socket took none of it: its own wire still works, nothing queued.
+  UdpMulticastBus peer(o);
+  ASSERT_TRUE(peer.send(frame(0x7, {2})));
+  ASSERT_TRUE(first.receive(got, in(2.0)));
+  EXPECT_EQ(got.id, 0x7u);
+  int queued = -1;
+  ASSERT_EQ(ioctl(first.sendFd(), FIONREAD, &queued), 0);
+  EXPECT_EQ(queued, 0);
 }
 
 TEST(UdpBus, BadSpecsGiveOneClearError) {
