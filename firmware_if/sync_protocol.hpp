@@ -3,7 +3,7 @@
 // answers with that period's state. id 0x07F, 6 bytes little-endian: the period counter (u32) and
 // the number of frames the controller sent this period before the SYNC, on all buses (u16), so
 // the emulator waits for every one of them whatever order the buses deliver in.
-// The emulator ends its answer with DONE (id 0x07E, 4 bytes: the period counter it simulated),
+// The emulator ends its answer with DONE (id 0x07E, 4 bytes: the period counter of the SYNC it answers),
 // after the replies and the IMU sample, so that the controller knows the period's answer is
 // complete even when the IMU is silent (a fault under test) and never waits out its timeout.
 #pragma once
@@ -34,6 +34,11 @@ inline CanFrame encodeDone(std::uint32_t period) {
 
 inline bool isDone(const CanFrame& f) {
   return f.id == kDoneId && !f.extended && !f.remote && f.len == 4;
+}
+
+inline std::uint32_t donePeriod(const CanFrame& f) {
+  return std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8) | (std::uint32_t{f.data[2]} << 16) |
+         (std::uint32_t{f.data[3]} << 24);
 }
 
 inline CanFrame encode(const Sync& s) {

@@ -308,7 +308,7 @@ void Emulator::pollLcm() {
   if (lcm_) lcm_->handleTimeout(0);
 }
 
-void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
+void Emulator::lockstepPeriod(std::uint16_t frames_expected, std::uint32_t sync_period) {
   // Every frame the controller sent before its SYNC arrives before the period is simulated,
   // whatever order the sockets deliver in; a frame that never comes ends the wait.
   const std::int64_t give_up = can::monotonicNs() + static_cast<std::int64_t>(options_.sync_wait * 1e9);
@@ -332,8 +332,9 @@ void Emulator::lockstepPeriod(std::uint16_t frames_expected) {
     if (drivers_[k].replyDue()) sendReply(drivers_[k], k);
   }
   sendImu();
-  // Lockstep plumbing, not a device's frame: sent whatever the faults, so the controller's period ends.
-  buses_[imu_slot_]->send(can::sync::encodeDone(static_cast<std::uint32_t>(periods_)));
+  // Lockstep plumbing, not a device's frame: sent whatever the faults, so the controller's period
+  // ends. It names the SYNC it answers: a late one is not taken for the next period's.
+  buses_[imu_slot_]->send(can::sync::encodeDone(sync_period));
   if (periods_ % static_cast<std::uint64_t>(std::max(1, options_.ground_truth_decimation)) == 0) publishGroundTruth();
 }
 
@@ -353,7 +354,7 @@ void Emulator::runLockstep(const std::atomic<bool>& stop) {
           if (const auto sy = can::sync::decode(f)) {
             ++stats_.syncs;
             last_sync = can::monotonicNs();
-            lockstepPeriod(sy->frames);
+            lockstepPeriod(sy->frames, sy->period);
             continue;
           }
         }

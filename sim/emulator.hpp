@@ -73,7 +73,7 @@ class Emulator {
   // For tests and benchmarks, the two halves of a lockstep period without the bus reads: hand a
   // frame to the drivers as if it came on `bus`, and simulate one period (physics, replies, IMU).
   void deliver(int bus, const can::CanFrame& frame);
-  void stepPeriod() { lockstepPeriod(0); }
+  void stepPeriod() { lockstepPeriod(0, static_cast<std::uint32_t>(periods_)); }
 
   double time() const { return world_.time(); }
   std::uint64_t periods() const { return periods_; }
@@ -85,7 +85,7 @@ class Emulator {
 
  private:
   void onFrame(std::size_t bus_slot, const can::CanFrame& frame);
-  void lockstepPeriod(std::uint16_t frames_expected);
+  void lockstepPeriod(std::uint16_t frames_expected, std::uint32_t sync_period);
   void physics(double seconds);
   void sendReply(VirtualMotorDriver& d, std::size_t driver_index);
   void sendImu();

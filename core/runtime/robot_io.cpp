@@ -71,7 +71,7 @@ void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
 
 void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
   if (slot == imu_slot_ && lockstep_ && can::sync::isDone(f)) {
-    done_ = true;
+    done_ = done_ || can::sync::donePeriod(f) == sync_period_;  // a late DONE of an earlier period is not this one's
     return;
   }
   if (slot == imu_slot_ && assembler_.add(f)) {
@@ -103,6 +103,7 @@ bool RobotIo::collect(std::int64_t deadline_ns) {
   if (lockstep_) {
     if (!buses_[imu_slot_]->send(can::sync::encode({period_, sent_}))) ++stats_.send_failures;
   }
+  sync_period_ = period_;
   ++period_;
   sent_ = 0;
   std::fill(r_.answered.begin(), r_.answered.end(), 0);
@@ -118,10 +119,11 @@ bool RobotIo::collect(std::int64_t deadline_ns) {
       while (buses_[s]->receive(f, 0)) handle(s, f);
     if (all()) break;
     const std::int64_t now = can::monotonicNs();
-    // In lockstep the emulator sends the IMU sample and then DONE after every reply of the
-    // period: once either is here, a reply still missing is lost (a dead driver), not late. A few
-    // ms for the other buses' sockets, then the period goes on without it.
-    if (lockstep_ && (r_.imu_fresh || done_) && !grace) {
+    // In lockstep the emulator sends DONE, naming this period's SYNC, after every reply and the
+    // IMU sample: once it is here, a reply still missing is lost (a dead driver), not late. A
+    // few ms for the other buses' sockets, then the period goes on without it. (Not the IMU
+    // sample: one from the period before, arriving late, would end this period early.)
+    if (lockstep_ && done_ && !grace) {
       grace = true;
       deadline_ns = std::min(deadline_ns, now + 2000000);
     }

@@ -66,7 +66,8 @@ class RobotIo {
   std::vector<const can::mit::ActuatorRanges*> range_;
   std::vector<std::array<std::int16_t, 256>> joint_of_;  // slot → motor id → joint, or −1
   std::size_t imu_slot_ = 0;
-  bool done_ = false;  // lockstep: the emulator's DONE for this period arrived
+  bool done_ = false;              // lockstep: the emulator's DONE for this period arrived
+  std::uint32_t sync_period_ = 0;  // the period counter of this period's SYNC
   can::imu::Assembler assembler_;
   std::vector<pollfd> fds_;
   std::uint32_t period_ = 0;
