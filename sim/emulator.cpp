@@ -73,7 +73,7 @@ Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig&
     q[2] = 0.01 - lowest;
   } else {
     q[2] = w.start_position.z() < 0 ? terrainHeight(w, q[0], q[1]) + robot.config.nominal_base_height + 0.002
-                                     : w.start_position.z();
+                                    : w.start_position.z();
   }
   return q;
 }

@@ -125,15 +125,15 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     const model::BusBudget budget = model::busBudget(robot.config, rate);
     if (!budget.ok) throw InputError(robot_path, budget.message);
     if (gaits_path.empty()) {
-      const std::filesystem::path beside =
-          std::filesystem::path(robot_path).parent_path().parent_path() / "gaits.yaml";
+      const std::filesystem::path beside = std::filesystem::path(robot_path).parent_path().parent_path() / "gaits.yaml";
       if (std::filesystem::exists(beside)) gaits_path = beside.string();
     }
     std::vector<std::string> gait_names;
     std::unique_ptr<planning::GaitLibrary> gaits;
     std::unique_ptr<planning::Planner> planner;
     std::unique_ptr<planning::PlannerThread> planner_thread;
-    if (!(command_timeout >= 0.05 && command_timeout <= 10)) throw InputError("--command-timeout", "must be 0.05..10 s");
+    if (!(command_timeout >= 0.05 && command_timeout <= 10))
+      throw InputError("--command-timeout", "must be 0.05..10 s");
     ControllerOptions opt;
     opt.rate = rate;
     opt.safety.command_timeout = command_timeout;
@@ -145,7 +145,8 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       planner = std::make_unique<planning::Planner>(robot);
       // Real time: a plan later than two re-plan intervals is dropped. Lockstep: the planner runs
       // between periods, so every plan is on time by construction.
-      planner_thread = std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.replan_period);
+      planner_thread =
+          std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.replan_period);
     } else {
       std::fprintf(stderr, "pronk-controller: no gait library (--gaits): the robot will stand but not walk\n");
     }

@@ -181,12 +181,11 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.yaw_rate = in.yaw_rate;
   // The CoM height asked for, within what the legs reach (they stretch to reach_fraction of
   // their length) and above half the nominal height.
-  const double stretch =
-      config_.reach_fraction * max_leg_length_ -
-      (robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
-  const double height =
-      in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_, nominal_height_ + std::max(0.0, stretch))
-                    : nominal_height_;
+  const double stretch = config_.reach_fraction * max_leg_length_ -
+                         (robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
+  const double height = in.height > 0
+                            ? std::clamp(in.height, 0.5 * nominal_height_, nominal_height_ + std::max(0.0, stretch))
+                            : nominal_height_;
 
   // Ground: flat, at the mean height of the feet in stance now (all feet in flight).
   double ground = 0.0;

@@ -200,8 +200,8 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     const double yaw = std::atan2(x.y(), x.x());
     const Eigen::Vector3d& v = est_.estimate().v_WB;
     const Eigen::Vector3d omega_W = ein_.q_WB * est_.estimate().omega_B;
-    const Eigen::Vector3d v_h(std::cos(yaw) * v.x() + std::sin(yaw) * v.y(), -std::sin(yaw) * v.x() + std::cos(yaw) * v.y(),
-                              omega_W.z());
+    const Eigen::Vector3d v_h(std::cos(yaw) * v.x() + std::sin(yaw) * v.y(),
+                              -std::sin(yaw) * v.x() + std::cos(yaw) * v.y(), omega_W.z());
     v_filtered_ += std::min(1.0, dt / opt_.velocity_filter) * (v_h - v_filtered_);
     bool moving = mode == Mode::kLocomotion && pin_.stance_lead <= 0 && pin_.next == nullptr;
     bool swings = false;
@@ -373,7 +373,8 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     // The nominal height above the feet (their mean contact height): on a slope the ground
     // under the hind feet is not the ground under the front ones.
     double ground = 0.0;
-    for (int f = 0; f < 4; ++f) ground += (data_.p_WF[robot_.config.legs[f].foot_frame].z() - robot_.config.foot_radius) / 4;
+    for (int f = 0; f < 4; ++f)
+      ground += (data_.p_WF[robot_.config.legs[f].foot_frame].z() - robot_.config.foot_radius) / 4;
     ref_.p_WB.z() = ground + robot_.config.nominal_base_height;
     const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
     ref_.yaw = std::atan2(x.y(), x.x());

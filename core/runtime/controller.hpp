@@ -57,9 +57,9 @@ struct ControllerOptions {
   // Swing legs: the drivers' PD follows the plan's joint targets (its IK of the swing), so a leg
   // in the air keeps a sane posture whatever the task-space tracking does; kp per N·m of the
   // joint's torque limit.
-  double swing_joint_kp = 1.0;  // 1/rad: kp = this × effort
+  double swing_joint_kp = 1.0;   // 1/rad: kp = this × effort
   double swing_joint_kd = 0.05;  // s/rad: kd = this × effort
-  double velocity_filter = 0.3;         // s, time constant of the measured velocity's low-pass
+  double velocity_filter = 0.3;  // s, time constant of the measured velocity's low-pass
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
@@ -142,7 +142,7 @@ class Controller {
   // Locomotion.
   const planning::GaitLibrary* gaits_;
   planning::PlannerThread* planner_;
-  planning::Gait stand_gait_;  // all feet down: where a walk starts and ends
+  planning::Gait stand_gait_;   // all feet down: where a walk starts and ends
   planning::PlannerInput pin_;  // the gait clock and the command; the state is filled at each submission
   const planning::Plan* plan_ = nullptr;
   double plan_t0_ = -1.0, plan_shift_ = 0.0, next_submit_s_ = 0.0;
