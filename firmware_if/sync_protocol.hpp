@@ -24,11 +24,20 @@ struct Sync {
 
 inline constexpr std::uint32_t kDoneId = 0x07E;
 
+// The period counter, little-endian in the first four data bytes of SYNC and DONE.
+inline void putPeriod(CanFrame& f, std::uint32_t period) {
+  for (int i = 0; i < 4; ++i) f.data[i] = static_cast<std::uint8_t>(period >> (8 * i));
+}
+inline std::uint32_t getPeriod(const CanFrame& f) {
+  return std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8) | (std::uint32_t{f.data[2]} << 16) |
+         (std::uint32_t{f.data[3]} << 24);
+}
+
 inline CanFrame encodeDone(std::uint32_t period) {
   CanFrame f;
   f.id = kDoneId;
   f.len = 4;
-  for (int i = 0; i < 4; ++i) f.data[i] = static_cast<std::uint8_t>(period >> (8 * i));
+  putPeriod(f, period);
   return f;
 }
 
@@ -36,16 +45,11 @@ inline bool isDone(const CanFrame& f) {
   return f.id == kDoneId && !f.extended && !f.remote && f.len == 4;
 }
 
-inline std::uint32_t donePeriod(const CanFrame& f) {
-  return std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8) | (std::uint32_t{f.data[2]} << 16) |
-         (std::uint32_t{f.data[3]} << 24);
-}
-
 inline CanFrame encode(const Sync& s) {
   CanFrame f;
   f.id = kId;
   f.len = 6;
-  for (int i = 0; i < 4; ++i) f.data[i] = static_cast<std::uint8_t>(s.period >> (8 * i));
+  putPeriod(f, s.period);
   f.data[4] = static_cast<std::uint8_t>(s.frames & 0xFF);
   f.data[5] = static_cast<std::uint8_t>(s.frames >> 8);
   return f;
@@ -54,8 +58,7 @@ inline CanFrame encode(const Sync& s) {
 inline std::optional<Sync> decode(const CanFrame& f) {
   if (f.id != kId || f.extended || f.remote || f.len != 6) return std::nullopt;
   Sync s;
-  s.period = std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8) | (std::uint32_t{f.data[2]} << 16) |
-             (std::uint32_t{f.data[3]} << 24);
+  s.period = getPeriod(f);
   s.frames = static_cast<std::uint16_t>(f.data[4] | (f.data[5] << 8));
   return s;
 }

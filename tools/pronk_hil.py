@@ -23,6 +23,7 @@ SCENARIOS = os.path.join(ROOT, "config", "scenarios")
 MOTION_KEYS = {"vx", "vy", "yaw_rate", "height", "gait"}
 COMMAND_KEYS = {"at", "mode"} | MOTION_KEYS
 MODES = {"keep": 0, "stand": 1, "walk": 2, "reset": 3}
+AVERAGE_WINDOW = 0.5  # s: tracking is judged on the true velocity averaged over this
 CRITERIA = {"hard_stop_speed", "no_fall", "velocity_rms", "yaw_rate_rms", "min_distance", "top_speed", "final_mode", "mode_reached",
             "max_tilt", "joint_limit_violation", "estimator_velocity_rms", "max_deadline_misses", "min_height",
             "no_mode"}
@@ -241,8 +242,8 @@ def run_one(s, robot, args, index):
     ctl_argv = [os.path.join(tools, "pronk-controller"), facts["config"], "--bus", bus, "--clock", args.clock,
                 "--lcm", url, "--decimation", "5", "--duration", str(s["duration"]), "--lockstep-timeout", "60",
                 "--gaits", os.path.join(ROOT, "config", "gaits.yaml")]
-    timeline0 = command_timeline(s)
-    if timeline0 and timeline0[0][0] <= 0.0 and timeline0[0][1] == "stand":
+    timeline = command_timeline(s)
+    if timeline and timeline[0][0] <= 0.0 and timeline[0][1] == "stand":
         ctl_argv.append("--stand")  # from the first period, not when the first message arrives
     if args.clock == "lockstep":
         # The commands come on the wall clock into a controller on the simulated one, which runs
@@ -256,7 +257,6 @@ def run_one(s, robot, args, index):
         if "ready" not in read_line_until(emu, "ready", 120):
             raise ScenarioError("the emulator did not come up: see " + os.path.join(out_dir, "emulator.log"))
         ctl, ctl_log = spawn(ctl_argv, os.path.join(out_dir, "controller.log"))
-        timeline = command_timeline(s)
         sent_modes = set()
         seq = 0
         next_send = 0.0
@@ -327,6 +327,14 @@ def yaw_of(q):
     return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
+def heading_frame(t, quats, v_w):
+    """Unwrapped heading, heading-frame (x, y) velocity and yaw rate of the samples."""
+    yaw = np.unwrap(np.array([yaw_of(q) for q in quats]))
+    c, sn = np.cos(yaw), np.sin(yaw)
+    v_h = np.stack([c * v_w[:, 0] + sn * v_w[:, 1], -sn * v_w[:, 0] + c * v_w[:, 1]], axis=1)
+    return yaw, v_h, np.gradient(yaw, t)
+
+
 def roll_pitch(q):
     x, y, z, w = q
     # The world's z axis in the base frame: tilt without a wrap-around.
@@ -365,20 +373,15 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     p = np.array([g.position for g in rec.truth])
     v_w = np.array([g.linear_velocity for g in rec.truth])
     quat = [g.quaternion for g in rec.truth]
-    yaw = np.unwrap(np.array([yaw_of(q) for q in quat]))
     rp = np.array([roll_pitch(q) for q in quat])
-    w_b = np.array([g.angular_velocity for g in rec.truth])
-    # Heading-frame velocity, and the yaw rate from the unwrapped heading.
-    c, sn = np.cos(yaw), np.sin(yaw)
-    v_h = np.stack([c * v_w[:, 0] + sn * v_w[:, 1], -sn * v_w[:, 0] + c * v_w[:, 1]], axis=1)
-    yaw_rate = np.gradient(yaw, t)
-    avg = float(s.get("average_window", 0.5))
-    v_avg = moving_average(t, v_h, avg)
-    yr_avg = moving_average(t, yaw_rate[:, None], avg)[:, 0]
+    _, v_h, yaw_rate = heading_frame(t, quat, v_w)
+    v_avg = moving_average(t, v_h, AVERAGE_WINDOW)
+    yr_avg = moving_average(t, yaw_rate[:, None], AVERAGE_WINDOW)[:, 0]
 
     # The command in force at each sample, and where tracking is judged: walking, a gait that moves,
     # and `settle` seconds after every change of command.
-    settle = float((crit.get("velocity_rms") or {}).get("settle", 1.5)) if isinstance(crit.get("velocity_rms"), dict) else 1.5
+    v_crit = crit.get("velocity_rms")
+    settle = float(v_crit.get("settle", 1.5)) if isinstance(v_crit, dict) else 1.5
     cmd = np.zeros((len(t), 3))
     judged = np.zeros(len(t), dtype=bool)
     walking = False
@@ -400,12 +403,6 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
             cmd[i] = (mo["vx"], mo["vy"], mo["yaw_rate"]) if walking else (0, 0, 0)
         judged[i] = walking and gait not in ("", "stand") and ti >= last_change + settle
     judged &= running
-    window = crit.get("velocity_rms", {}).get("from") if isinstance(crit.get("velocity_rms"), dict) else None
-    if window is not None:
-        judged &= t >= float(window)
-    until = crit.get("velocity_rms", {}).get("until") if isinstance(crit.get("velocity_rms"), dict) else None
-    if until is not None:
-        judged &= t <= float(until)
 
     def rms(x):
         return float(np.sqrt(np.mean(np.square(x)))) if len(x) else None
@@ -415,7 +412,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     m["velocity_rms_instantaneous"] = rms(np.linalg.norm((v_h - cmd[:, :2])[judged], axis=1))
     m["yaw_rate_rms"] = rms((yr_avg - cmd[:, 2])[judged])
     m["judged_seconds"] = round(float(np.sum(judged)) * float(np.median(np.diff(t))), 2)
-    m["average_window"] = avg
+    m["average_window"] = AVERAGE_WINDOW
     m["top_speed"] = float(np.max(np.linalg.norm(v_avg, axis=1)))
     # Roll and pitch while the controller runs (after its own stop the robot is let down).
     m["max_roll"] = float(np.max(np.abs(rp[running, 0]))) if np.any(running) else 0.0
@@ -505,7 +502,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     if crit.get("no_fall"):
         check("no_fall", m["falls"] == 0, f"fall at {m['fall_time']}" if m["falls"] else "no fall")
     if "velocity_rms" in crit:
-        lim = crit["velocity_rms"]["max"] if isinstance(crit["velocity_rms"], dict) else crit["velocity_rms"]
+        lim = v_crit["max"] if isinstance(v_crit, dict) else v_crit
         v = m["velocity_rms"]
         check("velocity_rms", v is not None and v <= lim, f"{v} m/s (limit {lim}) over {m['judged_seconds']} s")
     if "yaw_rate_rms" in crit:
@@ -557,25 +554,23 @@ def plot(out_dir, report, rec, facts, timeline):
 
     t = np.array([g.utime * 1e-6 for g in rec.truth])
     v_w = np.array([g.linear_velocity for g in rec.truth])
-    yaw = np.unwrap(np.array([yaw_of(g.quaternion) for g in rec.truth]))
-    c, sn = np.cos(yaw), np.sin(yaw)
-    v_h = np.stack([c * v_w[:, 0] + sn * v_w[:, 1], -sn * v_w[:, 0] + c * v_w[:, 1]], axis=1)
-    v_avg = moving_average(t, v_h, 0.5)
+    _, v_h, yaw_rate = heading_frame(t, [g.quaternion for g in rec.truth], v_w)
+    v_avg = moving_average(t, v_h, AVERAGE_WINDOW)
     st_t = np.array([s.utime * 1e-6 for s in rec.state])
+    _, v_est, _ = heading_frame(st_t, [s.quaternion for s in rec.state], np.array([s.velocity for s in rec.state]))
     files = []
 
     fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     ax[0].plot(t, v_h[:, 0], color="0.8", lw=0.6, label="true (instantaneous)")
     ax[0].plot(t, v_avg[:, 0], label="true (0.5 s average)")
-    ax[0].plot(st_t, [s.velocity[0] * math.cos(yaw_of(s.quaternion)) + s.velocity[1] * math.sin(yaw_of(s.quaternion))
-                      for s in rec.state], lw=0.6, label="estimated")
+    ax[0].plot(st_t, v_est[:, 0], lw=0.6, label="estimated")
     cmd_t, cmd_v = command_series(timeline, t[-1])
     ax[0].step(cmd_t, cmd_v[:, 0], where="post", color="k", label="command")
     ax[0].set_ylabel("v_x heading (m/s)")
     ax[0].legend(fontsize=7)
     ax[1].plot(t, v_avg[:, 1], label="true v_y (0.5 s average)")
     ax[1].step(cmd_t, cmd_v[:, 1], where="post", color="k", label="command v_y")
-    ax[1].plot(t, np.gradient(yaw, t), lw=0.5, alpha=0.6, label="yaw rate (rad/s)")
+    ax[1].plot(t, yaw_rate, lw=0.5, alpha=0.6, label="yaw rate (rad/s)")
     ax[1].step(cmd_t, cmd_v[:, 2], where="post", color="r", lw=0.8, label="command yaw rate")
     ax[1].set_xlabel("simulated time (s)")
     ax[1].legend(fontsize=7)

@@ -488,14 +488,13 @@ struct ComMotionOptimizer::Impl {
     } else {
       linearizeAt(xi);
     }
-    bool have_iterate = warm == nullptr, converged = false;
-    double lin_err = 0.0;
+    bool have_iterate = warm == nullptr;
     for (int it = 0; it < o.max_iterations; ++it) {
       info.iterations = it + 1;
       if (!solveQp(p_lin, a_lin)) return info;
       Eigen::VectorXd xi_new = xiOf(y_qp);
       // How far the linearization was from the constraint at the new point.
-      lin_err = 0.0;
+      double lin_err = 0.0;
       int r = static_cast<int>(Glin.rows());
       {
         Eigen::VectorXd lin = CI * y_qp + ci0;  // ≥ 0 rows; the ZMP part is −(linearized row)
@@ -514,14 +513,10 @@ struct ComMotionOptimizer::Impl {
       xi = xiOf(y);
       have_iterate = true;
       linearizeAt(xi);
-      if ((lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) || dy < o.tolerance) {
-        converged = true;
-        break;
-      }
+      if ((lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) || dy < o.tolerance) break;
     }
     // Out of iterations the last iterate is still the best there is; the planner judges it by
     // its ZMP violation and overshoot (planner.hpp), not by how the iterations ended.
-    info.converged = converged || lin_err < 10 * o.zmp_tolerance * problem->gravity;
     info.ok = true;
     return finish(info, xi);
   }

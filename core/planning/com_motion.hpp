@@ -109,7 +109,6 @@ ComSolverKind comSolverKind(const std::string& name);  // "sqp" | "slsqp"; throw
 
 struct ComSolveInfo {
   bool ok = false;
-  bool converged = true;  // SQP: false when it ran out of iterations with the linearization still off
   int iterations = 0;
   double max_violation = 0.0;  // of the hard ZMP rows at the samples, in c units (≤ 0 is inside)
   double soft_used = 0.0;      // sum of the ZMP slacks

@@ -144,7 +144,12 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     const double len = zero.p_AB[m.joint_body[l.joints[1]]].z() - (zero.p_WF[l.foot_frame].z() - p_WB.z());
     max_leg_length_ = leg == 0 ? len : std::min(max_leg_length_, len);
   }
-  hip_pitch_z_ = data.p_AB[m.joint_body[robot.config.legs[0].joints[1]]].z();
+  // The hip pitch joint above the foot's centre at the nominal stance, and the reach and height
+  // limits that follow from it (the legs stretch to reach_fraction of their length).
+  hip_height_ =
+      std::max(0.05, robot.config.nominal_base_height + data.p_AB[m.joint_body[robot.config.legs[0].joints[1]]].z() -
+                         robot.config.foot_radius);
+  reach_length_ = config.reach_fraction * max_leg_length_;
   nominal_height_ = p_WC.z() - foot_z + robot.config.foot_radius;
 }
 
@@ -179,13 +184,10 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.t0 = in.time;
   out.yaw0 = in.yaw;
   out.yaw_rate = in.yaw_rate;
-  // The CoM height asked for, within what the legs reach (they stretch to reach_fraction of
-  // their length) and above half the nominal height.
-  const double stretch = config_.reach_fraction * max_leg_length_ -
-                         (robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
-  const double height = in.height > 0
-                            ? std::clamp(in.height, 0.5 * nominal_height_, nominal_height_ + std::max(0.0, stretch))
-                            : nominal_height_;
+  // The CoM height asked for, within what the legs reach and above half the nominal height.
+  const double height = in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_,
+                                                   nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
+                                      : nominal_height_;
 
   // Ground: flat, at the mean height of the feet in stance now (all feet in flight).
   double ground = 0.0;
@@ -197,13 +199,10 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   ground /= n_stance > 0 ? n_stance : kLegs;
 
   // Cap the command at what the legs reach: the velocity foothold lands half a stance ahead.
-  // Of the hip's pitch joint above the foot's centre at the nominal stance.
-  const double hip_height =
-      std::max(0.05, robot_.config.nominal_base_height + hip_pitch_z_ - robot_.config.foot_radius);
   FootholdProblem fp;
-  fp.max_leg_length = config_.reach_fraction * max_leg_length_;
+  fp.max_leg_length = reach_length_;
   fp.pendulum_gain = config_.pendulum_gain;
-  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height;
+  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height_;
   double v_max = 0.0;
   bool any_swing = false;
   for (int leg = 0; leg < kLegs; ++leg) {

@@ -127,7 +127,8 @@ class Planner {
   Eigen::Vector3d p_BC_nominal_ = Eigen::Vector3d::Zero();  // CoM in the base frame, nominal stance
   double nominal_height_ = 0.45;                            // of the CoM above the feet
   double max_leg_length_ = 0.6;
-  double hip_pitch_z_ = 0.0;  // the hip pitch joint's height in the base frame
+  double hip_height_ = 0.45;   // hip pitch joint above the foot's centre, nominal stance
+  double reach_length_ = 0.5;  // reach_fraction × max_leg_length_
   ComMotionOptimizer com_;
   FootholdOptimizer footholds_;
   LegIk ik_;

@@ -1,5 +1,6 @@
 #include "core/runtime/controller.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,19 @@
 #include "core/model/algorithms.hpp"
 
 namespace pronk::runtime {
+namespace {
+
+// Heading (yaw) of an orientation: the angle of its x axis in the ground plane.
+double headingOf(const Eigen::Quaterniond& q_WB) {
+  const Eigen::Vector3d x = q_WB * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+bool liftsFeet(const planning::Gait& g) {
+  return std::any_of(g.swings.begin(), g.swings.end(), [](bool sw) { return sw; });
+}
+
+}  // namespace
 
 Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options,
                        const planning::GaitLibrary* gaits, planning::PlannerThread* planner)
@@ -168,7 +182,6 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     walking_ = true;
     pin_ = planning::PlannerInput{};
     pin_.gait = &stand_gait_;
-    plan_ = nullptr;
     plan_t0_ = -1.0;
     v_integral_.setZero();
     v_filtered_.setZero();
@@ -183,9 +196,8 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
   const planning::Gait* want = &stand_gait_;
   if (mode == Mode::kLocomotion)
     want = op_gait_ >= 0 ? &gaits_->gaits[static_cast<std::size_t>(op_gait_)] : (pin_.next ? pin_.next : pin_.gait);
-  bool from_rest = true;  // from a gait that never lifts a foot, the new one starts at once
-  for (bool sw : pin_.gait->swings) from_rest = from_rest && !sw;
-  if (want != pin_.gait && from_rest && pin_.stance_lead <= 0) {
+  // From a gait that never lifts a foot, the new one starts at once.
+  if (want != pin_.gait && !liftsFeet(*pin_.gait) && pin_.stance_lead <= 0) {
     pin_.stance_lead = planning::transitionPause(*pin_.gait, *want);
     pin_.gait = want;
     pin_.phase = 0.0;
@@ -196,17 +208,12 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
 
   // The velocity integral: only while a gait that moves is running and the operator asks.
   {
-    const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
-    const double yaw = std::atan2(x.y(), x.x());
-    const Eigen::Vector3d& v = est_.estimate().v_WB;
-    const Eigen::Vector3d omega_W = ein_.q_WB * est_.estimate().omega_B;
-    const Eigen::Vector3d v_h(std::cos(yaw) * v.x() + std::sin(yaw) * v.y(),
-                              -std::sin(yaw) * v.x() + std::cos(yaw) * v.y(), omega_W.z());
+    Eigen::Vector3d v_h;  // heading frame v_x, v_y and the yaw rate
+    v_h.head<2>() = Eigen::Rotation2Dd(-headingOf(ein_.q_WB)) * est_.estimate().v_WB.head<2>();
+    v_h.z() = (ein_.q_WB * est_.estimate().omega_B).z();
     v_filtered_ += std::min(1.0, dt / opt_.velocity_filter) * (v_h - v_filtered_);
-    bool moving = mode == Mode::kLocomotion && pin_.stance_lead <= 0 && pin_.next == nullptr;
-    bool swings = false;
-    for (bool sw : pin_.gait->swings) swings = swings || sw;
-    moving = moving && swings;
+    const bool moving =
+        mode == Mode::kLocomotion && pin_.stance_lead <= 0 && pin_.next == nullptr && liftsFeet(*pin_.gait);
     const Eigen::Vector3d asked = moving ? Eigen::Vector3d(op_vx_, op_vy_, op_yaw_rate_) : Eigen::Vector3d::Zero();
     const double step = opt_.command_acceleration * dt;
     v_ramped_ += (asked - v_ramped_).cwiseMax(-step).cwiseMin(step);
@@ -229,7 +236,6 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     const double t_star = planning::entryTime(p->com, p_com, Eigen::Vector3d(1, 1, 1), t_c);
     plan_shift_ = std::clamp(t_star - t_c, -2 * dt, 2 * dt);
   }
-  plan_ = p;
   rec_.plan_age = p != nullptr ? now_s - p->t0 : -1.0;
   if (p == nullptr || now_s - p->t0 > opt_.plan_max_age) {
     // No plan yet, or the planner has stopped delivering: hold the reference, feet where they are.
@@ -296,8 +302,7 @@ void Controller::submitPlannerInput(double now_s, Mode mode) {
   pin_.time = now_s;
   pin_.p_com = q_.head<3>() + q_WB * p_BC_;
   pin_.v_com = u_.head<3>();
-  const Eigen::Vector3d x = q_WB * Eigen::Vector3d::UnitX();
-  pin_.yaw = std::atan2(x.y(), x.x());
+  pin_.yaw = headingOf(q_WB);
   for (int f = 0; f < 4; ++f) {
     pin_.feet[f] = d.p_WF[robot_.config.legs[f].foot_frame];
     pin_.feet[f].z() -= robot_.config.foot_radius;  // the contact point
@@ -376,8 +381,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     for (int f = 0; f < 4; ++f)
       ground += (data_.p_WF[robot_.config.legs[f].foot_frame].z() - robot_.config.foot_radius) / 4;
     ref_.p_WB.z() = ground + robot_.config.nominal_base_height;
-    const Eigen::Vector3d x = ein_.q_WB * Eigen::Vector3d::UnitX();
-    ref_.yaw = std::atan2(x.y(), x.x());
+    ref_.yaw = headingOf(ein_.q_WB);
     ref_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()));
   }
   if (mode != Mode::kStandUp) stand_up_start_ = -1.0;
@@ -442,7 +446,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
     rec_.v_ref[i] = ref_.v_WB[i];
   }
   rec_.command = {op_vx_, op_vy_, op_yaw_rate_};
-  rec_.gait = -1;
+  rec_.gait = -1;  // the library's index of the gait running (the built-in all-feet-down one is not in it)
   if (walking_ && gaits_ != nullptr)
     for (std::size_t g = 0; g < gaits_->gaits.size(); ++g)
       if (&gaits_->gaits[g] == pin_.gait) rec_.gait = static_cast<int>(g);

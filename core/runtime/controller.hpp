@@ -144,7 +144,6 @@ class Controller {
   planning::PlannerThread* planner_;
   planning::Gait stand_gait_;   // all feet down: where a walk starts and ends
   planning::PlannerInput pin_;  // the gait clock and the command; the state is filled at each submission
-  const planning::Plan* plan_ = nullptr;
   double plan_t0_ = -1.0, plan_shift_ = 0.0, next_submit_s_ = 0.0;
   bool walking_ = false;
   int op_gait_ = -1;

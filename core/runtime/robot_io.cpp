@@ -71,7 +71,7 @@ void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
 
 void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
   if (slot == imu_slot_ && lockstep_ && can::sync::isDone(f)) {
-    done_ = done_ || can::sync::donePeriod(f) == sync_period_;  // a late DONE of an earlier period is not this one's
+    done_ = done_ || can::sync::getPeriod(f) == sync_period_;  // a late DONE of an earlier period is not this one's
     return;
   }
   if (slot == imu_slot_ && assembler_.add(f)) {
