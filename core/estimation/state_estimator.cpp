@@ -28,8 +28,15 @@ void StateEstimator::legKinematics(const EstimatorInput& in) {
   for (int f = 0; f < kFeet; ++f) {
     const int frame = robot_.config.legs[f].foot_frame;
     r_BF_[f] = data_.p_WF[frame];
-    rd_BF_[f] = model::frameVelocity(robot_.model, data_, frame).head<3>();
+    const model::Vector6d v = model::frameVelocity(robot_.model, data_, frame);
+    rd_BF_[f] = v.head<3>();
+    w_BF_[f] = v.tail<3>();
   }
+}
+
+Eigen::Vector3d StateEstimator::rollingVelocity(const Eigen::Matrix3d& R_WB, const EstimatorInput& in, int f) const {
+  const Eigen::Vector3d w_WF = R_WB * (in.omega_B + w_BF_[f]);
+  return w_WF.cross(Eigen::Vector3d(0, 0, robot_.config.foot_radius));
 }
 
 void StateEstimator::reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB0) {
@@ -61,6 +68,8 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   // Predict.
   x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
   x_.segment<3>(3) += a * dt;
+  for (int f = 0; f < kFeet; ++f)
+    if (in.contact[f]) x_.segment<3>(6 + 3 * f) += rollingVelocity(R, in, f) * dt;
   F_.setIdentity();
   F_.block<3, 3>(0, 3).diagonal().setConstant(dt);
   Q_.setZero();
@@ -97,7 +106,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     H_.block<3, 3>(row, 6 + 3 * f) = Eigen::Matrix3d::Identity();
     z_.segment<3>(row) = R * r_BF_[f];
     H_.block<3, 3>(vrow, 3) = Eigen::Matrix3d::Identity();
-    z_.segment<3>(vrow) = -R * (in.omega_B.cross(r_BF_[f]) + rd_BF_[f]);
+    z_.segment<3>(vrow) = -R * (in.omega_B.cross(r_BF_[f]) + rd_BF_[f]) + rollingVelocity(R, in, f);
     const double w = in.contact[f] ? 1.0 : noise_.swing_measurement;
     R_.block<3, 3>(row, row).diagonal().setConstant(std::pow(w * noise_.kinematics, 2));
     R_.block<3, 3>(vrow, vrow).diagonal().setConstant(std::pow(w * noise_.foot_velocity, 2));

@@ -3,9 +3,13 @@
 // (process) with the leg kinematics of the stance feet (measurements).
 //
 // State x = [p_WB, v_WB, p_WF1..p_WF4] (18). With the orientation R_WB from the IMU the model is
-// linear: p ← p + v dt + ½a dt², v ← v + a dt, feet still, a = R_WB f_B + g. Per foot the
-// kinematics give r_BF = p_BF(q) (base frame) and its rate; the measurements are
-//   p_WF − p_WB = R_WB r_BF,   v_WB = −R_WB (ω_B × r_BF + J_BF q̇)  (stance feet)
+// linear: p ← p + v dt + ½a dt², v ← v + a dt, a = R_WB f_B + g. Per foot the kinematics give
+// r_BF = p_BF(q) (base frame), its rate and the foot's angular velocity ω_WF; the measurements
+// are
+//   p_WF − p_WB = R_WB r_BF,   v_WB = −R_WB (ω_B × r_BF + J_BF q̇) + ω_WF × r ẑ  (stance feet)
+// p_WF is the centre of the foot's sphere (radius r). A stance foot rolls: its material point
+// at the contact is still, so the centre moves at ω_WF × r ẑ, which the prediction adds. With
+// the centre taken as still, a trot at 1.3 m/s read 0.1–0.17 m/s slow.
 // Absolute position is not observable: it drifts slowly, as on every legged robot without
 // exteroception; the velocity is what the controller needs.
 // A swing foot's process noise and measurement noise are made huge, so it neither drives nor
@@ -75,13 +79,15 @@ class StateEstimator {
 
   // Foot positions and velocities relative to the base, base frame, from the joints.
   void legKinematics(const EstimatorInput& in);
+  // Velocity of a stance foot's centre as it rolls on the ground, world frame.
+  Eigen::Vector3d rollingVelocity(const Eigen::Matrix3d& R_WB, const EstimatorInput& in, int f) const;
 
   const model::Robot& robot_;
   EstimatorNoise noise_;
   model::Data data_;
   Eigen::VectorXd q_, u_;
   Eigen::MatrixXd J_;
-  std::array<Eigen::Vector3d, kFeet> r_BF_{}, rd_BF_{};
+  std::array<Eigen::Vector3d, kFeet> r_BF_{}, rd_BF_{}, w_BF_{};  // w_BF_: foot rate relative to the base
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
   StateMatrix F_, Q_;

@@ -130,7 +130,7 @@ ComSolverKind comSolverKind(const std::string& name) {
 Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) {
   const double tau = std::max(pr.horizon(), 1e-3);
   const double s = std::clamp(t / tau, 0.0, 1.0);
-  const Eigen::Vector2d x0 = pr.footprint_centre, v0 = pr.v_ref;
+  const Eigen::Vector2d x0 = pr.path_start, v0 = pr.v_ref;
   const Eigen::Vector2d x1 = x0 + Eigen::Rotation2Dd(tau * pr.yaw_rate) * (tau * pr.v_ref);
   const Eigen::Vector2d v1 = Eigen::Rotation2Dd(tau * pr.yaw_rate) * pr.v_ref;
   const Hermite h = hermite(s);

@@ -53,9 +53,10 @@ struct ComProblem {
   Eigen::Vector3d v0 = Eigen::Vector3d::Zero();
   bool use_initial_acceleration = false;
   Eigen::Vector3d a0 = Eigen::Vector3d::Zero();
-  // Path regularizer π: from the average footprint centre at `height` above the ground, with
-  // velocity v_ref (world, horizontal), to p_init + R(τ ω) τ v_ref with the velocity turned by τ ω.
-  Eigen::Vector2d footprint_centre = Eigen::Vector2d::Zero();
+  // Path regularizer π: from path_start at `height` above the ground, with velocity v_ref (world,
+  // horizontal), to path_start + R(τ ω) τ v_ref with the velocity turned by τ ω. The planner
+  // starts it at the CoM (planner.cpp says why).
+  Eigen::Vector2d path_start = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   double yaw_rate = 0.0;
   double height = 0.45;        // nominal CoM height above the ground

@@ -328,15 +328,12 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   setSegments(out.schedule, feet, config_.max_segment, cp);
   cp.p0 = in.p_com;
   cp.v0 = in.v_com;
-  // The regularizer starts at the footprint centre (of the stance feet, or all feet in flight),
-  // moved by the nominal offset of the CoM from the hips' centre.
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero(), hips = Eigen::Vector2d::Zero();
-  for (int leg = 0; leg < kLegs; ++leg) {
-    if (n_stance == 0 || out.schedule.front().stance[leg]) centre += in.feet[leg].head<2>();
-    hips += p_BH_[leg].head<2>() / kLegs;
-  }
-  cp.footprint_centre =
-      centre / (n_stance > 0 ? n_stance : kLegs) + Eigen::Rotation2Dd(in.yaw) * (p_BC_nominal_.head<2>() - hips);
+  // The regularizer starts at the CoM, not (as DESIGN §4 has it) at the footprint centre. The
+  // centre of the feet in stance is behind the CoM whenever the legs step short to speed up (the
+  // pendulum term), so a path from there holds the robot back: a trot asked for 1 m/s settled
+  // at 0.84. The footprint averaged over the horizon instead runs ahead by about v τ / 2. The
+  // hard ZMP rows keep the CoM over its support either way.
+  cp.path_start = in.p_com.head<2>();
   cp.v_ref = out.v_ref_world;
   cp.yaw_rate = yaw_rate;
   cp.height = height;

@@ -56,7 +56,7 @@ Controller::Controller(const model::Robot& robot, RobotIo& io, const ControllerO
   if (!std::isfinite(effort)) effort = 30.0;
   kp_up_ = opt_.stand_up_kp > 0 ? opt_.stand_up_kp : effort / 3.0 / 0.1;
   kd_up_ = opt_.stand_up_kd > 0 ? opt_.stand_up_kd : kp_up_ / 40.0;
-  kd_damp_ = opt_.damping_kd > 0 ? opt_.damping_kd : kp_up_ / 20.0;
+  kd_damp_ = opt_.damping_kd > 0 ? opt_.damping_kd : kp_up_ / 10.0;
   knot_q_ = Eigen::VectorXd::Zero(nj);
   knot_q_next_ = Eigen::VectorXd::Zero(nj);
   ein_.q_j = Eigen::VectorXd::Zero(nj);

@@ -50,7 +50,7 @@ Case makeCase(const char* gait_name, double vx, double horizon_cycles = 1.0, dou
   setSegments(c.schedule, feet, 0.15, c.problem);
   c.problem.p0 = Eigen::Vector3d(0, 0, 0.45);
   c.problem.v0 = Eigen::Vector3d(vx, 0, 0);
-  c.problem.footprint_centre = Eigen::Vector2d::Zero();
+  c.problem.path_start = Eigen::Vector2d::Zero();
   c.problem.v_ref = Eigen::Vector2d(vx, 0);
   return c;
 }
@@ -235,19 +235,19 @@ TEST(ComMotion, TheRegularizerStartsAtTheFootprintAndEndsWhereTheCommandLeads) {
   ComSegmentSpec s;
   s.duration = 0.5;
   p.segments = {s, s};
-  p.footprint_centre = Eigen::Vector2d(0.1, -0.2);
+  p.path_start = Eigen::Vector2d(0.1, -0.2);
   p.v_ref = Eigen::Vector2d(0.5, 0.1);
   p.yaw_rate = 0.4;
   p.height = 0.4;
   p.ground_height = 0.05;
   const double tau = 1.0, h = 1e-6;
   const Eigen::Vector3d start = ComMotionOptimizer::regularizer(p, 0.0);
-  EXPECT_LT((start.head<2>() - p.footprint_centre).norm(), 1e-12);
+  EXPECT_LT((start.head<2>() - p.path_start).norm(), 1e-12);
   EXPECT_NEAR(start.z(), 0.45, 1e-12);
   EXPECT_LT(((ComMotionOptimizer::regularizer(p, h) - start).head<2>() / h - p.v_ref).norm(), 1e-5);
   const Eigen::Rotation2Dd R(tau * p.yaw_rate);
   const Eigen::Vector3d end = ComMotionOptimizer::regularizer(p, tau);
-  EXPECT_LT((end.head<2>() - (p.footprint_centre + R * (tau * p.v_ref))).norm(), 1e-12);
+  EXPECT_LT((end.head<2>() - (p.path_start + R * (tau * p.v_ref))).norm(), 1e-12);
   const Eigen::Vector3d before = ComMotionOptimizer::regularizer(p, tau - h);
   EXPECT_LT(((end - before).head<2>() / h - R * p.v_ref).norm(), 1e-5);
 }

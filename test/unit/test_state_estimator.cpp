@@ -1,7 +1,8 @@
 // The base estimator on synthetic motions whose truth is known exactly: the base sways and
-// turns over feet held in the world (joint angles by the leg IK, so the kinematics are the
-// model's own), or trots with feet that lift and land; the IMU and joints are sampled from the
-// truth with noise. Checked: velocity and position error, consistency, divergence detection,
+// turns over feet on the ground (joint angles by the leg IK, so the kinematics are the model's
+// own), or trots with feet that lift and land; the feet are spheres that roll in stance, as the
+// emulator's do. The IMU and joints are sampled from the truth with noise. Checked: velocity and
+// position error, consistency, divergence detection, that rolling does not bias the velocity,
 // and that an update allocates nothing.
 #include <gtest/gtest.h>
 
@@ -33,7 +34,7 @@ struct Truth {
 
 class Motion {
  public:
-  explicit Motion(bool trot) : trot_(trot), ik_(robot()) {
+  explicit Motion(bool trot, double vx = 0.3) : trot_(trot), vx_(vx), ik_(robot()) {
     model::Data d(robot().model);
     const Eigen::VectorXd q = robot().nominalConfiguration();
     model::forwardKinematics(robot().model, d, q);
@@ -41,10 +42,10 @@ class Motion {
     for (int f = 0; f < kFeet; ++f) nominal_[f] = d.p_WF[robot().config.legs[f].foot_frame];
   }
 
-  // Sway of a few cm and a few degrees; in the trot also 0.3 m/s forward.
+  // Sway of a few cm and a few degrees; in the trot also vx forward.
   void base(double t, Eigen::Vector3d& p, Eigen::Vector3d& v, Eigen::Vector3d& a, Eigen::Quaterniond& q) const {
     const double w = 2 * M_PI * 0.8;
-    const double vx = trot_ ? 0.3 : 0.0;
+    const double vx = trot_ ? vx_ : 0.0;
     p = p0_ + Eigen::Vector3d(vx * t + 0.03 * std::sin(w * t), 0.02 * std::sin(2 * w * t), 0.015 * std::sin(w * t));
     v = Eigen::Vector3d(vx + 0.03 * w * std::cos(w * t), 0.04 * w * std::cos(2 * w * t), 0.015 * w * std::cos(w * t));
     a = Eigen::Vector3d(-0.03 * w * w * std::sin(w * t), -0.08 * w * w * std::sin(2 * w * t),
@@ -63,10 +64,10 @@ class Motion {
       tr.contact[f] = true;
       if (!trot_) continue;
       // Diagonal pairs LF+RH (0, 3) and RF+LH (1, 2) swing in turn: each foot 0.25 s in every
-      // 0.6 s, a step of 0.3 m/s × 0.6 s forward each time.
+      // 0.6 s, a step of vx × 0.6 s forward each time.
       const double tc = t - ((f == 0 || f == 3) ? 0.0 : 0.3);
       if (tc < 0) continue;
-      const double step = 0.3 * cycle, k = std::floor(tc / cycle), ph = tc - k * cycle;
+      const double step = vx_ * cycle, k = std::floor(tc / cycle), ph = tc - k * cycle;
       const Eigen::Vector3d from = nominal_[f] + Eigen::Vector3d(k * step, 0, 0);
       if (ph < 0.25) {
         const planning::SwingSpec s{from, from + Eigen::Vector3d(step, 0, 0), 0.0, 0.25, 0.08};
@@ -94,6 +95,7 @@ class Motion {
 
  private:
   bool trot_;
+  double vx_;
   planning::LegIk ik_;
   Eigen::Vector3d p0_;
   std::array<Eigen::Vector3d, kFeet> nominal_{};
@@ -102,45 +104,81 @@ class Motion {
 
 struct RunResult {
   double v_rms = 0, v_max = 0, p_final = 0, nis_mean = 0;
+  double vx_mean_error = 0;  // signed: a bias
   bool diverged = false;
 };
 
-// 1 kHz, the IMU and joints sampled with noise; accel_bias added to the IMU's specific force;
-// with `glitch`, joint 1 reads 1 rad off for 0.2 s from t = 1 s (a broken encoder or reply).
-RunResult run(bool trot, double seconds, const Eigen::Vector3d& accel_bias = Eigen::Vector3d::Zero(),
-              bool glitch = false) {
-  Motion m(trot);
+struct RunOptions {
+  bool trot = false;
+  double seconds = 4.0;
+  double vx = 0.3;  // of the trot
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
+  // Joint 1 reads 1 rad off for 0.2 s from t = 1 s (a broken encoder or reply).
+  bool glitch = false;
+  // The feet are spheres that roll without slipping while in stance: the centre (the foot
+  // frame) moves at r (ω_y, −ω_x, 0) with ω the foot's angular velocity in the world, here
+  // from the finite difference of its orientation, independent of the estimator's Jacobians.
+  // As the emulator's (and real) feet do; off, the centres are held still.
+  bool rolling = true;
+};
+
+// 1 kHz, the IMU and joints sampled with noise.
+RunResult run(const RunOptions& o) {
+  Motion m(o.trot, o.vx);
   StateEstimator est(robot());
+  model::Data truth_kin(robot().model);
+  std::array<Eigen::Vector3d, kFeet> rolled{};  // of each foot's centre so far
+  rolled.fill(Eigen::Vector3d::Zero());
+  std::array<Eigen::Matrix3d, kFeet> R_WF_before{};
+  const double r_foot = robot().config.foot_radius;
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
   const double dt = 0.001;
   EstimatorInput in;
   Truth tr = m.at(0.0);
   Eigen::VectorXd q_now = m.joints(tr);
+  auto footOrientations = [&](const Truth& at, const Eigen::VectorXd& q_j, std::array<Eigen::Matrix3d, kFeet>& R) {
+    Eigen::VectorXd q(7 + 12);
+    q << at.p, at.q.coeffs(), q_j;
+    model::forwardKinematics(robot().model, truth_kin, q);
+    for (int f = 0; f < kFeet; ++f) R[f] = truth_kin.R_WF[robot().config.legs[f].foot_frame];
+  };
+  footOrientations(tr, q_now, R_WF_before);
   in.q_j = q_now;
   in.qd_j = Eigen::VectorXd::Zero(12);
   in.q_WB = tr.q;
   in.contact = tr.contact;
   est.reset(in, tr.p);
   RunResult r;
-  double sum = 0, nis = 0;
+  double sum = 0, nis = 0, ex = 0;
   int samples = 0;
-  for (int k = 1; k <= static_cast<int>(seconds / dt); ++k) {
+  for (int k = 1; k <= static_cast<int>(o.seconds / dt); ++k) {
     const double t = k * dt;
     tr = m.at(t);
+    for (int f = 0; f < kFeet; ++f) tr.feet[f] += rolled[f];
     const Eigen::VectorXd q = m.joints(tr);
+    if (o.rolling) {
+      std::array<Eigen::Matrix3d, kFeet> R_WF;
+      footOrientations(tr, q, R_WF);
+      for (int f = 0; f < kFeet; ++f) {
+        const Eigen::AngleAxisd d(R_WF[f] * R_WF_before[f].transpose());  // world-frame increment
+        const Eigen::Vector3d w = d.axis() * d.angle() / dt;
+        if (tr.contact[f]) rolled[f] += r_foot * Eigen::Vector3d(w.y(), -w.x(), 0.0) * dt;
+      }
+      R_WF_before = R_WF;
+    }
     // IMU: orientation, body rate from the rotation over the step, specific force.
     const Truth before = m.at(t - 1e-6), after = m.at(t + 1e-6);
     const Eigen::AngleAxisd dq(before.q.inverse() * after.q);
     in.q_WB = tr.q;
     in.omega_B = dq.axis() * dq.angle() / 2e-6 + 0.005 * Eigen::Vector3d(n(rng), n(rng), n(rng));
-    in.f_B =
-        tr.q.inverse() * (tr.a - robot().model.gravity_W) + accel_bias + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    in.f_B = tr.q.inverse() * (tr.a - robot().model.gravity_W) + o.accel_bias +
+             0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     for (int j = 0; j < 12; ++j) {
       in.qd_j[j] = (q[j] - q_now[j]) / dt + 0.01 * n(rng);
       in.q_j[j] = q[j] + 2e-4 * n(rng);
     }
-    if (glitch && t >= 1.0 && t < 1.2) in.q_j[1] += 1.0;
+    if (o.glitch && t >= 1.0 && t < 1.2) in.q_j[1] += 1.0;
     q_now = q;
     in.contact = tr.contact;
     est.update(in, dt);
@@ -149,6 +187,7 @@ RunResult run(bool trot, double seconds, const Eigen::Vector3d& accel_bias = Eig
     if (t > 0.5) {  // after the start-up transient
       const double ev = (e.v_WB - tr.v).norm();
       sum += ev * ev;
+      ex += e.v_WB.x() - tr.v.x();
       r.v_max = std::max(r.v_max, ev);
       nis += e.innovation;
       ++samples;
@@ -156,12 +195,13 @@ RunResult run(bool trot, double seconds, const Eigen::Vector3d& accel_bias = Eig
     r.p_final = (e.p_WB - tr.p).norm();
   }
   r.v_rms = std::sqrt(sum / samples);
+  r.vx_mean_error = ex / samples;
   r.nis_mean = nis / samples;
   return r;
 }
 
-TEST(StateEstimator, TracksASwayingBaseOverStillFeet) {
-  const RunResult r = run(false, 4.0);
+TEST(StateEstimator, TracksASwayingBaseOverFeetOnTheGround) {
+  const RunResult r = run({});
   EXPECT_LT(r.v_rms, 0.02);
   EXPECT_LT(r.p_final, 0.02);
   EXPECT_FALSE(r.diverged);
@@ -172,7 +212,7 @@ TEST(StateEstimator, TracksASwayingBaseOverStillFeet) {
 }
 
 TEST(StateEstimator, TracksATrotWithFeetLiftingAndLanding) {
-  const RunResult r = run(true, 4.0);
+  const RunResult r = run({.trot = true});
   EXPECT_LT(r.v_rms, 0.05) << "the issue's goal while trotting";
   EXPECT_LT(r.p_final, 0.05);
   EXPECT_FALSE(r.diverged);
@@ -180,11 +220,22 @@ TEST(StateEstimator, TracksATrotWithFeetLiftingAndLanding) {
               r.nis_mean);
 }
 
+TEST(StateEstimator, RollingFeetDoNotBiasAFastTrot) {
+  // At 0.6 m/s the stance shanks turn at over 1 rad/s: a 3 cm foot taken as still reads the
+  // velocity slow by a few cm/s.
+  const RunResult r = run({.trot = true, .vx = 0.6});
+  EXPECT_LT(std::abs(r.vx_mean_error), 0.01);
+  EXPECT_LT(r.v_rms, 0.05);
+  EXPECT_FALSE(r.diverged);
+  std::printf("rolling trot at 0.6 m/s: v rms %.4f m/s, mean v_x error %+.4f m/s, NIS %.2f\n", r.v_rms, r.vx_mean_error,
+              r.nis_mean);
+}
+
 TEST(StateEstimator, FlagsDivergenceWhenALegsKinematicsBreak) {
   // A leg whose kinematics jump by a radian: the innovation leaves its distribution.
-  EXPECT_TRUE(run(false, 2.0, Eigen::Vector3d::Zero(), true).diverged);
+  EXPECT_TRUE(run({.seconds = 2.0, .glitch = true}).diverged);
   // An accelerometer bias of 1 m/s² is not divergence: the legs hold the velocity.
-  const RunResult biased = run(false, 2.0, Eigen::Vector3d(1.0, 0, 0));
+  const RunResult biased = run({.seconds = 2.0, .accel_bias = Eigen::Vector3d(1.0, 0, 0)});
   EXPECT_FALSE(biased.diverged);
   EXPECT_LT(biased.v_rms, 0.02);
   StateEstimator est(robot());
