@@ -44,7 +44,8 @@ add_library(pronk_planning
   planning/planner_thread.cpp
   planning/plan_telemetry.cpp
   planning/support_polygon.cpp
-  planning/swing.cpp)
+  planning/swing.cpp
+  planning/terrain.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_planning PUBLIC pronk::model pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)

@@ -1,4 +1,6 @@
-description: Trotting up a 10 degree slope at 0.3 m/s (the controller assumes flat ground).
+description: >
+  Trotting up a 10 degree slope at 0.3 m/s. The controller has no map: it fits the ground plane
+  through where its feet last stood, lands the footholds on it and tilts the base to it.
 robots: [a30, m9]
 world: slope10
 duration: 14

@@ -1,4 +1,4 @@
-description: Trotting blind off a 10 cm step (the controller knows nothing of the terrain).
+description: Trotting blind off a 10 cm step (the controller has no map, only the plane through its last footholds).
 robots: [a30, m9]
 world: step_down
 duration: 14

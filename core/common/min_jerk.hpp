@@ -1,5 +1,5 @@
 // The minimum-jerk blend from 0 to 1 on s ∈ [0, 1]: q(s) = 10s³ − 15s⁴ + 6s⁵, with zero first and
-// second derivatives at both ends. Swing feet, the stand-up path and re-planned swings use it.
+// second derivatives at both ends. The stand-up path and the swing feet's height ramp use it.
 #pragma once
 
 namespace pronk {

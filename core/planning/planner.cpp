@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "core/common/error.hpp"
-#include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
 
@@ -68,6 +67,7 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
     in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
     in.feet[leg].z() -= robot.config.foot_radius;  // the contact point, not the sphere's centre
   }
+  in.ground_feet = in.feet;
   return in;
 }
 
@@ -101,7 +101,10 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
   next.p_com = s.p;
   next.v_com = s.v;
   next.yaw = plan.yaw0 + plan.yaw_rate * tau;
-  for (int leg = 0; leg < kLegs; ++leg) next.feet[leg] = plan.foot(leg, tau, in.feet).p;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    next.feet[leg] = plan.foot(leg, tau, in.feet).p;
+    if (plan.inStance(leg, tau)) next.ground_feet[leg] = next.feet[leg];
+  }
   advanceGaitClock(next, tau);
   return next;
 }
@@ -162,8 +165,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) || !std::isfinite(in.phase) ||
       !std::isfinite(in.stance_lead))
     return;
-  for (const Eigen::Vector3d& f : in.feet)
-    if (!f.allFinite()) return;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (!in.feet[leg].allFinite() || !in.ground_feet[leg].allFinite()) return;
   const Gait& gait = *in.gait;
   const double horizon = config_.horizon_cycles * gait.cycle;
   // A transition's remaining full stance, then the gait.
@@ -183,20 +186,20 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   }
   out.t0 = in.time;
   out.yaw0 = in.yaw;
-  out.yaw_rate = in.yaw_rate;
   // The CoM height asked for, within what the legs reach and above half the nominal height.
   const double height = in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_,
                                                    nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
                                       : nominal_height_;
 
-  // Ground: flat, at the mean height of the feet in stance now (all feet in flight).
-  double ground = 0.0;
-  int n_stance = 0;
-  for (int leg = 0; leg < kLegs; ++leg)
-    if (out.schedule.front().stance[leg]) ground += in.feet[leg].z(), ++n_stance;
-  if (n_stance == 0)
-    for (int leg = 0; leg < kLegs; ++leg) ground += in.feet[leg].z();
-  ground /= n_stance > 0 ? n_stance : kLegs;
+  // Ground: the plane through where the feet last stood; the CoM height is taken from it under
+  // the CoM.
+  out.terrain = fitTerrain(in.ground_feet);
+  out.base_slope = out.terrain.gradient;
+  if (previous != nullptr && previous->valid) {
+    const double a = std::clamp((in.time - previous->t0) / std::max(config_.terrain_filter, 1e-6), 0.0, 1.0);
+    out.base_slope = previous->base_slope + a * (out.terrain.gradient - previous->base_slope);
+  }
+  const double ground = out.terrain.heightAt(in.p_com.head<2>());
 
   // Cap the command at what the legs reach: the velocity foothold lands half a stance ahead.
   FootholdProblem fp;
@@ -216,6 +219,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   if (v_ref.norm() > config_.speed_margin * v_max) v_ref *= config_.speed_margin * v_max / v_ref.norm();
   out.v_ref_world = Eigen::Rotation2Dd(in.yaw) * v_ref;
   const double yaw_rate = any_swing ? in.yaw_rate : 0.0;
+  out.yaw_rate = yaw_rate;
 
   // The base (CoM) predicted at the commanded velocity, for the hips at touch-down.
   auto predict = [&](double t) {
@@ -266,7 +270,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     if (!lp.swings) continue;
-    lp.foothold = Eigen::Vector3d(footholds_.footholds()[leg].x(), footholds_.footholds()[leg].y(), ground);
+    const Eigen::Vector2d xy = footholds_.footholds()[leg];
+    lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), out.terrain.heightAt(xy));
     lp.swing.to = lp.foothold;
     lp.swing.t_touch = t_touch[leg];
     lp.swing.height = config_.swing_height;
@@ -286,7 +291,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       } else {
         // Earlier, the new foothold is taken, and the start moved so that the foot target stays
         // where it is now: from' + q(s)(to' − from') = from + q(s)(to − from).
-        const double q = minJerk(s).q;
+        const double q = swingBlend(s).q;
         lp.swing.from = was.from + q / (1 - q) * (was.to - lp.swing.to);
       }
     } else {
@@ -353,9 +358,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       config_.knot_interval > 0 ? static_cast<int>(std::ceil(out.duration() / config_.knot_interval)) + 1 : 0;
   for (int k = 0; k < n_knots; ++k) {
     const double t = std::min(k * config_.knot_interval, out.duration());
-    const double yaw = in.yaw + yaw_rate * t;
-    Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
-    R_WB.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+    const Eigen::Matrix3d R_WB = out.baseOrientation(t);
     const Eigen::Vector3d p_WB = out.com.at(t).p - R_WB * p_BC_nominal_;
     JointKnot knot;
     knot.t = t;

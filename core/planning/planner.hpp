@@ -16,6 +16,7 @@
 #include "core/planning/leg_ik.hpp"
 #include "core/planning/support_polygon.hpp"
 #include "core/planning/swing.hpp"
+#include "core/planning/terrain.hpp"
 
 namespace pronk::planning {
 
@@ -41,14 +42,21 @@ struct PlannerConfig {
   // and the plan in force is better than it.
   double max_zmp_violation = 0.1;
   double max_overshoot = 0.08;
+  // The base tilts to the terrain plane through this low-pass (s). The plane changes in steps as
+  // feet land, and across a step down it tilts and rolls for a cycle while some feet are below
+  // and some above; the attitude should follow a slope, not that (at 0.2 s the base rolled with
+  // it and the robot fell off the step in one run of three).
+  double terrain_filter = 1.0;
 };
 
-// The state and command one re-plan starts from (world frame W, z up, flat ground).
+// The state and command one re-plan starts from (world frame W, z up).
 struct PlannerInput {
   double time = 0.0;  // controller clock at which this state holds, s
   Eigen::Vector3d p_com = Eigen::Vector3d::Zero(), v_com = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   std::array<Eigen::Vector3d, kLegs> feet{};  // measured foot contact points (sphere bottoms)
+  // Where each foot last stood (its contact point then): the terrain plane goes through these.
+  std::array<Eigen::Vector3d, kLegs> ground_feet{};
   const Gait* gait = nullptr;
   double phase = 0.0;                               // of the gait, in [0, 1)
   const Gait* next = nullptr;                       // a requested gait change, at the next cycle boundary
@@ -79,10 +87,14 @@ struct Plan {
   ComSolveInfo info;
   std::array<LegPlan, kLegs> legs{};
   double yaw0 = 0.0, yaw_rate = 0.0;
+  TerrainPlane terrain;                                  // the footholds are on it
+  Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();  // the terrain's gradient, low-passed: the base is tilted to it
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
   std::vector<JointKnot> knots;
 
   double duration() const { return com.duration(); }
+  // The base's orientation to track at plan time t: the heading, tilted to the terrain.
+  Eigen::Matrix3d baseOrientation(double t) const { return baseOnSlope(base_slope, yaw0 + yaw_rate * t); }
   // Foot target of a leg at plan time t: in swing on its trajectory, else at rest.
   FootState foot(int leg, double t, const std::array<Eigen::Vector3d, kLegs>& measured) const;
   bool inStance(int leg, double t) const;

@@ -1,7 +1,10 @@
 // Swing foot trajectories: from the lift-off point to the planned foothold, with a lift height
-// above the higher of the two, and zero velocity and acceleration at lift-off and touch-down, so
-// the foot neither scuffs nor strikes. Horizontal: the minimum-jerk quintic; vertical: that
-// quintic between the end heights plus a bump 64 s³(1 − s)³ of the lift height.
+// above the higher of the two, at rest at lift-off and touch-down, so the foot neither scuffs nor
+// strikes. Horizontal: a quartic blend that leaves at once (zero velocity, full acceleration at
+// lift-off) and lands with zero velocity and acceleration; vertical: the minimum-jerk ramp
+// between the end heights plus a bump 16 s²(1 − s)² of the lift height. A minimum-jerk start lingers: at
+// 1.6 m/s the body ran on while the foot still sat behind it, and the trailing knee was pulled
+// straight into its limit.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,5 +25,14 @@ struct FootState {
 
 // Before t_lift the foot is at `from`, after t_touch at `to`, both at rest.
 FootState swingState(const SwingSpec& swing, double t);
+
+struct SwingBlend {
+  double q, dq, ddq;  // value and derivatives with respect to s
+};
+// The horizontal blend from 0 to 1 on s ∈ [0, 1]: q = 6s² − 8s³ + 3s⁴ (q' = 12 s (1 − s)²).
+inline SwingBlend swingBlend(double s) {
+  const double u = 1 - s;
+  return {s * s * (6 - 8 * s + 3 * s * s), 12 * s * u * u, 12 * u * (1 - 3 * s)};
+}
 
 }  // namespace pronk::planning

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/error.hpp"
 #include "core/common/min_jerk.hpp"
@@ -182,6 +183,8 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
     walking_ = true;
     pin_ = planning::PlannerInput{};
     pin_.gait = &stand_gait_;
+    // Unknown until the first submission takes the feet where they stand.
+    pin_.ground_feet.fill(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     plan_t0_ = -1.0;
     v_integral_.setZero();
     v_filtered_.setZero();
@@ -251,7 +254,7 @@ void Controller::controlLocomotion(double now_s, Mode mode) {
   const double t = now_s - p->t0;
   const planning::ComState c = p->com.at(t + plan_shift_);
   ref_.yaw = p->yaw0 + p->yaw_rate * t;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R = p->baseOrientation(t);
   const Eigen::Vector3d w(0, 0, p->yaw_rate);
   const Eigen::Vector3d r_BC = R * p_BC_;
   ref_.p_WB = c.p - r_BC;
@@ -306,6 +309,8 @@ void Controller::submitPlannerInput(double now_s, Mode mode) {
   for (int f = 0; f < 4; ++f) {
     pin_.feet[f] = d.p_WF[robot_.config.legs[f].foot_frame];
     pin_.feet[f].z() -= robot_.config.foot_radius;  // the contact point
+    // A foot down (planned and felt) marks the ground.
+    if (ein_.contact[f] || !pin_.ground_feet[f].allFinite()) pin_.ground_feet[f] = pin_.feet[f];
   }
   const bool go = mode == Mode::kLocomotion;
   const Eigen::Vector3d v_ref = go ? Eigen::Vector3d(v_ramped_ + v_integral_) : Eigen::Vector3d::Zero();

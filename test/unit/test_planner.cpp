@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
 #include "core/planning/planner_thread.hpp"
@@ -36,21 +37,35 @@ const Gait& gait(const char* name) {
 
 // --- swing ------------------------------------------------------------------------------------
 
-TEST(Swing, StartsAndEndsAtRestAndClearsTheHigherEnd) {
+TEST(Swing, StartsAndEndsAtRestLeavesAtOnceAndClearsTheHigherEnd) {
   SwingSpec s{Eigen::Vector3d(0.1, 0.2, 0.0), Eigen::Vector3d(0.3, 0.15, 0.05), 0.1, 0.4, 0.08};
   const FootState a = swingState(s, 0.1), b = swingState(s, 0.4), mid = swingState(s, 0.25);
   EXPECT_LT((a.p - s.from).norm(), 1e-12);
   EXPECT_LT((b.p - s.to).norm(), 1e-12);
-  EXPECT_LT(a.v.norm() + b.v.norm() + a.a.norm() + b.a.norm(), 1e-12);
+  EXPECT_LT(a.v.norm() + b.v.norm(), 1e-12);
   EXPECT_NEAR(mid.p.z(), 0.05 + 0.08, 1e-12);
-  // Near the ends the velocity goes to zero continuously (zero touch-down velocity).
-  EXPECT_LT(swingState(s, 0.4 - 1e-4).v.norm(), 1e-5);
+  // Near the ends the velocity goes to zero continuously (zero touch-down velocity), and the
+  // foot lands with no horizontal acceleration left.
+  EXPECT_LT(swingState(s, 0.4 - 1e-6).v.norm(), 1e-4);
+  EXPECT_LT(swingState(s, 0.4 - 1e-9).a.head<2>().norm(), 1e-6);
+  // It leaves at once: a fifth of the way into the swing the foot has covered more than an eighth
+  // of the distance and risen by more than 40 % of the lift height (with minimum-jerk blends:
+  // 6 % and a quarter).
+  const FootState early = swingState(s, 0.1 + 0.2 * 0.3);
+  const Eigen::Vector2d d = (s.to - s.from).head<2>();
+  EXPECT_GT((early.p - s.from).head<2>().dot(d) / d.squaredNorm(), 0.125);
+  EXPECT_GT(early.p.z() - (s.from.z() + minJerk(0.2).q * (s.to.z() - s.from.z())), 0.4 * 0.08);
   // Derivatives against central differences.
   const double h = 1e-6;
   for (double t : {0.12, 0.2, 0.31, 0.39}) {
     const FootState f = swingState(s, t);
     EXPECT_LT((f.v - (swingState(s, t + h).p - swingState(s, t - h).p) / (2 * h)).norm(), 1e-6) << t;
     EXPECT_LT((f.a - (swingState(s, t + h).v - swingState(s, t - h).v) / (2 * h)).norm(), 1e-4) << t;
+  }
+  // The blend's own derivatives.
+  for (double x : {0.1, 0.35, 0.8}) {
+    EXPECT_NEAR(swingBlend(x).dq, (swingBlend(x + h).q - swingBlend(x - h).q) / (2 * h), 1e-8);
+    EXPECT_NEAR(swingBlend(x).ddq, (swingBlend(x + h).dq - swingBlend(x - h).dq) / (2 * h), 1e-6);
   }
 }
 
@@ -133,15 +148,10 @@ TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
 }
 
 // The knots' joint angles put the feet where the plan says, for the base where the plan says.
-TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
-  Planner planner(robot());
-  PlannerInput in = standingInput(robot(), gait("walking_trot"));
-  in.v_ref = Eigen::Vector2d(0.3, 0.1);
-  in.yaw_rate = 0.2;
-  Plan plan;
-  planner.plan(in, nullptr, plan);
-  ASSERT_TRUE(plan.valid);
-  ASSERT_GT(plan.knots.size(), 10u);
+// The largest distance between a plan's foot targets and where its joint targets put the feet
+// through the model's forward kinematics, with the base where the plan puts it (its CoM through
+// the nominal offset, at the plan's base orientation).
+double worstKnotError(const Plan& plan, const PlannerInput& in) {
   const model::Model& m = robot().model;
   model::Data data(m);
   Eigen::VectorXd q = robot().nominalConfiguration();
@@ -149,8 +159,7 @@ TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
   const Eigen::Vector3d p_BC = model::centerOfMass(m, data, q) - q.head<3>();
   double worst = 0;
   for (const JointKnot& k : plan.knots) {
-    const double yaw = in.yaw + plan.yaw_rate * k.t;
-    const Eigen::Quaterniond Q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond Q(plan.baseOrientation(k.t));
     q.head<3>() = plan.com.at(k.t).p - Q * p_BC;
     q.segment<4>(3) = Q.coeffs();
     q.tail(12) = k.q;
@@ -161,7 +170,54 @@ TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
       worst = std::max(worst, (data.p_WF[robot().config.legs[leg].foot_frame] - target).norm());
     }
   }
-  EXPECT_LT(worst, 1e-4);
+  return worst;
+}
+
+TEST(Planner, JointTargetsReproduceTheFootTargetsThroughTheModel) {
+  Planner planner(robot());
+  PlannerInput in = standingInput(robot(), gait("walking_trot"));
+  in.v_ref = Eigen::Vector2d(0.3, 0.1);
+  in.yaw_rate = 0.2;
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  ASSERT_GT(plan.knots.size(), 10u);
+  EXPECT_LT(plan.base_slope.norm(), 1e-12) << "flat ground, level base";
+  EXPECT_LT(worstKnotError(plan, in), 1e-4);
+}
+
+TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
+  // The robot stands on a plane rising 10 % ahead and 4 % to the right; its CoM is as high above
+  // the ground under it as on the flat.
+  const Eigen::Vector2d g(0.10, -0.04);
+  Planner planner(robot());
+  PlannerInput in = standingInput(robot(), gait("trot"));
+  for (Eigen::Vector3d& f : in.feet) f.z() += g.dot(f.head<2>());
+  in.ground_feet = in.feet;
+  in.p_com.z() += g.dot(in.p_com.head<2>());
+  in.v_ref = Eigen::Vector2d(0.3, 0.0);
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  EXPECT_LT((plan.terrain.gradient - g).norm(), 1e-4);
+  EXPECT_LT((plan.base_slope - g).norm(), 1e-4) << "no plan before: the base tilts at once";
+  int swings = 0;
+  for (const LegPlan& l : plan.legs) {
+    if (!l.swings) continue;
+    ++swings;
+    EXPECT_NEAR(l.foothold.z(), g.dot(l.foothold.head<2>()), 1e-4);
+  }
+  EXPECT_EQ(swings, 4);
+  EXPECT_LT(worstKnotError(plan, in), 1e-4);
+
+  // The next plan, 50 ms on, from ground that looks level: the tilt follows through the low-pass.
+  PlannerInput level = advanceAlongPlan(plan, in, 0.05);
+  for (Eigen::Vector3d& f : level.ground_feet) f.z() = 0.0;
+  Plan next;
+  planner.plan(level, &plan, next);
+  ASSERT_TRUE(next.valid);
+  const double a = 0.05 / planner.config().terrain_filter;
+  EXPECT_LT((next.base_slope - (1 - a) * plan.base_slope).norm(), 1e-6);
 }
 
 TEST(Planner, ARequestBeyondReachGivesTheNearestFeasiblePlan) {

@@ -1,0 +1,42 @@
+#include "core/planning/terrain.hpp"
+
+#include <cmath>
+
+namespace pronk::planning {
+
+Eigen::Matrix3d baseOnSlope(const Eigen::Vector2d& gradient, double yaw) {
+  const Eigen::Vector2d fwd(std::cos(yaw), std::sin(yaw)), left(-std::sin(yaw), std::cos(yaw));
+  // Rising ahead: nose up (negative pitch about y); rising to the left: left side up (positive
+  // roll about x). Roll is taken about the pitched x axis, so it sees the slope across the heading
+  // scaled by cos(pitch).
+  const double pitch = -std::atan(gradient.dot(fwd));
+  const double roll = std::atan(gradient.dot(left) * std::cos(pitch));
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max_slope) {
+  TerrainPlane p;
+  for (const Eigen::Vector3d& q : points) {
+    p.centre += q.head<2>() / 4.0;
+    p.height += q.z() / 4.0;
+  }
+  Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& q : points) {
+    const Eigen::Vector2d d = q.head<2>() - p.centre;
+    A += d * d.transpose();
+    b += d * (q.z() - p.height);
+  }
+  // Along a direction with no spread of the points (all in a line) the slope is unknown: a small
+  // ridge (1 mm² of spread) leaves it at zero there and changes nothing where the feet are apart.
+  A += 1e-6 * Eigen::Matrix2d::Identity();
+  p.gradient = A.ldlt().solve(b);
+  if (!p.gradient.allFinite()) p.gradient.setZero();
+  const double s = p.gradient.norm();
+  if (s > max_slope) p.gradient *= max_slope / s;
+  return p;
+}
+
+}  // namespace pronk::planning

@@ -1,0 +1,28 @@
+// The ground as the planner sees it (no exteroception): a plane fitted through where the feet
+// last stood. Footholds land on it, the CoM height is measured from it under the CoM, and the
+// base is tilted to it so that front and hind legs keep the same reach on a slope.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+namespace pronk::planning {
+
+struct TerrainPlane {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();    // xy the plane is written about, world
+  double height = 0.0;                                 // z at centre
+  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();  // dz/dx, dz/dy
+
+  double heightAt(const Eigen::Vector2d& xy) const { return height + gradient.dot(xy - centre); }
+};
+
+// The base's orientation on ground of this gradient at heading yaw: z along the ground's normal,
+// x in the vertical plane of the heading (yaw, then pitch, then roll, about the moving axes).
+Eigen::Matrix3d baseOnSlope(const Eigen::Vector2d& gradient, double yaw);
+
+// Least-squares plane z = h + g·(xy − c) through the points (c their xy centroid), its slope
+// capped at max_slope (rise over run). Points in a line leave the slope across it at zero.
+TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max_slope = 0.5);
+
+}  // namespace pronk::planning
