@@ -11,4 +11,4 @@ criteria:
   velocity_rms: {max: 0.1, settle: 2.5}
   max_tilt: 0.4
   no_mode: [DAMPING, E_STOP]
-ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci); m9 passes too, but its pitch sways near the tilt limit
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

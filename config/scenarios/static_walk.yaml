@@ -12,4 +12,4 @@ criteria:
   max_tilt: 0.3
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
-ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci); m9 passes too, but its pitch sways near the tilt limit
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

@@ -1,7 +1,6 @@
 description: >
   Trot on flat ground: 0.5 m/s, then 1.0 m/s, velocity tracking within 0.1 m/s RMS (the method's
-  published figure on the real ANYmal under random commands: 0.23 m/s). Not in the CI subset:
-  on the a30 its RMS varies from 0.03 to 0.1 between runs (commands arrive on the wall clock).
+  published figure on the real ANYmal under random commands: 0.23 m/s).
 robots: [a30, m9]
 world: flat
 duration: 20
@@ -16,3 +15,4 @@ criteria:
   max_tilt: 0.4
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

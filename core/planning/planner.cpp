@@ -194,6 +194,14 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   // Ground: the plane through where the feet last stood; the CoM height is taken from it under
   // the CoM.
   out.terrain = fitTerrain(in.ground_feet);
+  if (out.terrain.residual > config_.terrain_max_residual) {
+    double z = 0.0;
+    int n = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (out.schedule.front().stance[leg]) z += in.feet[leg].z(), ++n;
+    out.terrain.height = n > 0 ? z / n : out.terrain.height;
+    out.terrain.gradient.setZero();
+  }
   out.base_slope = out.terrain.gradient;
   if (previous != nullptr && previous->valid) {
     const double a = std::clamp((in.time - previous->t0) / std::max(config_.terrain_filter, 1e-6), 0.0, 1.0);

@@ -47,6 +47,9 @@ struct PlannerConfig {
   // and some above; the attitude should follow a slope, not that (at 0.2 s the base rolled with
   // it and the robot fell off the step in one run of three).
   double terrain_filter = 1.0;
+  // Feet further than this (RMS, m) from the plane through them do not stand on one plane (a
+  // step, some feet up and some down): the ground is then level at the stance feet's mean height.
+  double terrain_max_residual = 0.015;
 };
 
 // The state and command one re-plan starts from (world frame W, z up).

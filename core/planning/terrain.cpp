@@ -36,6 +36,8 @@ TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max
   if (!p.gradient.allFinite()) p.gradient.setZero();
   const double s = p.gradient.norm();
   if (s > max_slope) p.gradient *= max_slope / s;
+  for (const Eigen::Vector3d& q : points) p.residual += std::pow(q.z() - p.heightAt(q.head<2>()), 2) / 4.0;
+  p.residual = std::sqrt(p.residual);
   return p;
 }
 

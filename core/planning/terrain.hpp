@@ -13,6 +13,7 @@ struct TerrainPlane {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();    // xy the plane is written about, world
   double height = 0.0;                                 // z at centre
   Eigen::Vector2d gradient = Eigen::Vector2d::Zero();  // dz/dx, dz/dy
+  double residual = 0.0;                               // RMS distance of the points from the plane, vertical, m
 
   double heightAt(const Eigen::Vector2d& xy) const { return height + gradient.dot(xy - centre); }
 };

@@ -210,6 +210,27 @@ TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
   EXPECT_EQ(swings, 4);
   EXPECT_LT(worstKnotError(plan, in), 1e-4);
 
+  // A foot that stepped 10 cm down: the feet are on no plane, and the ground is level at the
+  // stance feet's mean height, as the planner has no better guess.
+  PlannerInput step = standingInput(robot(), gait("trot"));
+  step.ground_feet[0].z() -= 0.1;
+  step.feet[0].z() -= 0.1;
+  Plan on_step;
+  planner.plan(step, nullptr, on_step);
+  ASSERT_TRUE(on_step.valid);
+  EXPECT_LT(on_step.terrain.gradient.norm(), 1e-12);
+  double z = 0;
+  int n = 0;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (on_step.schedule.front().stance[leg]) z += step.feet[leg].z(), ++n;
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(on_step.terrain.height, z / n, 1e-9);
+  for (const LegPlan& l : on_step.legs) {
+    if (l.swings) {
+      EXPECT_NEAR(l.foothold.z(), z / n, 1e-9);
+    }
+  }
+
   // The next plan, 50 ms on, from ground that looks level: the tilt follows through the low-pass.
   PlannerInput level = advanceAlongPlan(plan, in, 0.05);
   for (Eigen::Vector3d& f : level.ground_feet) f.z() = 0.0;

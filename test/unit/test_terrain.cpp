@@ -26,6 +26,7 @@ TEST(Terrain, FitRecoversThePlaneUnderFourFeetAndTheBaseStandsNormalToIt) {
     }
     const TerrainPlane p = fitTerrain(feet);
     EXPECT_LT((p.gradient - g).norm(), 1e-4);
+    EXPECT_LT(p.residual, 1e-4);
     for (int k = 0; k < 5; ++k) {
       const Eigen::Vector2d xy(2.0 + u(rng), -1.0 + u(rng));
       EXPECT_NEAR(p.heightAt(xy), z(xy), 1e-4);
@@ -52,6 +53,14 @@ TEST(Terrain, LevelGroundGivesALevelBaseAtTheHeading) {
   EXPECT_NEAR(p.heightAt(Eigen::Vector2d(5, 5)), 0.1, 1e-12);
   const Eigen::Matrix3d R = baseOnSlope(p.gradient, 0.7);
   EXPECT_LT((R - Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12);
+}
+
+TEST(Terrain, OneFootDownAStepIsNoPlane) {
+  // Three feet on the platform, one 10 cm below it: no plane holds all four; the best one misses
+  // each by 2.5 cm (the residuals of a rectangle's corners are ± a quarter of the offset).
+  std::array<Eigen::Vector3d, 4> feet{Eigen::Vector3d(0.3, 0.2, -0.1), Eigen::Vector3d(0.3, -0.2, 0.0),
+                                      Eigen::Vector3d(-0.3, 0.2, 0.0), Eigen::Vector3d(-0.3, -0.2, 0.0)};
+  EXPECT_NEAR(fitTerrain(feet).residual, 0.025, 1e-4);
 }
 
 TEST(Terrain, FeetInALineLeaveTheSlopeAcrossItLevel) {
