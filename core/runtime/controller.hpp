@@ -38,8 +38,9 @@ struct ControllerOptions {
   double stand_up_time = 2.0;  // s, lying to the nominal stance
   double stand_up_kp = 0.0;    // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
   double stand_up_kd = 0.0;    // N·m·s/rad; 0 = kp / 40
-  double damping_kd = 0.0;  // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 10 (the robot sinks slowly: the a30 folds its
-                            // knees into their stops at 0.4 rad/s, at kp / 20 up to 1.5)
+  // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 10, so the robot sinks slowly: after an IMU loss
+  // mid-trot the a30's joints reach their hard stops at 1.1–1.2 rad/s (at kp / 20: 1.25–1.5).
+  double damping_kd = 0.0;
   double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
   double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
   double replan_period = 0.05;   // s, τ: the state goes to the planner this often in LOCOMOTION
