@@ -191,8 +191,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
                                                    nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
                                       : nominal_height_;
 
-  // Ground: the plane through where the feet last stood; the CoM height is taken from it under
-  // the CoM.
+  // Ground: the plane through where the feet last stood, or, when they lie on no one plane (a
+  // step), level at the stance feet's mean height. The CoM height is taken from it under the CoM.
   out.terrain = fitTerrain(in.ground_feet);
   if (out.terrain.residual > config_.terrain_max_residual) {
     double z = 0.0;
