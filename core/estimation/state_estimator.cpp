@@ -68,8 +68,10 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   // Predict.
   x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
   x_.segment<3>(3) += a * dt;
-  for (int f = 0; f < kFeet; ++f)
-    if (in.contact[f]) x_.segment<3>(6 + 3 * f) += rollingVelocity(R, in, f) * dt;
+  for (int f = 0; f < kFeet; ++f) {
+    v_roll_[f] = rollingVelocity(R, in, f);
+    if (in.contact[f]) x_.segment<3>(6 + 3 * f) += v_roll_[f] * dt;
+  }
   F_.setIdentity();
   F_.block<3, 3>(0, 3).diagonal().setConstant(dt);
   Q_.setZero();
@@ -106,7 +108,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     H_.block<3, 3>(row, 6 + 3 * f) = Eigen::Matrix3d::Identity();
     z_.segment<3>(row) = R * r_BF_[f];
     H_.block<3, 3>(vrow, 3) = Eigen::Matrix3d::Identity();
-    z_.segment<3>(vrow) = -R * (in.omega_B.cross(r_BF_[f]) + rd_BF_[f]) + rollingVelocity(R, in, f);
+    z_.segment<3>(vrow) = -R * (in.omega_B.cross(r_BF_[f]) + rd_BF_[f]) + v_roll_[f];
     const double w = in.contact[f] ? 1.0 : noise_.swing_measurement;
     R_.block<3, 3>(row, row).diagonal().setConstant(std::pow(w * noise_.kinematics, 2));
     R_.block<3, 3>(vrow, vrow).diagonal().setConstant(std::pow(w * noise_.foot_velocity, 2));

@@ -9,7 +9,7 @@
 //   p_WF − p_WB = R_WB r_BF,   v_WB = −R_WB (ω_B × r_BF + J_BF q̇) + ω_WF × r ẑ  (stance feet)
 // p_WF is the centre of the foot's sphere (radius r). A stance foot rolls: its material point
 // at the contact is still, so the centre moves at ω_WF × r ẑ, which the prediction adds. With
-// the centre taken as still, a trot at 1.3 m/s read 0.1–0.17 m/s slow.
+// the centre taken as still, a flying trot at 1.31 m/s read 1.14 m/s.
 // Absolute position is not observable: it drifts slowly, as on every legged robot without
 // exteroception; the velocity is what the controller needs.
 // A swing foot's process noise and measurement noise are made huge, so it neither drives nor
@@ -88,6 +88,7 @@ class StateEstimator {
   Eigen::VectorXd q_, u_;
   Eigen::MatrixXd J_;
   std::array<Eigen::Vector3d, kFeet> r_BF_{}, rd_BF_{}, w_BF_{};  // w_BF_: foot rate relative to the base
+  std::array<Eigen::Vector3d, kFeet> v_roll_{};                   // rollingVelocity of this update
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
   StateMatrix F_, Q_;

@@ -43,9 +43,9 @@ struct PlannerConfig {
   double max_zmp_violation = 0.1;
   double max_overshoot = 0.08;
   // The base tilts to the terrain plane through this low-pass (s). The plane changes in steps as
-  // feet land, and across a step down it tilts and rolls for a cycle while some feet are below
-  // and some above; the attitude should follow a slope, not that (at 0.2 s the base rolled with
-  // it and the robot fell off the step in one run of three).
+  // feet land, and across a step down it tilts for a cycle while some feet are below and some
+  // above; the attitude should follow a slope, not that (at 0.2 s, before terrain_max_residual,
+  // the robot fell off the step in one run of three).
   double terrain_filter = 1.0;
   // Feet further than this (RMS, m) from the plane through them do not stand on one plane (a
   // step, some feet up and some down): the ground is then level at the stance feet's mean height.
@@ -90,8 +90,9 @@ struct Plan {
   ComSolveInfo info;
   std::array<LegPlan, kLegs> legs{};
   double yaw0 = 0.0, yaw_rate = 0.0;
-  TerrainPlane terrain;                                  // the footholds are on it
-  Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();  // the terrain's gradient, low-passed: the base is tilted to it
+  TerrainPlane terrain;  // the footholds are on it
+  // The terrain's gradient through the low-pass (terrain_filter): the base is tilted to it.
+  Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
   std::vector<JointKnot> knots;
 

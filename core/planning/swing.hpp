@@ -2,9 +2,9 @@
 // above the higher of the two, at rest at lift-off and touch-down, so the foot neither scuffs nor
 // strikes. Horizontal: a quartic blend that leaves at once (zero velocity, full acceleration at
 // lift-off) and lands with zero velocity and acceleration; vertical: the minimum-jerk ramp
-// between the end heights plus a bump 16 s²(1 − s)² of the lift height. A minimum-jerk start lingers: at
-// 1.6 m/s the body ran on while the foot still sat behind it, and the trailing knee was pulled
-// straight into its limit.
+// between the end heights plus a bump 16 s²(1 − s)² of the lift height. A minimum-jerk start
+// lingers: at 1.6 m/s the body ran on while the foot still sat behind it, and the trailing knee
+// was pulled straight into its limit.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,7 @@
 #include "core/planning/terrain.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace pronk::planning {

@@ -21,8 +21,8 @@ enum class Mode : std::uint8_t { kPassive, kStandUp, kStand, kLocomotion, kDampi
 const char* modeName(Mode m);
 
 struct SafetyLimits {
-  int missed_replies =
-      8;  // K: a motor silent this many periods in a row is lost (8: 5 % frame loss trips it once in hours)
+  // K: a motor silent this many periods in a row is lost (8: 5 % frame loss trips it once in hours).
+  int missed_replies = 8;
   int imu_missed = 10;           // periods in a row without an IMU sample: the IMU is lost
   double max_roll = 0.7;         // rad
   double max_pitch = 0.7;        // rad

@@ -2,6 +2,7 @@
 // normals computed directly.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
