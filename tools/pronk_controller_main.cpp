@@ -138,9 +138,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     opt.rate = rate;
     opt.safety.command_timeout = command_timeout;
     if (!gaits_path.empty()) {
-      std::vector<std::string> legs;
-      for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);
-      gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, legs));
+      gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, robot.config));
       for (const planning::Gait& g : gaits->gaits) gait_names.push_back(g.name);
       planner = std::make_unique<planning::Planner>(robot);
       // Real time: a plan later than two re-plan intervals is dropped. Lockstep: the planner runs

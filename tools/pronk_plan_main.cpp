@@ -36,9 +36,7 @@ int main(int argc, char** argv) {
     if (!(replan > 0.001 && replan < 1.0)) throw InputError("--replan", "must be in (0.001, 1) s");
     if (!(duration > 0 && duration < 600)) throw InputError("--duration", "must be in (0, 600) s");
     const model::Robot robot = model::loadRobot(robot_path);
-    std::vector<std::string> names;
-    for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
-    const GaitLibrary lib = loadGaits(gaits_path, names);
+    const GaitLibrary lib = loadGaits(gaits_path, robot.config);
     const Gait* gait = lib.find(gait_name);
     if (gait == nullptr) throw InputError(gaits_path, "no gait '" + gait_name + "'");
     const Gait* then = then_name.empty() ? nullptr : lib.find(then_name);

@@ -50,3 +50,9 @@ motors:
 
 # The IMU has a bus of its own: a leg bus carries its three motors at 75 % of 1 Mbit/s at 1 kHz.
 imu: {bus: 4}
+
+# Gait cycles for this robot in place of config/gaits.yaml's. At the shared 0.5 s the flying
+# trot's stance stroke at 1.5 m/s is 0.3 m, most of what these legs reach, and the m9 fell at
+# 1.45-1.55 m/s; at 0.35 s it holds 1.5 m/s and more.
+gait_cycles:
+  flying_trot: 0.35

@@ -15,4 +15,4 @@ criteria:
   top_speed: 1.5
   max_tilt: 0.5
   no_mode: [DAMPING, E_STOP]
-ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci); m9: falls at 1.5 m/s (its legs at a 0.5 s cycle)
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

@@ -56,7 +56,8 @@ Eigen::VectorXd Robot::nominalConfiguration() const {
 Robot loadRobot(const std::string& config_path) {
   const ConfigReader r(config_path);
   const YAML::Node root = r.load("robot config");
-  r.onlyKeys(root, "", {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu"});
+  r.onlyKeys(root, "",
+             {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu", "gait_cycles"});
 
   Robot robot;
   RobotConfig& cfg = robot.config;
@@ -197,6 +198,15 @@ Robot loadRobot(const std::string& config_path) {
     r.onlyKeys(imu, "imu", {"bus"});
     cfg.imu_bus = r.as<int>(r.require(imu, "bus", "imu"), "imu.bus");
     if (cfg.imu_bus < 0 || cfg.imu_bus > 15) r.fail("imu.bus", "must be 0..15");
+  }
+
+  // Gait names are checked against the gait library where it is loaded.
+  if (const YAML::Node cycles = root["gait_cycles"]) {
+    if (!cycles.IsMap()) r.fail("gait_cycles", "must map gait names to cycle durations, s");
+    for (const auto& kv : cycles) {
+      const std::string name = kv.first.as<std::string>();
+      cfg.gait_cycles.emplace_back(name, r.inRange(kv.second, "gait_cycles." + name, 0.1, 10.0));
+    }
   }
   return robot;
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/model/model.hpp"
@@ -38,6 +39,9 @@ struct RobotConfig {
   std::vector<JointLimits> joint_limits;  // q_j order; inside the URDF's limits
   std::vector<MotorMapEntry> motors;      // q_j order
   int imu_bus = 4;                        // the IMU's bus: its own, a leg bus has no room at 1 kHz
+  // Gait cycles of this robot in place of the gait library's (name, s): a small robot's legs
+  // need a faster cycle for the same speed. Applied by planning::loadGaits(path, config).
+  std::vector<std::pair<std::string, double>> gait_cycles;
 };
 
 struct Robot {

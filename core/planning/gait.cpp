@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/common/config_reader.hpp"
+#include "core/common/error.hpp"
 
 namespace pronk::planning {
 namespace {
@@ -96,6 +97,18 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
       g.swings[k] = true;
     }
     lib.gaits.push_back(g);
+  }
+  return lib;
+}
+
+GaitLibrary loadGaits(const std::string& path, const model::RobotConfig& robot) {
+  std::vector<std::string> legs;
+  for (const model::Leg& l : robot.legs) legs.push_back(l.name);
+  GaitLibrary lib = loadGaits(path, legs);
+  for (const auto& [name, cycle] : robot.gait_cycles) {
+    auto it = std::find_if(lib.gaits.begin(), lib.gaits.end(), [&](const Gait& g) { return g.name == name; });
+    if (it == lib.gaits.end()) throw InputError(robot.config_path, "gait_cycles." + name + ": no such gait in " + path);
+    it->cycle = cycle;
   }
   return lib;
 }

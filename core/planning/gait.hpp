@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/model/robot_config.hpp"
+
 namespace pronk::planning {
 
 inline constexpr int kLegs = 4;
@@ -33,6 +35,9 @@ struct GaitLibrary {
 
 // Leg names give the order of legs in the robot config (LF, RF, LH, RH for the bundled robots).
 GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& leg_names);
+// The library for one robot: its leg names, and its gait_cycles in place of the file's cycles.
+// A gait_cycles entry that names no gait of the file is an InputError naming the robot config.
+GaitLibrary loadGaits(const std::string& path, const model::RobotConfig& robot);
 
 // An interval of constant contacts, in time from now.
 struct ContactPhase {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -148,6 +149,39 @@ TEST(Gaits, BadFilesAreNamed) {
   expect("gaits: {trot: {cycle: 0, legs: {}}}\n", "gaits.trot.cycle");
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
   std::filesystem::remove(path);
+}
+
+// A robot's gait_cycles replace the library's cycles and nothing else.
+TEST(Gaits, RobotCyclesReplaceTheLibrarys) {
+  const std::string path = test::sourceDir() + "/config/gaits.yaml";
+  for (const char* name : {"a30", "m9"}) {
+    SCOPED_TRACE(name);
+    const model::RobotConfig robot = model::loadRobot(test::robotConfigPath(name)).config;
+    const GaitLibrary lib = loadGaits(path, robot);
+    ASSERT_EQ(lib.gaits.size(), library().gaits.size());
+    for (std::size_t k = 0; k < lib.gaits.size(); ++k) {
+      const Gait &g = lib.gaits[k], &file = library().gaits[k];
+      const auto it = std::find_if(robot.gait_cycles.begin(), robot.gait_cycles.end(),
+                                   [&](const auto& c) { return c.first == g.name; });
+      EXPECT_EQ(g.cycle, it == robot.gait_cycles.end() ? file.cycle : it->second) << g.name;
+      EXPECT_EQ(g.swings, file.swings);
+      EXPECT_EQ(g.lift_off, file.lift_off);
+      EXPECT_EQ(g.touch_down, file.touch_down);
+    }
+  }
+  // The m9 runs its flying trot faster than the library's 0.5 s (config/robots/m9.yaml).
+  const model::RobotConfig m9 = model::loadRobot(test::robotConfigPath("m9")).config;
+  EXPECT_LT(loadGaits(path, m9).find("flying_trot")->cycle, library().find("flying_trot")->cycle);
+
+  model::RobotConfig bad = m9;
+  bad.gait_cycles = {{"gallop", 0.3}};
+  try {
+    loadGaits(path, bad);
+    ADD_FAILURE() << "an unknown gait was accepted";
+  } catch (const InputError& e) {
+    for (const std::string& frag : {bad.config_path, std::string("gait_cycles.gallop"), path})
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
+  }
 }
 
 TEST(SupportPolygon, HullOfFourFeetContainsTheirCentroid) {

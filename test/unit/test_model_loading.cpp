@@ -247,6 +247,8 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
               {"motors.LF_HFE.model", "unknown actuator model 'ak99'", "ak80-9"});
   expectError("imu: {bus: 4}", "imu: {bus: 99}", {"imu.bus", "0..15"});
   expectError("imu: {bus: 4}", "imu: {bus: 4, rate: 5}", {"imu", "unknown key 'rate'"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: {trot: 0.01}", {"gait_cycles.trot", "0.1"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: [trot, 0.3]", {"gait_cycles", "must map"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
   expectError("config/robots/a30.urdf", "config/robots/a31.urdf", {"urdf: no file", "a31.urdf"});
 }
