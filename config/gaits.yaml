@@ -2,6 +2,10 @@
 # at which it lifts off and touches down (its swing runs from lift_off to touch_down, wrapping
 # around 1). full_stance: length of the all-feet-down phase inserted when switching gaits, s.
 # A gait starts at phase 0 after a transition's full stance, so phase 0 is never a flight.
+# stance_length (optional, default 1): default footholds at this fraction of the feet's nominal
+# fore-aft distance from the CoM. A bound's pair in stance carries the robot alone; from under the
+# hips that would take more friction than the feet have to hold the base level, so they land
+# inward.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
   static_walk:  {cycle: 1.6,  legs: {LH: [0.00, 0.20], LF: [0.25, 0.45], RH: [0.50, 0.70], RF: [0.75, 0.95]}}
@@ -9,6 +13,6 @@ gaits:
   trot:         {cycle: 0.5,  legs: {LF: [0.00, 0.50], RH: [0.00, 0.50], RF: [0.50, 0.00], LH: [0.50, 0.00]}}
   flying_trot:  {cycle: 0.5,  legs: {LF: [0.10, 0.70], RH: [0.10, 0.70], RF: [0.60, 0.20], LH: [0.60, 0.20]}}
   pace:         {cycle: 0.6,  legs: {LF: [0.00, 0.50], LH: [0.00, 0.50], RF: [0.50, 0.00], RH: [0.50, 0.00]}}
-  bound:        {cycle: 0.5,  legs: {LF: [0.00, 0.40], RF: [0.00, 0.40], LH: [0.50, 0.90], RH: [0.50, 0.90]}}
+  bound:        {cycle: 0.5,  legs: {LF: [0.00, 0.40], RF: [0.00, 0.40], LH: [0.50, 0.90], RH: [0.50, 0.90]}, stance_length: 0.75}
   pronk:        {cycle: 0.5,  legs: {LF: [0.00, 0.30], RF: [0.00, 0.30], LH: [0.00, 0.30], RH: [0.00, 0.30]}}
 full_stance_min: 0.15

@@ -53,6 +53,8 @@ imu: {bus: 4}
 
 # Gait cycles for this robot in place of config/gaits.yaml's. At the shared 0.5 s the flying
 # trot's stance stroke at 1.5 m/s is 0.3 m, most of what these legs reach, and the m9 fell at
-# 1.45-1.55 m/s; at 0.35 s it holds 1.5 m/s and more.
+# 1.45-1.55 m/s; at 0.35 s it holds 1.5 m/s and more. Its bound at 0.5 s bounced off its front
+# legs (the base 5 cm above its height, then nose down); at 0.6 s it runs.
 gait_cycles:
   flying_trot: 0.35
+  bound: 0.6

@@ -11,3 +11,4 @@ criteria:
   min_distance: 2.0
   max_tilt: 0.6
   no_mode: [DAMPING, E_STOP]
+ci: [a30, m9]   # robots in the CI subset (tools/pronk-hil --ci)

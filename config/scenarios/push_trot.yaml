@@ -1,5 +1,5 @@
 description: A 100 N, 0.2 s sideways push on the base while trotting at 0.4 m/s.
-robots: [a30, m9]
+robots: [a30]   # not the m9: 100 N tips it over whatever its controller does (push_trot_scaled says why)
 world: flat
 world_overrides:
   disturbances:
@@ -14,4 +14,4 @@ criteria:
   max_tilt: 0.5
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION
-ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci); m9: 100 N is 2.2 m/s of sideways velocity for 9 kg
+ci: [a30]   # robots in the CI subset (tools/pronk-hil --ci)

@@ -51,33 +51,57 @@ double ComProblem::horizon() const {
 }
 
 void setSegments(std::span<const ContactPhase> schedule, std::span<const std::array<Eigen::Vector2d, kLegs>> feet,
-                 double max_segment, ComProblem& problem) {
-  problem.segments.clear();
-  problem.ends_in_flight = false;
+                 double max_segment, ComProblem& problem, double min_segment) {
+  // The stance phases, each with the flight before it.
+  std::vector<ComSegmentSpec> phases;
   double flight = 0.0;
   for (std::size_t i = 0; i < schedule.size(); ++i) {
     const ContactPhase& ph = schedule[i];
-    const double d = ph.end - ph.start;
     std::array<Eigen::Vector2d, kLegs> pts;
     int n = 0;
     for (int leg = 0; leg < kLegs; ++leg)
       if (ph.stance[leg]) pts[n++] = feet[i][leg];
     if (n == 0) {
-      flight += d;
+      flight += ph.end - ph.start;
       continue;
     }
-    const SupportPolygon poly = supportPolygon(std::span<const Eigen::Vector2d>(pts.data(), n));
-    const int pieces = std::max(1, static_cast<int>(std::ceil(d / max_segment - 1e-9)));
-    for (int k = 0; k < pieces; ++k) {
-      ComSegmentSpec s;
-      s.duration = d / pieces;
-      s.flight_before = k == 0 ? flight : 0.0;
-      s.polygon = poly;
-      problem.segments.push_back(std::move(s));
-    }
+    ComSegmentSpec s;
+    s.duration = ph.end - ph.start;
+    s.flight_before = flight;
+    s.polygon = supportPolygon(std::span<const Eigen::Vector2d>(pts.data(), n));
+    phases.push_back(std::move(s));
     flight = 0.0;
   }
   problem.ends_in_flight = flight > 0.0;
+  // A phase of a few ms (the horizon's cut, or a plan made just before a contact event) is no
+  // segment of its own: a quintic over 1 ms is so ill-conditioned that the SQP diverged on it.
+  // It joins its neighbour, with the neighbour's polygon: the next for the first, else the one
+  // before. Not across a flight, whose ballistic conditions tie the segments on either side.
+  for (std::size_t k = 0; k < phases.size() && phases.size() > 1;) {
+    if (phases[k].duration >= min_segment) {
+      ++k;
+    } else if (k == 0 && phases[1].flight_before == 0.0) {
+      phases[1].duration += phases[0].duration;
+      phases[1].flight_before = phases[0].flight_before;
+      phases.erase(phases.begin());
+    } else if (k > 0 && phases[k].flight_before == 0.0) {
+      phases[k - 1].duration += phases[k].duration;
+      phases.erase(phases.begin() + static_cast<long>(k));
+    } else {
+      ++k;
+    }
+  }
+  // Each phase in even pieces no longer than max_segment.
+  problem.segments.clear();
+  for (const ComSegmentSpec& ph : phases) {
+    const int pieces = std::max(1, static_cast<int>(std::ceil(ph.duration / max_segment - 1e-9)));
+    for (int k = 0; k < pieces; ++k) {
+      ComSegmentSpec s = ph;
+      s.duration = ph.duration / pieces;
+      s.flight_before = k == 0 ? ph.flight_before : 0.0;
+      problem.segments.push_back(std::move(s));
+    }
+  }
 }
 
 ComState ComPlan::at(double t) const {

@@ -73,9 +73,11 @@ struct ComProblem {
 // The segments of a contact schedule (DESIGN.md §6): each stance interval split evenly into
 // pieces no longer than max_segment, with the support polygon of its stance feet (feet[i]: the
 // ground-plane position of every leg during interval i); a flight interval becomes the
-// flight_before of the next segment, or ends_in_flight. Replaces problem.segments.
+// flight_before of the next segment, or ends_in_flight. A stance interval shorter than
+// min_segment joins the next segment (the first interval) or the one before (any other), unless
+// a flight lies between. Replaces problem.segments.
 void setSegments(std::span<const ContactPhase> schedule, std::span<const std::array<Eigen::Vector2d, kLegs>> feet,
-                 double max_segment, ComProblem& problem);
+                 double max_segment, ComProblem& problem, double min_segment = 0.01);
 
 // The solved plan in the design's parameterization: per segment x(t) = η(t)ᵀ α_axis on local
 // time t ∈ [0, Δt]; flights between segments are ballistic.

@@ -10,11 +10,11 @@ namespace pronk::planning {
 FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
   const FootholdLeg& l = p.legs[leg];
   FootholdReferences r;
-  r.default_foothold = l.hip_xy;
-  // Symmetric about the hip over the stance: the foot lands half a stance ahead.
-  r.velocity = l.hip_xy + 0.5 * l.stance_duration * p.v_ref;
+  r.default_foothold = l.hip_xy + l.stance_offset;
+  // Symmetric about the default over the stance: the foot lands half a stance ahead.
+  r.velocity = r.default_foothold + 0.5 * l.stance_duration * p.v_ref;
   // Capture-point style: faster than asked, step further.
-  r.pendulum = l.hip_xy + p.pendulum_gain * (l.hip_velocity - p.v_ref) * std::sqrt(l.hip_height / p.gravity);
+  r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - p.v_ref) * std::sqrt(l.hip_height / p.gravity);
   return r;
 }
 
@@ -86,7 +86,7 @@ bool FootholdOptimizer::solve(const FootholdProblem& p) {
   for (int leg = 0; leg < 4; ++leg) {
     if (ok) {
       footholds_[leg] = x_.segment<2>(2 * leg);
-    } else {  // fall back to the default foothold, which is always reachable
+    } else {  // fall back to under the hip, which is always reachable
       footholds_[leg] = p.legs[leg].hip_xy;
     }
   }

@@ -79,8 +79,10 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
     Gait g;
     g.name = kv.first.as<std::string>();
     const std::string where = "gaits." + g.name;
-    r.onlyKeys(kv.second, where, {"cycle", "legs"});
+    r.onlyKeys(kv.second, where, {"cycle", "legs", "stance_length"});
     g.cycle = r.inRange(r.require(kv.second, "cycle", where), where + ".cycle", 0.1, 10.0);
+    g.stance_length = r.optional(kv.second, "stance_length", where, 1.0,
+                                 [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.3, 1.5); });
     const YAML::Node legs = r.require(kv.second, "legs", where);
     if (!legs.IsMap()) r.fail(where + ".legs", "must map leg names to [lift_off, touch_down]");
     for (const auto& leg : legs) {

@@ -20,6 +20,10 @@ struct Gait {
   std::array<bool, kLegs> swings{};        // legs that ever leave the ground
   std::array<double, kLegs> lift_off{};    // phase in [0, 1)
   std::array<double, kLegs> touch_down{};  // phase in [0, 1)
+  // Default footholds at this fraction of the feet's nominal fore-aft distance from the CoM. A
+  // pair alone carries a bound: from under the hips, holding the base level would take more
+  // friction than the feet have (d / h ≈ 0.7-0.9), so its feet land inward.
+  double stance_length = 1.0;
 
   bool inStance(int leg, double phase) const;  // phase taken modulo 1
   ContactState contacts(double phase) const;

@@ -242,6 +242,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   };
 
   // Per leg: lift-off and touch-down in the horizon, and the first foothold from the QP.
+  const double t_cycle_end = lead + (1.0 - wrap01(in.phase)) * gait.cycle;
   std::array<double, kLegs> t_lift{}, t_touch{};
   std::array<int, kLegs> touch_phase{};
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -264,6 +265,11 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     }
     FootholdLeg& fl = fp.legs[leg];
     fl.hip_xy = hipAt(leg, t_touch[leg]);
+    // The gait the foot lands in: a pending one once the current cycle is done.
+    const Gait& lands_in = in.next != nullptr && t_touch[leg] >= t_cycle_end - 1e-9 ? *in.next : gait;
+    const Eigen::Vector2d p_CH = p_BH_[leg].head<2>() - p_BC_nominal_.head<2>();
+    fl.stance_offset = Eigen::Rotation2Dd(in.yaw + yaw_rate * t_touch[leg]) *
+                       Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CH.x(), 0.0);
     fl.hip_velocity = in.v_com.head<2>();
     fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     if (previous != nullptr && previous->valid && previous->legs[leg].swings &&
@@ -355,7 +361,11 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   cp.zmp_margin = config_.zmp_margin;
   const bool warm = previous != nullptr && previous->valid;
   out.info = com_.solve(cp, out.com, warm ? &previous->com : nullptr, warm ? in.time - previous->t0 : 0.0);
-  if (!out.info.ok || out.info.max_violation > config_.max_zmp_violation || out.info.overshoot > config_.max_overshoot)
+  // The overshoot the plan starts with (a CoM below or above its height) is not the plan's doing:
+  // refusing it left a sagging bound on the end of its last plan, its front legs never landing.
+  const double start_overshoot = std::abs(in.p_com.z() - ground - height);
+  if (!out.info.ok || out.info.max_violation > config_.max_zmp_violation ||
+      out.info.overshoot > config_.max_overshoot + start_overshoot)
     return;
 
   // Joint targets along the plan, each knot's IK warm-started from the one before.

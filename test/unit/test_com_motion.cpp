@@ -270,6 +270,43 @@ TEST(ComMotion, EntryTimeFindsTheClosestPointFromTheSolveTime) {
   }
 }
 
+// A stance interval of a few ms is no segment of its own: the first joins the next, any other the
+// one before, with that one's polygon; never across a flight. The total time is kept.
+TEST(ComMotion, IntervalsOfAFewMillisecondsJoinANeighbour) {
+  const std::array<Eigen::Vector2d, kLegs> f{Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.3, -0.2),
+                                             Eigen::Vector2d(-0.3, 0.2), Eigen::Vector2d(-0.3, -0.2)};
+  const ContactState all{true, true, true, true}, diag{true, false, false, true}, none{};
+  auto segments = [&](const std::vector<ContactPhase>& schedule) {
+    ComProblem p;
+    const std::vector<std::array<Eigen::Vector2d, kLegs>> feet(schedule.size(), f);
+    setSegments(schedule, feet, 1.0, p);
+    return p;
+  };
+  auto total = [](const ComProblem& p) {
+    double t = 0;
+    for (const ComSegmentSpec& s : p.segments) t += s.duration + s.flight_before;
+    return t;
+  };
+  // First 2 ms and last 1 ms: three intervals, one segment each for the long ones.
+  ComProblem p = segments({{0.0, 0.002, all}, {0.002, 0.2, diag}, {0.2, 0.499, all}, {0.499, 0.5, diag}});
+  ASSERT_EQ(p.segments.size(), 2u);
+  EXPECT_NEAR(p.segments[0].duration, 0.2, 1e-12);
+  EXPECT_FALSE(p.segments[0].polygon.contains(f[1]));  // the diagonal's line, not the four feet
+  EXPECT_NEAR(p.segments[1].duration, 0.3, 1e-12);
+  EXPECT_TRUE(p.segments[1].polygon.contains(f[1], -1e-9));
+  EXPECT_NEAR(total(p), 0.5, 1e-12);
+  // At 10 ms and over, each keeps its own.
+  EXPECT_EQ(segments({{0.0, 0.011, all}, {0.011, 0.2, diag}, {0.2, 0.211, all}}).segments.size(), 3u);
+  // Not across a flight: a 2 ms stance after one keeps its ballistic ties.
+  p = segments({{0.0, 0.2, diag}, {0.2, 0.3, none}, {0.3, 0.302, diag}, {0.302, 0.5, all}});
+  ASSERT_EQ(p.segments.size(), 3u);
+  EXPECT_NEAR(p.segments[1].flight_before, 0.1, 1e-12);
+  EXPECT_NEAR(p.segments[1].duration, 0.002, 1e-12);
+  EXPECT_NEAR(total(p), 0.5, 1e-12);
+  // A lone short interval stays: there is nothing to join.
+  EXPECT_EQ(segments({{0.0, 0.003, all}}).segments.size(), 1u);
+}
+
 TEST(ComMotion, BadProblemsAreRefusedNotSolved) {
   Case c = makeCase("trot", 0.2);
   ComMotionOptimizer opt;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 
 #include "core/planning/foothold_qp.hpp"
@@ -42,6 +43,36 @@ TEST(FootholdQp, InReachItIsTheWeightedMeanOfTheReferences) {
   const FootholdReferences r = footholdReferences(p, 0);
   EXPECT_GT(r.pendulum.x(), p.legs[0].hip_xy.x());
   EXPECT_NEAR(r.pendulum.x() - p.legs[0].hip_xy.x(), 0.1 * std::sqrt(0.45 / 9.81), 1e-12);
+}
+
+// A stance offset moves every reference by itself and leaves the reach polygon about the hip.
+TEST(FootholdQp, AStanceOffsetMovesTheReferencesNotTheReach) {
+  FootholdProblem p = standing();
+  p.v_ref = {0.3, 0.0};
+  for (auto& l : p.legs) l.hip_velocity = {0.4, 0.05};
+  FootholdProblem moved = p;
+  for (int leg = 0; leg < 4; ++leg) moved.legs[leg].stance_offset = {leg < 2 ? -0.09 : 0.08, 0.0};
+  FootholdOptimizer opt;
+  for (int leg = 0; leg < 4; ++leg) {
+    const FootholdReferences a = footholdReferences(p, leg), b = footholdReferences(moved, leg);
+    const Eigen::Vector2d d = moved.legs[leg].stance_offset;
+    EXPECT_LT((b.default_foothold - a.default_foothold - d).norm(), 1e-12);
+    EXPECT_LT((b.velocity - a.velocity - d).norm(), 1e-12);
+    EXPECT_LT((b.pendulum - a.pendulum - d).norm(), 1e-12);
+    for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(-0.4, 0.0)})
+      EXPECT_EQ(opt.reachMargin(p, leg, x), opt.reachMargin(moved, leg, x));
+  }
+  // In reach the footholds move by the offset too (the optimum is the references' mean).
+  ASSERT_TRUE(opt.solve(p));
+  const std::array<Eigen::Vector2d, 4> before = opt.footholds();
+  ASSERT_TRUE(opt.solve(moved));
+  for (int leg = 0; leg < 4; ++leg)
+    EXPECT_LT((opt.footholds()[leg] - before[leg] - moved.legs[leg].stance_offset).norm(), 1e-9) << leg;
+  // An offset past the reach is cut at the reach circle about the hip, not followed.
+  moved.legs[0].stance_offset = {-2.0, 0.0};
+  ASSERT_TRUE(opt.solve(moved));
+  EXPECT_GE(opt.reachMargin(moved, 0, opt.footholds()[0]), -1e-9);
+  EXPECT_LT(opt.reachMargin(moved, 0, opt.footholds()[0]), 1e-6);
 }
 
 // Asked for far too much: every foothold on or inside its polygon, and it is the point of the

@@ -148,7 +148,20 @@ TEST(Gaits, BadFilesAreNamed) {
   expect("gaits: {trot: {cycle: 0.5, legs: {LF: [0.2, 0.2]}}}\n", "same phase");
   expect("gaits: {trot: {cycle: 0, legs: {}}}\n", "gaits.trot.cycle");
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
+  expect("gaits: {bound: {cycle: 0.5, legs: {}, stance_length: 0.1}}\n", "gaits.bound.stance_length");
   std::filesystem::remove(path);
+}
+
+// Footholds under the hips for every gait but the bound, whose pairs land inward.
+TEST(Gaits, OnlyTheBoundStepsInward) {
+  for (const Gait& g : library().gaits) {
+    if (g.name == "bound") {
+      EXPECT_GT(g.stance_length, 0.5);
+      EXPECT_LT(g.stance_length, 1.0);
+    } else {
+      EXPECT_EQ(g.stance_length, 1.0) << g.name;
+    }
+  }
 }
 
 // A robot's gait_cycles replace the library's cycles and nothing else.

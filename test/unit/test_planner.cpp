@@ -147,6 +147,59 @@ TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
   EXPECT_EQ(swings, 4);
 }
 
+// Re-plans come at any phase (in real time always; in lockstep once the submission clock slips a
+// period). One a millisecond either side of a contact event cuts the horizon a millisecond past
+// the next event: that 1 ms quintic made the SQP diverge (ZMP violation 0.4-14 m, every bound
+// re-plan that landed there refused). Each plan here must be valid with its ZMP on its lines.
+TEST(Planner, ABoundPlansAtAnyPhaseAroundItsContactEvents) {
+  Planner planner(robot());
+  for (double event : {0.0, 0.4, 0.5, 0.9}) {
+    for (double d : {-0.002, -0.001, 0.0005, 0.001, 0.002, 0.004}) {
+      PlannerInput in = standingInput(robot(), gait("bound"));
+      in.phase = event + d - std::floor(event + d);
+      in.v_ref = Eigen::Vector2d(0.4, 0.0);
+      in.v_com = Eigen::Vector3d(0.4, 0, 0);
+      Plan plan;
+      planner.plan(in, nullptr, plan);
+      ASSERT_TRUE(plan.valid) << "phase " << in.phase;
+      EXPECT_LT(plan.info.max_violation, 1e-3) << "phase " << in.phase;
+    }
+  }
+}
+
+// The bound's pairs land inward of the hips by the gait's stance_length; the trot's under them.
+TEST(Planner, ABoundsFootholdsLandInwardOfTheHips) {
+  Planner planner(robot());
+  for (const char* name : {"bound", "trot"}) {
+    const PlannerInput in = standingInput(robot(), gait(name));  // at rest: every reference agrees
+    Plan plan;
+    planner.plan(in, nullptr, plan);
+    ASSERT_TRUE(plan.valid) << name;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      ASSERT_TRUE(plan.legs[leg].swings);
+      const double x_nominal = in.feet[leg].x() - in.p_com.x();
+      EXPECT_NEAR(plan.legs[leg].foothold.x() - in.p_com.x(), gait(name).stance_length * x_nominal, 2e-3)
+          << name << " leg " << leg;
+      EXPECT_NEAR(plan.legs[leg].foothold.y(), in.feet[leg].y(), 2e-3) << name << " leg " << leg;
+    }
+  }
+}
+
+// A CoM that has sagged more than max_overshoot below its height still gets a plan: the overshoot
+// it starts with is not the plan's. Refused, a sagging bound ran off the end of its last plan.
+TEST(Planner, ACoMFarBelowItsHeightStillGetsAPlanBackUp) {
+  Planner planner(robot());
+  PlannerInput in = standingInput(robot(), gait("trot"));
+  const double nominal = in.p_com.z();
+  in.p_com.z() -= 0.1;
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  EXPECT_GT(plan.info.overshoot, PlannerConfig{}.max_overshoot);       // the case the rule is for
+  EXPECT_GT(plan.com.at(plan.duration()).p.z(), in.p_com.z() + 0.05);  // and it rises toward the height
+  EXPECT_LT(plan.com.at(plan.duration()).p.z(), nominal + 0.02);
+}
+
 // The knots' joint angles put the feet where the plan says, for the base where the plan says.
 // The largest distance between a plan's foot targets and where its joint targets put the feet
 // through the model's forward kinematics, with the base where the plan puts it (its CoM through
