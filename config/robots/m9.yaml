@@ -53,8 +53,9 @@ imu: {bus: 4}
 
 # Gait cycles for this robot in place of config/gaits.yaml's. At the shared 0.5 s the flying
 # trot's stance stroke at 1.5 m/s is 0.3 m, most of what these legs reach, and the m9 fell at
-# 1.45-1.55 m/s; at 0.35 s it holds 1.5 m/s and more. Its bound at 0.5 s bounced off its front
-# legs (the base 5 cm above its height, then nose down); at 0.6 s it runs.
+# 1.45-1.55 m/s; at 0.35 s it holds 1.5 m/s and more. Its bound passed 16 of 16 runs at 0.55 s,
+# against 2 of 8 at 0.5 s (it bounced off its front legs) and 4 of 8 at 0.6 s (the longer stroke
+# straightened the front knees as the base rose).
 gait_cycles:
   flying_trot: 0.35
-  bound: 0.6
+  bound: 0.55
