@@ -1,9 +1,9 @@
 // Foothold optimization (DESIGN.md §5): one QP per re-plan over the next foothold (x, y) of every
 // leg. Cost: weighted squared distances to the default foothold (the hip projected on the
-// ground at touch-down, moved by the gait's stance offset), to the foothold the reference velocity implies, to the
-// previous solution, and to the inverted-pendulum stabilizer p_hip + k (v_hip − v_ref) √(h/g). Constraint: each
-// foothold inside the leg's reachability polygon, n_p vertices on a circle of radius √(l_max² − h²) around the
-// projected hip.
+// ground at touch-down, moved by the gait's stance offset), to the foothold the reference
+// velocity implies, to the previous solution, and to the inverted-pendulum stabilizer
+// p_default + k (v_hip − v_ref) √(h/g). Constraint: each foothold inside the leg's reachability
+// polygon, n_p vertices on a circle of radius √(l_max² − h²) around the projected hip.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,8 +26,8 @@ struct FootholdWeights {
 
 struct FootholdLeg {
   Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();  // hip projected on the ground at touch-down
-  Eigen::Vector2d stance_offset =
-      Eigen::Vector2d::Zero();  // default foothold from hip_xy (the reach stays about the hip)
+  // The default foothold from hip_xy (a bound's feet land inward); the reach stays about the hip.
+  Eigen::Vector2d stance_offset = Eigen::Vector2d::Zero();
   Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();  // of the hip, ground plane
   double hip_height = 0.45;                                // above the ground
   double stance_duration = 0.3;                            // s

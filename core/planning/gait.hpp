@@ -22,7 +22,7 @@ struct Gait {
   std::array<double, kLegs> touch_down{};  // phase in [0, 1)
   // Default footholds at this fraction of the feet's nominal fore-aft distance from the CoM. A
   // pair alone carries a bound: from under the hips, holding the base level would take more
-  // friction than the feet have (d / h ≈ 0.7-0.9), so its feet land inward.
+  // friction than the feet have (d / h = 0.67-0.88 on the a30), so its feet land inward.
   double stance_length = 1.0;
 
   bool inStance(int leg, double phase) const;  // phase taken modulo 1

@@ -132,6 +132,7 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     // offsets in the links included), so the default foothold is where the leg stands.
     p_BH_[leg] = data.p_WF[l.foot_frame] - p_WB;
     p_BH_[leg].z() = data.p_AB[m.joint_body[l.joints[1]]].z();
+    p_CH_[leg] = p_BH_[leg].head<2>() - p_BC_nominal_.head<2>();
     foot_z += data.p_WF[l.foot_frame].z() / kLegs;
   }
   // The leg's extension: from the hip's pitch joint (the second) to the foot's centre with every
@@ -238,7 +239,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   };
   auto hipAt = [&](int leg, double t) {
     const Eigen::Rotation2Dd R(in.yaw + yaw_rate * t);
-    return Eigen::Vector2d(predict(t) + R * (p_BH_[leg].head<2>() - p_BC_nominal_.head<2>()));
+    return Eigen::Vector2d(predict(t) + R * p_CH_[leg]);
   };
 
   // Per leg: lift-off and touch-down in the horizon, and the first foothold from the QP.
@@ -267,9 +268,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     fl.hip_xy = hipAt(leg, t_touch[leg]);
     // The gait the foot lands in: a pending one once the current cycle is done.
     const Gait& lands_in = in.next != nullptr && t_touch[leg] >= t_cycle_end - 1e-9 ? *in.next : gait;
-    const Eigen::Vector2d p_CH = p_BH_[leg].head<2>() - p_BC_nominal_.head<2>();
     fl.stance_offset = Eigen::Rotation2Dd(in.yaw + yaw_rate * t_touch[leg]) *
-                       Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CH.x(), 0.0);
+                       Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CH_[leg].x(), 0.0);
     fl.hip_velocity = in.v_com.head<2>();
     fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     if (previous != nullptr && previous->valid && previous->legs[leg].swings &&

@@ -141,6 +141,7 @@ class Planner {
   PlannerConfig config_;
   std::array<Eigen::Vector3d, kLegs> p_BH_{};  // base frame: x, y of the nominal foot, z of the hip pitch joint
   Eigen::Vector3d p_BC_nominal_ = Eigen::Vector3d::Zero();  // CoM in the base frame, nominal stance
+  std::array<Eigen::Vector2d, kLegs> p_CH_{};               // base frame: x, y of the nominal foot from the CoM
   double nominal_height_ = 0.45;                            // of the CoM above the feet
   double max_leg_length_ = 0.6;
   double hip_height_ = 0.45;   // hip pitch joint above the foot's centre, nominal stance
