@@ -89,7 +89,8 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
       gt_data_(robot.model),
       fault_rng_(world.faults.seed),
       frame_loss_(world.faults.frame_loss),
-      extra_delay_(world.faults.extra_delay_s) {
+      extra_delay_(world.faults.extra_delay_s),
+      sim_validator_(robot.model.joint_names, {}) {
   const model::Model& m = robot.model;
   if (!(options.control_period >= 1e-3 - 1e-12 && options.control_period <= 2.5e-3 + 1e-12)) {
     throw std::invalid_argument("control period must be 1..2.5 ms (400 Hz to 1 kHz)");
@@ -119,6 +120,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
   for (const VirtualMotorDriver& d : drivers_) driver_slot_.push_back(slot(d.spec().bus));
   imu_slot_ = slot(robot.config.imu_bus);
   for (const auto& b : buses_) bus_fds_.push_back({b->fd(), POLLIN, 0});
+  sim_validator_ = SimCommandValidator(m.joint_names, bus_index_);
 
   for (const Disturbance& d : world.disturbances) {
     pushes_.push_back({d.start_s, d.start_s + d.duration_s, d.force_W, d.torque_W});
@@ -135,13 +137,8 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
       throw std::runtime_error("LCM: cannot open '" + options.lcm_url +
                                "' (is there a multicast route? e.g. ip route add 224.0.0.0/4 dev lo)");
     }
-    struct Handler {
-      Emulator* self;
-      void on(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::sim_command_t* c) { self->command(*c); }
-    };
-    static thread_local Handler handler{nullptr};
-    handler.self = this;
-    lcm_->subscribe("PRONK_SIM_COMMAND", &Handler::on, &handler);
+    // The raw bytes: decoding them is the inbox's job (lcm-gen's decoders throw on bad ones).
+    lcm_->subscribe("PRONK_SIM_COMMAND", &Emulator::onSimCommand, this);
   }
 }
 
@@ -271,36 +268,60 @@ void Emulator::publishGroundTruth() {
   lcm_->publish("PRONK_GROUND_TRUTH", &g);
 }
 
-void Emulator::command(const pronk_lcm::sim_command_t& c) {
-  auto driver = [&](auto f) {
-    for (VirtualMotorDriver& d : drivers_) {
-      if (d.spec().joint == c.joint) f(d);
+bool Emulator::command(const pronk_lcm::sim_command_t& c) {
+  SimCommand v;
+  if (!sim_validator_.validate(c, v)) return false;
+  apply(v);
+  return true;
+}
+
+void Emulator::receiveSimCommand(const void* data, std::size_t size) {
+  sim_inbox_.receive<pronk_lcm::sim_command_t>(data, size, [this](const pronk_lcm::sim_command_t& c) {
+    if (!command(c)) {
+      std::fprintf(stderr, "pronk-emulator: PRONK_SIM_COMMAND '%.40s' rejected: %s\n", c.action.c_str(),
+                   simRejectionName(sim_validator_.lastRejection()));
     }
-  };
-  if (c.action == "silence")
-    driver([](VirtualMotorDriver& d) { d.setSilent(true); });
-  else if (c.action == "garbage")
-    driver([](VirtualMotorDriver& d) { d.setGarbage(true); });
-  else if (c.action == "revive")
-    driver([](VirtualMotorDriver& d) { d.setSilent(false), d.setGarbage(false); });
-  else if (c.action == "imu_dropout")
-    imu_dropped_ = true;
-  else if (c.action == "imu_restore")
-    imu_dropped_ = false;
-  else if (c.action == "unplug")
-    unplugged_.push_back(c.bus);
-  else if (c.action == "replug")
-    unplugged_.erase(std::remove(unplugged_.begin(), unplugged_.end(), c.bus), unplugged_.end());
-  else if (c.action == "frame_loss")
-    frame_loss_ = std::clamp(c.value, 0.0, 1.0);
-  else if (c.action == "extra_delay")
-    extra_delay_ = std::max(0.0, c.value);
-  else if (c.action == "push") {
-    pushes_.push_back({world_.time(), world_.time() + std::max(0.0, c.duration),
-                       Eigen::Vector3d(c.force[0], c.force[1], c.force[2]),
-                       Eigen::Vector3d(c.torque[0], c.torque[1], c.torque[2])});
-  } else {
-    std::fprintf(stderr, "pronk-emulator: ignored sim command with unknown action '%s'\n", c.action.c_str());
+  });
+}
+
+void Emulator::onSimCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  receiveSimCommand(rbuf->data, rbuf->data_size);
+}
+
+void Emulator::apply(const SimCommand& c) {
+  using A = SimCommand::Action;
+  switch (c.action) {
+    case A::kSilence:
+      drivers_[static_cast<std::size_t>(c.joint)].setSilent(true);
+      break;
+    case A::kGarbage:
+      drivers_[static_cast<std::size_t>(c.joint)].setGarbage(true);
+      break;
+    case A::kRevive:
+      drivers_[static_cast<std::size_t>(c.joint)].setSilent(false);
+      drivers_[static_cast<std::size_t>(c.joint)].setGarbage(false);
+      break;
+    case A::kImuDropout:
+      imu_dropped_ = true;
+      break;
+    case A::kImuRestore:
+      imu_dropped_ = false;
+      break;
+    case A::kUnplug:
+      if (busUp(c.bus)) unplugged_.push_back(c.bus);
+      break;
+    case A::kReplug:
+      unplugged_.erase(std::remove(unplugged_.begin(), unplugged_.end(), c.bus), unplugged_.end());
+      break;
+    case A::kFrameLoss:
+      frame_loss_ = c.value;
+      break;
+    case A::kExtraDelay:
+      extra_delay_ = c.value;
+      break;
+    case A::kPush:
+      pushes_.push_back({world_.time(), world_.time() + c.duration, c.force_W, c.torque_W});
+      break;
   }
 }
 

@@ -22,17 +22,17 @@
 #include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
 #include "firmware_if/can_bus.hpp"
+#include "firmware_if/lcm_inbox.hpp"
 #include "sim/motor_driver.hpp"
 #include "sim/ode_world.hpp"
+#include "sim/sim_command.hpp"
 #include "sim/virtual_imu.hpp"
 #include "sim/world_config.hpp"
 
 namespace lcm {
 class LCM;
-}
-namespace pronk_lcm {
-class sim_command_t;
-}
+class ReceiveBuffer;
+}  // namespace lcm
 
 namespace pronk::sim {
 
@@ -67,8 +67,11 @@ class Emulator {
   // Runs until `stop`, the duration, or the idle timeout.
   void run(const std::atomic<bool>& stop);
 
-  // Handles one run-time command (as from LCM).
-  void command(const pronk_lcm::sim_command_t& c);
+  // One run-time command (as from LCM): validated, then applied. False if it was rejected.
+  bool command(const pronk_lcm::sim_command_t& c);
+  // One PRONK_SIM_COMMAND datagram as it came: decoded, validated and applied; whatever is
+  // wrong with it is counted and logged (at most once a second), never thrown.
+  void receiveSimCommand(const void* data, std::size_t size);
 
   // For tests and benchmarks, the two halves of a lockstep period without the bus reads: hand a
   // frame to the drivers as if it came on `bus`, and simulate one period (physics, replies, IMU).
@@ -78,6 +81,8 @@ class Emulator {
   double time() const { return world_.time(); }
   std::uint64_t periods() const { return periods_; }
   const EmulatorStats& stats() const { return stats_; }
+  const lcmio::ChannelCounters& simCommandCounters() const { return sim_inbox_.counters(); }
+  const SimCommandValidator& simCommandValidator() const { return sim_validator_; }
   const std::vector<VirtualMotorDriver>& drivers() const { return drivers_; }
   const OdeWorld& world() const { return world_; }
   // The state the robot starts in (world file's start pose).
@@ -85,6 +90,8 @@ class Emulator {
 
  private:
   void onFrame(std::size_t bus_slot, const can::CanFrame& frame);
+  void apply(const SimCommand& c);
+  void onSimCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void lockstepPeriod(std::uint16_t frames_expected, std::uint32_t sync_period);
   void physics(double seconds);
   void sendReply(VirtualMotorDriver& d, std::size_t driver_index);
@@ -129,7 +136,9 @@ class Emulator {
     std::size_t driver;
   };
   std::vector<PendingReply> pending_;  // real time: replies waiting out their latency
-  std::unique_ptr<lcm::LCM> lcm_;
+  lcmio::LcmInbox sim_inbox_{"pronk-emulator", "PRONK_SIM_COMMAND"};
+  SimCommandValidator sim_validator_;
+  std::unique_ptr<lcm::LCM> lcm_;  // last: destroyed first, so no handler outlives what it uses
 };
 
 }  // namespace pronk::sim

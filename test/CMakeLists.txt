@@ -215,3 +215,12 @@ pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planni
 add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py
                                 $<TARGET_FILE:pronk-plan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plot_plan PROPERTIES LABELS unit)
+
+# Bad input, one file per boundary (test/bad_input/README.md): every case is a defect once found.
+pronk_unit_test(test_bad_input
+  SOURCES bad_input/test_lcm_commands.cpp bad_input/test_lcm_sim_commands.cpp
+  LIBS pronk::runtime pronk::sim)
+add_test(NAME bad_input.lcm_processes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_lcm_processes.py $<TARGET_FILE_DIR:pronk-controller>
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(bad_input.lcm_processes PROPERTIES LABELS bus TIMEOUT 300)

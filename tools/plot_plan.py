@@ -1,6 +1,7 @@
 """Draws the PRONK_PLAN messages of an LCM log as one PNG (see tools/plot-plan)."""
 import argparse
 import math
+import struct
 import sys
 
 import lcm
@@ -22,7 +23,7 @@ def read_plans(path, channel):
             continue
         try:
             plans.append(plan_t.decode(ev.data))
-        except ValueError as e:
+        except (ValueError, struct.error) as e:  # a truncated message is a struct.error
             print(f"plot-plan: skipped a malformed {channel} message: {e}", file=sys.stderr)
     return plans
 

@@ -252,13 +252,14 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     std::printf(
         "pronk-controller: %lld periods, %lld deadline misses; compute p50 %.0f p99 %.0f max %.0f µs; wake jitter p50 "
         "%.0f p99 %.0f max %.0f µs; resident %ld KiB at start, %ld KiB at exit; %llu safety transitions (last: %s, "
-        "%s); commands %llu accepted, %llu rejected, %llu clamped; telemetry dropped %llu\n",
+        "%s); commands %llu accepted, %llu rejected, %llu clamped, %llu undecodable; telemetry dropped %llu\n",
         static_cast<long long>(k), static_cast<long long>(misses), compute.pct(0.5), compute.pct(0.99), compute.max_us,
         jitter.pct(0.5), jitter.pct(0.99), jitter.max_us, rss_start, rss_end,
         static_cast<unsigned long long>(controller.safety().transitions()), modeName(controller.safety().mode()),
         controller.safety().transition(0).reason, static_cast<unsigned long long>(telemetry.validator().accepted()),
         static_cast<unsigned long long>(telemetry.validator().rejectedTotal()),
         static_cast<unsigned long long>(telemetry.validator().clamped()),
+        static_cast<unsigned long long>(telemetry.commandCounters().undecodable),
         static_cast<unsigned long long>(telemetry.dropped()));
     return 0;
   } catch (const std::exception& e) {

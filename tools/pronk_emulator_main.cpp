@@ -67,11 +67,15 @@ pushes: PRONK_SIM_COMMAND (firmware_if/lcm/sim_command_t.lcm).)");
     const auto& s = emulator.stats();
     std::fprintf(stderr,
                  "pronk-emulator: %.3f s simulated, %llu periods, %llu frames in (%llu lost), %llu replies, "
-                 "%llu IMU samples, %llu incomplete periods\n",
+                 "%llu IMU samples, %llu incomplete periods; sim commands %llu accepted, %llu rejected, %llu "
+                 "undecodable\n",
                  emulator.time(), static_cast<unsigned long long>(emulator.periods()),
                  static_cast<unsigned long long>(s.frames_in), static_cast<unsigned long long>(s.frames_lost),
                  static_cast<unsigned long long>(s.replies), static_cast<unsigned long long>(s.imu_samples),
-                 static_cast<unsigned long long>(s.incomplete_periods));
+                 static_cast<unsigned long long>(s.incomplete_periods),
+                 static_cast<unsigned long long>(emulator.simCommandValidator().accepted()),
+                 static_cast<unsigned long long>(emulator.simCommandValidator().rejectedTotal()),
+                 static_cast<unsigned long long>(emulator.simCommandCounters().undecodable));
   } catch (const pronk::InputError& e) {
     std::fprintf(stderr, "pronk-emulator: %s\n", e.what());
     return 2;

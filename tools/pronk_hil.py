@@ -8,6 +8,7 @@ import math
 import os
 import random
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -160,7 +161,7 @@ class Recorder:
         try:
             self.sim_time = controller_state_t.decode(data).utime * 1e-6
             self.live_states += 1
-        except ValueError:
+        except (ValueError, struct.error):
             pass
 
     def finish(self):
@@ -182,7 +183,7 @@ class Recorder:
                 continue
             try:
                 d[1].append(d[0].decode(ev.data))
-            except ValueError as e:
+            except (ValueError, struct.error) as e:  # a truncated message is a struct.error
                 print(f"pronk-hil: skipped a malformed {ev.channel} message: {e}", file=sys.stderr)
 
 
@@ -583,7 +584,7 @@ def plot(out_dir, report, rec, facts, timeline):
         if ev.channel == "PRONK_PLAN":
             try:
                 pl = plan_t.decode(ev.data)
-            except ValueError:
+            except (ValueError, struct.error):
                 continue
             pl.leg_swings = list(pl.leg_swings)  # lcm-python gives a one-pass iterator
             pl.foothold = [list(f) for f in pl.foothold]

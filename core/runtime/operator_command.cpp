@@ -74,4 +74,22 @@ bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t rece
   return true;
 }
 
+CommandReceiver::CommandReceiver(const CommandLimits& limits, std::vector<std::string> gait_names)
+    : validator_(limits, std::move(gait_names)) {}
+
+void CommandReceiver::receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept {
+  inbox_.receive<pronk_lcm::command_t>(data, size, [&](const pronk_lcm::command_t& m) {
+    OperatorCommand c;
+    bool estop = false;
+    const bool ok = validator_.validate(m, receipt_us, c, estop);
+    if (!ok && !estop) return;
+    ReceivedCommand rc;
+    rc.command = ok ? c : OperatorCommand{};
+    rc.accepted = ok;
+    rc.estop = estop;
+    rc.serial = ++serial_;
+    queue_.push(rc);  // full (the loop stopped taking them): dropped and counted by the ring
+  });
+}
+
 }  // namespace pronk::runtime

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/common/triple_buffer.hpp"
+#include "firmware_if/lcm_inbox.hpp"
 #include "pronk_lcm/command_t.hpp"
 
 namespace pronk::runtime {
@@ -55,6 +57,38 @@ class CommandValidator {
   std::int64_t last_sequence_ = -1;
   std::uint64_t accepted_ = 0, clamped_ = 0;
   std::array<std::uint64_t, static_cast<int>(Rejection::kCount)> rejected_{};
+};
+
+struct ReceivedCommand {
+  OperatorCommand command;
+  bool accepted = false;  // false: only an e-stop seen in a rejected message
+  bool estop = false;
+  std::uint64_t serial = 0;
+};
+
+// The controller's end of PRONK_COMMAND: each datagram decoded (an LcmInbox: undecodable ones
+// counted), validated, and queued for the loop. `receive` runs on the telemetry thread, `take` on
+// the loop; neither blocks.
+class CommandReceiver {
+ public:
+  CommandReceiver(const CommandLimits& limits, std::vector<std::string> gait_names);
+
+  // One datagram as it came off the wire; never throws.
+  void receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept;
+  // The oldest command not yet taken, if any (call until false: every one, in order).
+  bool take(ReceivedCommand& out) { return queue_.pop(out); }
+
+  const CommandValidator& validator() const { return validator_; }
+  const lcmio::ChannelCounters& counters() const { return inbox_.counters(); }
+  lcmio::LcmInbox& inbox() { return inbox_; }
+
+ private:
+  lcmio::LcmInbox inbox_{"pronk-controller", "PRONK_COMMAND"};
+  CommandValidator validator_;
+  // Every accepted command in order (a queue, not a latest-value slot): a mode request followed
+  // closely by a plain motion update must not be overwritten by it before the loop sees it.
+  SpscRing<ReceivedCommand, 32> queue_;
+  std::uint64_t serial_ = 0;
 };
 
 }  // namespace pronk::runtime

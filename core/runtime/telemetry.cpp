@@ -20,7 +20,7 @@ std::int64_t wallMicros() {
 
 Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::vector<std::string> gaits,
                      int decimation)
-    : validator_(limits, std::move(gaits)), decimation_(std::max(1, decimation)) {
+    : commands_(limits, std::move(gaits)), decimation_(std::max(1, decimation)) {
   if (url.empty() || url == "none") return;
   lcm_ = std::make_unique<lcm::LCM>(url);
   if (!lcm_->good()) {
@@ -28,20 +28,12 @@ Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::v
     lcm_.reset();
     return;
   }
+  // The raw bytes: decoding them is the receiver's job (lcm-gen's decoders throw on bad ones).
   lcm_->subscribe("PRONK_COMMAND", &Telemetry::onCommand, this);
 }
 
-void Telemetry::onCommand(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::command_t* m) {
-  OperatorCommand c;
-  bool estop = false;
-  const bool ok = validator_.validate(*m, wallMicros(), c, estop);
-  if (!ok && !estop) return;
-  ReceivedCommand rc;
-  rc.command = ok ? c : OperatorCommand{};
-  rc.accepted = ok;
-  rc.estop = estop;
-  rc.serial = ++serial_;
-  commands_.push(rc);  // full (the loop stopped taking them): dropped and counted
+void Telemetry::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  commands_.receive(rbuf->data, rbuf->data_size, wallMicros());
 }
 
 Telemetry::~Telemetry() {
@@ -62,10 +54,6 @@ void Telemetry::stop() {
     TelemetryItem item;
     while (ring_.pop(item)) publish(item);
   }
-}
-
-bool Telemetry::takeCommand(ReceivedCommand& out) {
-  return commands_.pop(out);
 }
 
 void Telemetry::run() {
@@ -126,9 +114,10 @@ void Telemetry::publish(const TelemetryItem& it) {
   s.unknown_frames = static_cast<std::int64_t>(it.io.unknown_frames);
   s.send_failures = static_cast<std::int64_t>(it.io.send_failures);
   s.telemetry_dropped = static_cast<std::int64_t>(ring_.dropped());
-  s.commands_accepted = static_cast<std::int64_t>(validator_.accepted());
-  s.commands_rejected = static_cast<std::int64_t>(validator_.rejectedTotal());
-  s.commands_clamped = static_cast<std::int64_t>(validator_.clamped());
+  s.commands_accepted = static_cast<std::int64_t>(commands_.validator().accepted());
+  s.commands_rejected = static_cast<std::int64_t>(commands_.validator().rejectedTotal());
+  s.commands_clamped = static_cast<std::int64_t>(commands_.validator().clamped());
+  s.commands_undecodable = static_cast<std::int64_t>(commands_.counters().undecodable);
   lcm_->publish("PRONK_STATE", &s);
 }
 

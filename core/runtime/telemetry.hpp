@@ -31,13 +31,6 @@ struct TelemetryItem {
   Transition transition;
 };
 
-struct ReceivedCommand {
-  OperatorCommand command;
-  bool accepted = false;  // false: only an e-stop seen in a rejected message
-  bool estop = false;
-  std::uint64_t serial = 0;
-};
-
 class Telemetry {
  public:
   // url "" or "none": no LCM at all (the loop still runs). decimation: publish the state every
@@ -53,29 +46,26 @@ class Telemetry {
   // Loop side.
   void push(const TelemetryItem& item) { ring_.push(item); }
   // The oldest command not yet taken, if any (call until false: every one, in order).
-  bool takeCommand(ReceivedCommand& out);
+  bool takeCommand(ReceivedCommand& out) { return commands_.take(out); }
 
   std::uint64_t dropped() const { return ring_.dropped(); }
-  const CommandValidator& validator() const { return validator_; }
+  const CommandValidator& validator() const { return commands_.validator(); }
+  const lcmio::ChannelCounters& commandCounters() const { return commands_.counters(); }
   bool active() const { return lcm_ != nullptr; }
 
  private:
   void run();
   void publish(const TelemetryItem& item);
-  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::command_t* m);
+  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
 
-  std::unique_ptr<lcm::LCM> lcm_;
-  CommandValidator validator_;
+  CommandReceiver commands_;
   int decimation_;
   SpscRing<TelemetryItem, 1024> ring_;
-  // Every accepted command in order (a queue, not a latest-value slot): a mode request followed
-  // closely by a plain motion update must not be overwritten by it before the loop sees it.
-  SpscRing<ReceivedCommand, 32> commands_;
-  std::uint64_t serial_ = 0;
   double compute_max_ = 0.0, jitter_max_ = 0.0;
   std::int64_t count_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
+  std::unique_ptr<lcm::LCM> lcm_;  // last: destroyed first, so no handler outlives what it uses
 };
 
 // Microseconds since the epoch (CLOCK_REALTIME): what command_t.utime is measured against.

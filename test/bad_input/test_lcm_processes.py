@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Bad LCM input to the running processes: malformed datagrams on PRONK_COMMAND (the controller)
+and PRONK_SIM_COMMAND (the emulator), among them the 63-byte command_t whose string length of 0
+used to abort both. Both keep running, the controller counts them in PRONK_STATE
+(commands_undecodable) and logs them at most once a second, and the robot still stands up on a
+good command afterwards. Runs inside test/support/in-netns.
+
+usage: test_lcm_processes.py <tools dir> <source dir> <build dir>
+"""
+import ctypes
+import signal
+import struct
+import subprocess
+import sys
+import time
+
+tools, src, build = sys.argv[1:4]
+sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
+import lcm  # noqa: E402
+from pronk_lcm import command_t, controller_state_t, safety_event_t, sim_command_t  # noqa: E402
+
+URL = "udpm://239.255.76.67:7684?ttl=0"
+BUS = "udp:239.74.163.2:44000"
+robot = f"{src}/config/robots/a30.yaml"
+events, states = [], []
+lc = lcm.LCM(URL)
+lc.subscribe("PRONK_SAFETY", lambda c, d: events.append(safety_event_t.decode(d)))
+lc.subscribe("PRONK_STATE", lambda c, d: states.append(controller_state_t.decode(d)))
+
+
+def die_with_this_test():
+    ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
+def pump(seconds):
+    end = time.time() + seconds
+    while time.time() < end:
+        lc.handle_timeout(20)
+
+
+def command(**fields):
+    m = command_t()
+    m.utime = int(time.time() * 1e6)
+    m.sequence = m.utime
+    m.gait = ""
+    for k, v in fields.items():
+        setattr(m, k, v)
+    return m.encode()
+
+
+def with_string_length(data, at, n):
+    return data[:at] + struct.pack(">i", n) + data[at + 4:]
+
+
+def bad_commands():
+    good = command(mode=1)
+    assert len(good) == 63
+    return [
+        with_string_length(good, 58, 0),  # the one that aborted the controller
+        with_string_length(good, 58, -1),
+        with_string_length(good, 58, 2**31 - 1),
+        good[:40],
+        good + b"\0",
+        b"",
+        bytes(range(256)) * 4,
+    ]
+
+
+def bad_sim_commands():
+    m = sim_command_t()
+    m.action = "push"
+    m.joint = ""
+    m.force = [50.0, 0.0, 0.0]
+    m.duration = 0.1
+    good = m.encode()
+    return [with_string_length(good, 16, 0), with_string_length(good, 16, -5), good[:20], good + b"x"]
+
+
+def rejected_sim_commands():
+    out = []
+    for action, joint, bus in [("silence", "XX_KFE", 0), ("unplug", "", 99), ("explode", "", 0)]:
+        m = sim_command_t()
+        m.action, m.joint, m.bus = action, joint, bus
+        out.append(m.encode())
+    return out
+
+
+emu = subprocess.Popen([f"{tools}/pronk-emulator", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
+                        "--idle-timeout", "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                       preexec_fn=die_with_this_test)
+assert "ready" in emu.stdout.readline()
+ctl = subprocess.Popen([f"{tools}/pronk-controller", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
+                        "--gaits", f"{src}/config/gaits.yaml", "--decimation", "50"], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True, preexec_fn=die_with_this_test)
+assert "running" in ctl.stdout.readline()
+ctl_err = emu_err = ""
+try:
+    pump(0.5)
+    bad = bad_commands()
+    for d in bad:
+        lc.publish("PRONK_COMMAND", d)
+    for d in bad_sim_commands() + rejected_sim_commands():
+        lc.publish("PRONK_SIM_COMMAND", d)
+    pump(1.0)
+    assert ctl.poll() is None, f"the controller died: rc {ctl.returncode}"
+    assert emu.poll() is None, f"the emulator died: rc {emu.returncode}"
+    assert states, "no PRONK_STATE"
+    assert states[-1].commands_undecodable == len(bad), states[-1].commands_undecodable
+    assert states[-1].commands_rejected == 0 and states[-1].commands_accepted == 0
+    assert not events, [(e.to_mode, e.reason) for e in events]  # nothing moved
+
+    # Still commandable: a good stand is taken and the robot stands up.
+    lc.publish("PRONK_COMMAND", command(mode=1))
+    end = time.time() + 30
+    while time.time() < end and not any(e.to_mode == "STAND" for e in events):
+        lc.handle_timeout(20)
+    assert any(e.to_mode == "STAND" for e in events), [(e.to_mode, e.reason) for e in events]
+    print("ok:", [(e.to_mode, e.reason) for e in events])
+finally:
+    ctl.terminate()
+    out, ctl_err = ctl.communicate(timeout=60)
+    print(out)
+    emu.terminate()
+    _, emu_err = emu.communicate(timeout=60)
+    print(ctl_err, emu_err, file=sys.stderr)
+assert ctl.returncode == 0, ctl.returncode
+assert emu.returncode == 0, emu.returncode
+# Logged, but not once per datagram: the flood fits in one line a second.
+undecodable_lines = [ln for ln in ctl_err.splitlines() if "PRONK_COMMAND: refused" in ln]
+assert 1 <= len(undecodable_lines) <= 2, ctl_err
+assert f"{len(bad)} undecodable" in out, out
+summary = [ln for ln in emu_err.splitlines() if "sim commands" in ln]
+assert summary and "0 accepted, 3 rejected, 4 undecodable" in summary[-1], emu_err
