@@ -1,7 +1,9 @@
-# Gaits as data (DESIGN.md §6): a cycle duration and, per leg, the phases in [0, 1) of the cycle
-# at which it lifts off and touches down (its swing runs from lift_off to touch_down, wrapping
-# around 1). full_stance: length of the all-feet-down phase inserted when switching gaits, s.
-# A gait starts at phase 0 after a transition's full stance, so phase 0 is never a flight.
+# Gaits as data (docs/method.md, gaits): a cycle duration and, per leg, the phases in [0, 1) of the
+# cycle at which it lifts off and touches down (its swing runs from lift_off to touch_down,
+# wrapping around 1). Legs are named as in the robot config. full_stance_min: the shortest
+# all-feet-down phase inserted when switching gaits, s (the longer of the two gaits' own full
+# stance is used when that is longer). A gait starts at phase 0 after a transition's full stance,
+# so phase 0 is never a flight.
 # stance_length (optional, default 1): default footholds at this fraction of the feet's nominal
 # fore-aft distance from the CoM. A bound's pair in stance carries the robot alone; from under the
 # hips that would take more friction than the feet have to hold the base level, so they land

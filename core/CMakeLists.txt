@@ -23,7 +23,7 @@ pronk_target_warnings(pronk_model)
 
 # core/wbc: whole-body control by hierarchical optimization (QPs on eiquadprog).
 find_package(eiquadprog CONFIG REQUIRED)
-add_library(pronk_wbc wbc/hierarchical_qp.cpp wbc/whole_body_controller.cpp)
+add_library(pronk_wbc wbc/hierarchical_qp.cpp wbc/tasks.cpp wbc/whole_body_controller.cpp)
 add_library(pronk::wbc ALIAS pronk_wbc)
 target_include_directories(pronk_wbc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_wbc PUBLIC pronk::model Eigen3::Eigen PRIVATE eiquadprog::eiquadprog)
@@ -42,17 +42,18 @@ add_library(pronk_planning
   planning/leg_ik.cpp
   planning/planner.cpp
   planning/planner_thread.cpp
+  planning/plan_tracker.cpp
   planning/plan_telemetry.cpp
   planning/support_polygon.cpp
   planning/swing.cpp
   planning/terrain.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_planning PUBLIC pronk::model pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)
+target_link_libraries(pronk_planning PUBLIC pronk::model pronk::wbc pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)
 pronk_target_warnings(pronk_planning)
 
 # core/estimation: the base state estimator (IMU + leg kinematics Kalman filter).
-add_library(pronk_estimation estimation/state_estimator.cpp)
+add_library(pronk_estimation estimation/contact_detector.cpp estimation/state_estimator.cpp)
 add_library(pronk::estimation ALIAS pronk_estimation)
 target_include_directories(pronk_estimation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_estimation PUBLIC pronk::model Eigen3::Eigen)
@@ -60,10 +61,15 @@ pronk_target_warnings(pronk_estimation)
 
 # core/runtime: robot I/O over CAN, the controller's period (with the planner thread), safety, operator commands, telemetry.
 add_library(pronk_runtime
+  runtime/bus_load.cpp
   runtime/controller.cpp
+  runtime/locomotion.cpp
+  runtime/loop_runner.cpp
+  runtime/modes.cpp
   runtime/operator_command.cpp
   runtime/robot_io.cpp
   runtime/safety.cpp
+  runtime/safety_supervisor.cpp
   runtime/telemetry.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-// Lockstep SYNC (DESIGN.md §9): in lockstep mode the controller ends each control period's
+// Lockstep SYNC (docs/architecture.md, time): in lockstep mode the controller ends each control period's
 // commands with this frame on the IMU bus; the emulator then advances one period of physics and
 // answers with that period's state. id 0x07F, 6 bytes little-endian: the period counter (u32) and
 // the number of frames the controller sent this period before the SYNC, on all buses (u16), so

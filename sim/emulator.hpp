@@ -1,7 +1,7 @@
 // The hardware emulator: the robot's ODE world, one virtual driver per joint and the IMU, all
-// behind CAN buses, so a controller talks to it exactly as to the robot (DESIGN.md §1).
+// behind CAN buses, so a controller talks to it exactly as to the robot (docs/architecture.md).
 //
-// Clock (DESIGN.md §9):
+// Clock (docs/architecture.md, time):
 //   lockstep   — one control period of physics per SYNC frame (firmware_if/sync_protocol.hpp),
 //                after all the period's frames arrived; then every addressed driver replies and
 //                the IMU sends its sample. The outcome does not depend on the machine's speed.

@@ -1,7 +1,7 @@
 // The robot in an ODE world, built from the same Model the controller uses: one ODE body per
 // model body (fixed joints already merged), placed at its centre of mass; hinge joints with the
 // URDF's limits; the URDF's primitive collision shapes; terrain patches with their friction.
-// State goes in and out in the model's q and u (DESIGN.md §3), so the two can be compared.
+// State goes in and out in the model's q and u (docs/conventions.md), so the two can be compared.
 #pragma once
 
 #include <Eigen/Core>

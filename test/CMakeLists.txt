@@ -60,7 +60,7 @@ set_tests_properties(pronk_model_cli PROPERTIES LABELS unit)
 pronk_unit_test(test_firmware_if
   SOURCES unit/test_mit_protocol.cpp unit/test_imu_protocol.cpp unit/test_bus_budget.cpp
           unit/test_udp_frame_codec.cpp
-  LIBS pronk::firmware_if pronk_test_support)
+  LIBS pronk::firmware_if pronk::runtime pronk_test_support)
 
 # CAN transports: the same conformance cases over the userspace bus (in a network namespace of
 # its own, label `bus`) and over SocketCAN on real vcan (natively or in a VM, label `vcan`).
@@ -208,7 +208,7 @@ pronk_unit_test(test_planning
 pronk_unit_test(test_estimation
   SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
   LIBS pronk::estimation pronk::planning pronk_test_support)
-pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp support/alloc_counter.cpp
+pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp unit/test_controller.cpp support/alloc_counter.cpp
   LIBS pronk::runtime pronk_test_support)
 pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planning pronk_test_support)
 # pronk-plan's LCM log, read back independently and drawn by tools/plot-plan.

@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 
 add_executable(pronk-model pronk_model_main.cpp)
-target_link_libraries(pronk-model PRIVATE pronk::model CLI11::CLI11)
+target_link_libraries(pronk-model PRIVATE pronk::model pronk::runtime CLI11::CLI11)
 pronk_target_warnings(pronk-model)
 
 add_executable(pronk-dbc pronk_dbc_main.cpp)

@@ -1,8 +1,6 @@
-// pronk-controller: the robot's fixed-rate control loop over CAN (issue 5). Every period it reads
+// pronk-controller: the robot's fixed-rate control loop over CAN. Every period it reads
 // the replies and the IMU, estimates, runs the safety state machine, controls and sends every
 // command; a second thread publishes telemetry and takes operator commands over LCM.
-#include <sched.h>
-#include <sys/mman.h>
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
 
@@ -22,7 +20,10 @@
 #include "core/planning/gait.hpp"
 #include "core/planning/plan_telemetry.hpp"
 #include "core/planning/planner_thread.hpp"
+#include "core/runtime/bus_load.hpp"
 #include "core/runtime/controller.hpp"
+#include "core/runtime/loop_runner.hpp"
+#include "core/runtime/robot_io.hpp"
 #include "core/runtime/telemetry.hpp"
 
 namespace {
@@ -37,45 +38,6 @@ long residentKiB() {
   long pages = 0, resident = 0;
   f >> pages >> resident;
   return resident * (sysconf(_SC_PAGESIZE) / 1024);
-}
-
-// Latency histogram in 1 µs bins up to 20 ms: percentiles of an indefinite run in fixed memory.
-struct Histogram {
-  std::vector<std::uint64_t> bins = std::vector<std::uint64_t>(20001, 0);
-  std::uint64_t n = 0;
-  double max_us = 0.0;
-  void add(double us) {
-    bins[static_cast<std::size_t>(std::clamp(us, 0.0, 20000.0))]++;
-    ++n;
-    max_us = std::max(max_us, us);
-  }
-  double pct(double p) const {
-    std::uint64_t acc = 0;
-    for (std::size_t i = 0; i < bins.size(); ++i)
-      if ((acc += bins[i]) >= static_cast<std::uint64_t>(p * static_cast<double>(n))) return static_cast<double>(i);
-    return max_us;
-  }
-};
-
-// Real-time set-up: each step that is not permitted says so once and the loop runs without it.
-void realtimeSetup(int cpu, int priority) {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    std::fprintf(stderr, "pronk-controller: warning: mlockall failed (%s): pages may fault in the loop\n",
-                 std::strerror(errno));
-  sched_param sp{};
-  sp.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
-    std::fprintf(stderr,
-                 "pronk-controller: warning: SCHED_FIFO %d refused (%s): running at normal priority "
-                 "(needs root or CAP_SYS_NICE / an rtprio limit)\n",
-                 priority, std::strerror(errno));
-  if (cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    if (sched_setaffinity(0, sizeof(set), &set) != 0)
-      std::fprintf(stderr, "pronk-controller: warning: CPU affinity %d refused (%s)\n", cpu, std::strerror(errno));
-  }
 }
 
 }  // namespace
@@ -122,7 +84,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     if (decimation < 1) throw InputError("--decimation", "must be at least 1");
     const bool lockstep = clock == "lockstep";
     const model::Robot robot = model::loadRobot(robot_path);
-    const model::BusBudget budget = model::busBudget(robot.config, rate);
+    const BusBudget budget = busBudget(robot.config, rate);
     if (!budget.ok) throw InputError(robot_path, budget.message);
     if (gaits_path.empty()) {
       const std::filesystem::path beside = std::filesystem::path(robot_path).parent_path().parent_path() / "gaits.yaml";
@@ -144,7 +106,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       // Real time: a plan later than two re-plan intervals is dropped. Lockstep: the planner runs
       // between periods, so every plan is on time by construction.
       planner_thread =
-          std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.replan_period);
+          std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.locomotion.replan_period);
     } else {
       std::fprintf(stderr, "pronk-controller: no gait library (--gaits): the robot will stand but not walk\n");
     }
@@ -171,92 +133,41 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       std::fprintf(stderr, "pronk-controller: bring-up failed: %s\n", why.c_str());
       return 1;
     }
-    // The telemetry thread first, so it stays an ordinary thread: only the loop is real time.
+    std::unique_ptr<LoopClock> loop_clock;
+    if (lockstep)
+      loop_clock = std::make_unique<LockstepClock>(rate, io, lockstep_timeout, planner_thread.get());
+    else
+      loop_clock = std::make_unique<RealTimeClock>(rate, planner_thread.get(), cpu, priority);
     telemetry.start();
-    if (planner_thread && !lockstep) planner_thread->start();
-    if (!lockstep) realtimeSetup(cpu, priority);
+    loop_clock->prepare();
     const long rss_start = residentKiB();
     std::printf("pronk-controller: running: %s on %s, %s at %.0f Hz, %d motors up\n", robot.config.name.c_str(),
                 bus.c_str(), clock.c_str(), rate, robot.model.nj);
     std::fflush(stdout);
 
-    const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rate);
-    Histogram compute, jitter;
-    std::int64_t misses = 0, k = 0, stop_at = -1;
-    std::uint64_t transitions = 0;
-    const std::int64_t t0 = pronk::can::monotonicNs();
-    std::int64_t next = t0;
-    ReceivedCommand rc;
     if (stand) {
       OperatorCommand c;
       c.mode = CommandMode::kStand;
       controller.command(c, 0.0);
     }
-    for (;; ++k) {
-      std::int64_t wake;
-      if (!lockstep) {
-        const timespec ts{static_cast<time_t>(next / 1000000000), static_cast<long>(next % 1000000000)};
-        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-        }
-        wake = pronk::can::monotonicNs();
-        jitter.add(static_cast<double>(wake - next) * 1e-3);
-      } else {
-        wake = pronk::can::monotonicNs();
-      }
-      // The controller's clock: the wake-up time since start (so a stall shows), or in lockstep the simulated time of
-      // the state this tick reads (one period per SYNC), so both processes tell the same time.
-      const double now_s =
-          lockstep ? static_cast<double>(io.stats().periods + 1) / rate : static_cast<double>(wake - t0) * 1e-9;
-      while (telemetry.takeCommand(rc)) {
-        if (rc.accepted) controller.command(rc.command, now_s);
-        if (rc.estop) controller.estop();
-      }
-      // Stop: damping for half a second, then the drivers leave motor mode.
-      if ((g_stop || (duration > 0 && now_s >= duration)) && stop_at < 0) {
-        controller.shutdown();
-        stop_at = k + static_cast<std::int64_t>(0.5 * rate);
-      }
-      if (stop_at >= 0 && k >= stop_at) break;
-      // Replies are in well before the next period; in lockstep the emulator may be slow.
-      const std::int64_t reply_deadline =
-          lockstep ? wake + static_cast<std::int64_t>(lockstep_timeout * 1e9) : next + period_ns / 2;
-      controller.tick(now_s, reply_deadline);
-      const std::int64_t done = pronk::can::monotonicNs();
-      // Lockstep: the re-plan between periods (the emulator waits), so runs repeat exactly.
-      if (planner_thread && lockstep) planner_thread->step();
-      compute.add(static_cast<double>(done - wake) * 1e-3);
-      if (!lockstep && done > next + period_ns) ++misses;
-
-      TelemetryItem item;
-      item.rec = controller.record();
-      item.compute_us = static_cast<double>(done - wake) * 1e-3;
-      item.wake_jitter_us = lockstep ? 0.0 : static_cast<double>(wake - next) * 1e-3;
-      item.deadline_misses = misses;
-      item.periods = k + 1;
-      item.io = io.stats();
-      if (controller.safety().transitions() != transitions) {
-        transitions = controller.safety().transitions();
-        item.has_transition = true;
-        item.transition = controller.safety().transition(0);
-      }
-      telemetry.push(item);
-      next += period_ns;
-      if (!lockstep && pronk::can::monotonicNs() > next + 10 * period_ns)
-        next = pronk::can::monotonicNs();  // fell far behind: resync
-    }
+    LoopRunner runner(controller, telemetry, *loop_clock, rate, duration);
+    runner.run(g_stop);
+    const LoopTiming& timing = runner.timing();
     if (planner_thread) planner_thread->stop();
     io.sendSpecial(can::mit::Special::kExitMotorMode);
-    io.collect(pronk::can::monotonicNs() + (lockstep ? static_cast<std::int64_t>(lockstep_timeout * 1e9) : period_ns));
+    io.closePeriod();
+    io.read(loop_clock->replyDeadline(pronk::can::monotonicNs()));
     telemetry.stop();
     const long rss_end = residentKiB();
     std::printf(
         "pronk-controller: %lld periods, %lld deadline misses; compute p50 %.0f p99 %.0f max %.0f µs; wake jitter p50 "
         "%.0f p99 %.0f max %.0f µs; resident %ld KiB at start, %ld KiB at exit; %llu safety transitions (last: %s, "
         "%s); commands %llu accepted, %llu rejected, %llu clamped, %llu undecodable; telemetry dropped %llu\n",
-        static_cast<long long>(k), static_cast<long long>(misses), compute.pct(0.5), compute.pct(0.99), compute.max_us,
-        jitter.pct(0.5), jitter.pct(0.99), jitter.max_us, rss_start, rss_end,
-        static_cast<unsigned long long>(controller.safety().transitions()), modeName(controller.safety().mode()),
-        controller.safety().transition(0).reason, static_cast<unsigned long long>(telemetry.validator().accepted()),
+        static_cast<long long>(timing.periods), static_cast<long long>(timing.deadline_misses), timing.compute.pct(0.5),
+        timing.compute.pct(0.99), timing.compute.max_us, timing.jitter.pct(0.5), timing.jitter.pct(0.99),
+        timing.jitter.max_us, rss_start, rss_end, static_cast<unsigned long long>(controller.safety().transitions()),
+        modeName(controller.safety().mode()), controller.safety().transition(0).reason,
+        static_cast<unsigned long long>(telemetry.validator().accepted()),
         static_cast<unsigned long long>(telemetry.validator().rejectedTotal()),
         static_cast<unsigned long long>(telemetry.validator().clamped()),
         static_cast<unsigned long long>(telemetry.commandCounters().undecodable),

@@ -11,13 +11,14 @@
 #include "core/model/algorithms.hpp"
 #include "core/model/configuration.hpp"
 #include "core/model/robot_config.hpp"
+#include "core/runtime/bus_load.hpp"
 
 namespace {
 
 using pronk::model::Robot;
 
 constexpr const char* kConventions = R"(
-State conventions (DESIGN.md §3):
+State conventions (docs/conventions.md):
   q = [x y z  qx qy qz qw  q_1 .. q_nj]        (7 + nj numbers)
       base position in the world (m), base orientation as a unit quaternion (Hamilton,
       x y z w), joint angles (rad) in the config's joint order (legs in order, hip to foot).
@@ -108,7 +109,7 @@ void printSummary(const Robot& robot) {
     std::printf("  %-4s %-10s (%7.3f, %7.3f, %7.3f) m, sole %+.4f m above ground\n", leg.name.c_str(),
                 model.frames[leg.foot_frame].name.c_str(), p.x(), p.y(), p.z(), p.z() - cfg.foot_radius);
   }
-  const BusBudget budget = busBudget(cfg, 1000.0);
+  const pronk::runtime::BusBudget budget = pronk::runtime::busBudget(cfg, 1000.0);
   std::printf("\nCAN load at 1 kHz (worst case, 1 Mbit/s; IMU on bus %d):", cfg.imu_bus);
   for (const auto& l : budget.loads) std::printf("  bus %d %.1f %%", l.bus, 100.0 * l.utilization);
   std::printf("%s\n", budget.ok ? "" : ("\n  OVER BUDGET: " + budget.message).c_str());

@@ -15,7 +15,7 @@ StateEstimator::StateEstimator(const model::Robot& robot, const EstimatorNoise& 
       q_(robot.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(robot.model.nu)),
       J_(3, robot.model.nu) {
-  if (robot.config.legs.size() != kFeet) throw std::invalid_argument("StateEstimator: needs 4 legs");
+  if (robot.config.legs.size() != model::kLegs) throw std::invalid_argument("StateEstimator: needs 4 legs");
   q_.head<3>().setZero();
   q_.segment<4>(3) = Eigen::Quaterniond::Identity().coeffs();
 }
@@ -25,7 +25,7 @@ void StateEstimator::legKinematics(const EstimatorInput& in) {
   q_.tail(robot_.model.nj) = in.q_j;
   u_.tail(robot_.model.nj) = in.qd_j;
   model::forwardKinematics(robot_.model, data_, q_, u_);
-  for (int f = 0; f < kFeet; ++f) {
+  for (int f = 0; f < model::kLegs; ++f) {
     const int frame = robot_.config.legs[f].foot_frame;
     r_BF_[f] = data_.p_WF[frame];
     const model::Vector6d v = model::frameVelocity(robot_.model, data_, frame);
@@ -44,11 +44,11 @@ void StateEstimator::reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB
   const Eigen::Matrix3d R = in.q_WB.toRotationMatrix();
   x_.setZero();
   x_.head<3>() = p_WB0;
-  for (int f = 0; f < kFeet; ++f) x_.segment<3>(6 + 3 * f) = p_WB0 + R * r_BF_[f];
+  for (int f = 0; f < model::kLegs; ++f) x_.segment<3>(6 + 3 * f) = p_WB0 + R * r_BF_[f];
   P_.setZero();
   P_.diagonal().head<3>().setConstant(1e-6);
   P_.diagonal().segment<3>(3).setConstant(0.01);
-  P_.diagonal().tail<3 * kFeet>().setConstant(noise_.kinematics * noise_.kinematics);
+  P_.diagonal().tail<3 * model::kLegs>().setConstant(noise_.kinematics * noise_.kinematics);
   was_contact_ = in.contact;
   nis_filtered_ = 0.0;
   rejected_s_.fill(0.0);
@@ -57,7 +57,7 @@ void StateEstimator::reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB
   est_.p_WB = p_WB0;
   est_.q_WB = in.q_WB;
   est_.omega_B = in.omega_B;
-  for (int f = 0; f < kFeet; ++f) est_.p_WF[f] = x_.segment<3>(6 + 3 * f);
+  for (int f = 0; f < model::kLegs; ++f) est_.p_WF[f] = x_.segment<3>(6 + 3 * f);
 }
 
 void StateEstimator::update(const EstimatorInput& in, double dt) {
@@ -68,7 +68,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   // Predict.
   x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
   x_.segment<3>(3) += a * dt;
-  for (int f = 0; f < kFeet; ++f) {
+  for (int f = 0; f < model::kLegs; ++f) {
     v_roll_[f] = rollingVelocity(R, in, f);
     if (in.contact[f]) x_.segment<3>(6 + 3 * f) += v_roll_[f] * dt;
   }
@@ -80,14 +80,14 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   Q_.block<3, 3>(0, 3).diagonal().setConstant(sa * dt * dt / 2);
   Q_.block<3, 3>(3, 0).diagonal().setConstant(sa * dt * dt / 2);
   Q_.block<3, 3>(3, 3).diagonal().setConstant(sa * dt);
-  for (int f = 0; f < kFeet; ++f) {
+  for (int f = 0; f < model::kLegs; ++f) {
     const double s = in.contact[f] ? noise_.foot_stance : noise_.foot_swing;
     Q_.block<3, 3>(6 + 3 * f, 6 + 3 * f).diagonal().setConstant(s * s * dt);
   }
   P_ = F_ * P_ * F_.transpose() + Q_;
 
   // A foot that just landed starts where the kinematics put it, uncorrelated with the rest.
-  for (int f = 0; f < kFeet; ++f) {
+  for (int f = 0; f < model::kLegs; ++f) {
     if (in.contact[f] && !was_contact_[f]) {
       const int i = 6 + 3 * f;
       x_.segment<3>(i) = x_.head<3>() + R * r_BF_[f];
@@ -102,8 +102,8 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   H_.setZero();
   R_.setZero();
   int stance = 0;
-  for (int f = 0; f < kFeet; ++f) {
-    const int row = 3 * f, vrow = 3 * kFeet + 3 * f;
+  for (int f = 0; f < model::kLegs; ++f) {
+    const int row = 3 * f, vrow = 3 * model::kLegs + 3 * f;
     H_.block<3, 3>(row, 0) = -Eigen::Matrix3d::Identity();
     H_.block<3, 3>(row, 6 + 3 * f) = Eigen::Matrix3d::Identity();
     z_.segment<3>(row) = R * r_BF_[f];
@@ -122,12 +122,12 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   bool any_rejected = false;
   int accepted = 0;
   double nis = 0.0;
-  for (int f = 0; f < kFeet; ++f) {
+  for (int f = 0; f < model::kLegs; ++f) {
     if (!in.contact[f]) {
       rejected_s_[f] = 0.0;
       continue;
     }
-    const int row = 3 * f, vrow = 3 * kFeet + 3 * f;
+    const int row = 3 * f, vrow = 3 * model::kLegs + 3 * f;
     Eigen::Matrix<double, 6, 6> Sf;
     Sf << S_.block<3, 3>(row, row), S_.block<3, 3>(row, vrow), S_.block<3, 3>(vrow, row), S_.block<3, 3>(vrow, vrow);
     Eigen::Matrix<double, 6, 1> yf;
@@ -156,7 +156,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   // Untrustworthy: a non-finite state, or a stance foot out of the gate for longer than a blip
   // (an impact lasts a few ms), or stance feet but none accepted for as long.
   bool stuck = false;
-  for (int f = 0; f < kFeet; ++f) stuck |= rejected_s_[f] > noise_.reject_time;
+  for (int f = 0; f < model::kLegs; ++f) stuck |= rejected_s_[f] > noise_.reject_time;
   stuck |= stance > 0 && accepted == 0 && (all_rejected_s_ += dt) > noise_.reject_time;
   if (accepted > 0 || stance == 0) all_rejected_s_ = 0.0;
 
@@ -164,7 +164,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   est_.v_WB = x_.segment<3>(3);
   est_.q_WB = in.q_WB;
   est_.omega_B = in.omega_B;
-  for (int f = 0; f < kFeet; ++f) est_.p_WF[f] = x_.segment<3>(6 + 3 * f);
+  for (int f = 0; f < model::kLegs; ++f) est_.p_WF[f] = x_.segment<3>(6 + 3 * f);
   est_.innovation = nis_filtered_;
   est_.diverged = !x_.allFinite() || stuck;
 }

@@ -1,4 +1,4 @@
-// Base state estimation (issue 5 item 4): orientation and angular rate from the IMU, base
+// Base state estimation: orientation and angular rate from the IMU, base
 // position and linear velocity from a linear Kalman filter that fuses the IMU's acceleration
 // (process) with the leg kinematics of the stance feet (measurements).
 //
@@ -26,9 +26,8 @@
 
 namespace pronk::estimation {
 
-inline constexpr int kFeet = 4;
-inline constexpr int kStates = 6 + 3 * kFeet;
-inline constexpr int kMeasurements = 3 * kFeet + 3 * kFeet;
+inline constexpr int kStates = 6 + 3 * model::kLegs;
+inline constexpr int kMeasurements = 3 * model::kLegs + 3 * model::kLegs;
 
 struct EstimatorNoise {
   double accel = 0.5;              // m/s² (IMU specific force, white), process
@@ -46,7 +45,7 @@ struct EstimatorInput {
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();         // IMU rate
   Eigen::Vector3d f_B = Eigen::Vector3d::Zero();             // IMU specific force
   Eigen::VectorXd q_j, qd_j;                                 // joint states (model order)
-  std::array<bool, kFeet> contact{};                         // stance per foot (legs in config order)
+  std::array<bool, model::kLegs> contact{};                  // stance per foot (legs in config order)
 };
 
 struct BaseEstimate {
@@ -54,7 +53,7 @@ struct BaseEstimate {
   Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, kFeet> p_WF{};
+  std::array<Eigen::Vector3d, model::kLegs> p_WF{};
   double innovation = 0.0;  // normalized innovation squared of the accepted feet, per measurement
   bool diverged = false;    // non-finite state, or stance feet out of the gate for too long
 };
@@ -87,8 +86,8 @@ class StateEstimator {
   model::Data data_;
   Eigen::VectorXd q_, u_;
   Eigen::MatrixXd J_;
-  std::array<Eigen::Vector3d, kFeet> r_BF_{}, rd_BF_{}, w_BF_{};  // w_BF_: foot rate relative to the base
-  std::array<Eigen::Vector3d, kFeet> v_roll_{};                   // rollingVelocity of this update
+  std::array<Eigen::Vector3d, model::kLegs> r_BF_{}, rd_BF_{}, w_BF_{};  // w_BF_: foot rate relative to the base
+  std::array<Eigen::Vector3d, model::kLegs> v_roll_{};                   // rollingVelocity of this update
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
   StateMatrix F_, Q_;
@@ -97,9 +96,9 @@ class StateEstimator {
   MeasMatrix R_, S_;
   Eigen::Matrix<double, kStates, kMeasurements> K_;
   double nis_filtered_ = 0.0;
-  std::array<double, kFeet> rejected_s_{};
+  std::array<double, model::kLegs> rejected_s_{};
   double all_rejected_s_ = 0.0;
-  std::array<bool, kFeet> was_contact_{};
+  std::array<bool, model::kLegs> was_contact_{};
   BaseEstimate est_;
 };
 

@@ -192,7 +192,7 @@ void compositeInertia(const Model& model, Data& data) {
   data.g.head<3>() = lin(g0);
   data.g.segment<3>(3) = R0.transpose() * ang(g0);
 
-  // The base rows of M are the total momentum: ∂T/∂v_B = P and ∂T/∂ω_IB = R0ᵀ L_A.
+  // The base rows of M are the total momentum: ∂T/∂v_B = P and ∂T/∂ω_WB = R0ᵀ L_A.
   const Vector3d p_AC = Y0.h / Y0.m;
   data.p_WCoM = data.p_WA + p_AC;
   data.J_CoM = M.topRows<3>() / Y0.m;

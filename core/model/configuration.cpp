@@ -8,12 +8,12 @@ namespace pronk::model {
 void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                const Eigen::Ref<const Eigen::VectorXd>& u, double dt, Eigen::Ref<Eigen::VectorXd> q_next) {
   q_next.head<3>() = q.head<3>() + u.head<3>() * dt;
-  const Eigen::Quaterniond q_IB(q[6], q[3], q[4], q[5]);
+  const Eigen::Quaterniond q_WB(q[6], q[3], q[4], q[5]);
   const Eigen::Vector3d phi = u.segment<3>(3) * dt;
   const double angle = phi.norm();
   const Eigen::Quaterniond dq = angle < 1e-12 ? Eigen::Quaterniond(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z())
                                               : Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
-  const Eigen::Quaterniond next = (q_IB * dq).normalized();
+  const Eigen::Quaterniond next = (q_WB * dq).normalized();
   q_next.segment<4>(3) = next.coeffs();
   q_next.tail(model.nj) = q.tail(model.nj) + u.tail(model.nj) * dt;
 }

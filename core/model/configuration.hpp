@@ -1,4 +1,4 @@
-// Operations on q, a point of SE(3) × R^nj (DESIGN.md §3): it is no vector space, so it is moved
+// Operations on q, a point of SE(3) × R^nj (docs/conventions.md): it is no vector space, so it is moved
 // along u with the exponential map, never by adding.
 #pragma once
 
@@ -9,7 +9,7 @@
 
 namespace pronk::model {
 
-// q_next = q ⊕ u·dt: r_IB += v_B dt (world), q_IB ← q_IB ⊗ exp(ω_IB dt / 2) (body), q_j += q̇_j dt.
+// q_next = q ⊕ u·dt: p_WB += v_B dt (world), q_WB ← q_WB ⊗ exp(ω_WB dt / 2) (body), q_j += q̇_j dt.
 void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                const Eigen::Ref<const Eigen::VectorXd>& u, double dt, Eigen::Ref<Eigen::VectorXd> q_next);
 

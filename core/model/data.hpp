@@ -1,7 +1,7 @@
 // Preallocated evaluation state for a Model. Construct once per thread at start-up.
 //
 // Internally every spatial quantity is expressed in frame A: world-aligned axes with its origin
-// at the base origin r_IB at the instant of evaluation (an inertial frame that happens to
+// at the base origin p_WB at the instant of evaluation (an inertial frame that happens to
 // coincide with the base now). Lever arms stay short, so sums of inertias lose no precision
 // however far the robot walks from the world origin.
 #pragma once
@@ -24,7 +24,7 @@ struct Data {
   explicit Data(const Model& model);
 
   // Kinematics (forwardKinematics).
-  Eigen::Vector3d p_WA;               // = r_IB
+  Eigen::Vector3d p_WA;               // = p_WB
   std::vector<Eigen::Matrix3d> R_WB;  // body orientations
   std::vector<Eigen::Vector3d> p_AB;  // body origins relative to the base origin
   std::vector<Eigen::Matrix3d> R_WF;  // frame orientations

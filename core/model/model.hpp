@@ -1,10 +1,10 @@
-// Floating-base rigid-body model of a legged robot (DESIGN.md §3).
+// Floating-base rigid-body model of a legged robot (docs/method.md §1, docs/conventions.md).
 //
 // Conventions, written down once for the whole project:
-//   q = [r_IB (x y z) in world W, q_IB (x y z w, Hamilton, Eigen coeffs() order), q_j]
+//   q = [p_WB (x y z) in world W, q_WB (x y z w, Hamilton, Eigen coeffs() order), q_j]
 //       nq = 7 + nj; q_j in the model's joint order (the robot config's joint order).
 //   u = [v_B (linear velocity of the base origin, world coordinates),
-//        ω_IB (angular velocity of the base, base coordinates), q̇_j]
+//        ω_WB (angular velocity of the base, base coordinates), q̇_j]
 //       nu = 6 + nj.
 //   Spatial vectors are [linear; angular] (6×1). World is z-up, gravity (0, 0, −9.81).
 //   Names follow Drake: R_WB is the orientation of frame B in W, p_WF the position of F in W.

@@ -12,6 +12,10 @@
 
 namespace pronk::model {
 
+// A quadruped: four legs of three joints. Code that means "every leg" says kLegs, never 4.
+inline constexpr int kLegs = 4;
+inline constexpr int kJoints = 3 * kLegs;
+
 struct Leg {
   std::string name;
   std::vector<int> joints;  // indices into q_j, hip to foot
@@ -44,6 +48,15 @@ struct RobotConfig {
   std::vector<std::pair<std::string, double>> gait_cycles;
 };
 
+// A foot frame is the centre of the foot's contact sphere; the point that touches level ground is
+// the sphere's bottom. The one place that converts between the two.
+inline Eigen::Vector3d contactPoint(const RobotConfig& config, const Eigen::Vector3d& p_WF) {
+  return p_WF - Eigen::Vector3d(0, 0, config.foot_radius);
+}
+inline Eigen::Vector3d footCentre(const RobotConfig& config, const Eigen::Vector3d& p_contact) {
+  return p_contact + Eigen::Vector3d(0, 0, config.foot_radius);
+}
+
 struct Robot {
   RobotConfig config;
   Model model;
@@ -52,18 +65,5 @@ struct Robot {
 };
 
 Robot loadRobot(const std::string& config_path);
-
-// Worst-case load of every bus (motor commands, replies of reply_bytes, the IMU's three frames)
-// at a control rate, against `limit` of a 1 Mbit/s bitrate; result.ok false = refuse to run.
-struct BusBudget {
-  struct Load {
-    int bus;
-    double utilization;
-  };
-  std::vector<Load> loads;
-  bool ok = true;
-  std::string message;
-};
-BusBudget busBudget(const RobotConfig& config, double rate_hz, int reply_bytes = 6, double limit = 0.8);
 
 }  // namespace pronk::model

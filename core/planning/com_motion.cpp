@@ -203,10 +203,20 @@ struct ComMotionOptimizer::Impl {
   int slackZ() const { return nb; }
   int slackHard() const { return nb + 1; }
 
+  // The transcription of a problem: its samples, then the cost, the equalities and the linear
+  // inequalities (the ZMP rows are evaluated where they are used: forEachZmpRow).
   void build(const ComProblem& pr, const ComOptions& o) {
     problem = &pr;
     g = {0, 0, -pr.gravity};
     ground = {0, 0, pr.ground_height};
+    buildSamples(pr, o);
+    buildCost(pr);
+    buildEqualities(pr, o);
+    buildLinearInequalities(pr);
+  }
+
+  // Samples in time: N per segment, each with its polygon, stability margin and slack.
+  void buildSamples(const ComProblem& pr, const ComOptions& o) {
     const int n_seg = static_cast<int>(pr.segments.size());
     nb = kSeg * n_seg;
     const int N = std::max(2, o.samples_per_segment);
@@ -239,8 +249,11 @@ struct ComMotionOptimizer::Impl {
     ns = 2 + soft;
     for (Sample& s : samples) s.slack += nb;  // slack indices in ξ
     nv = nb + ns;
+  }
 
-    // Cost.
+  // ½ξᵀHξ + cᵀξ: acceleration, the path regularizer at the samples, the slacks' penalties.
+  void buildCost(const ComProblem& pr) {
+    const int n_seg = static_cast<int>(pr.segments.size());
     const ComWeights& w = pr.weights;
     H.setZero(nv, nv);
     c.setZero(nv);
@@ -270,8 +283,11 @@ struct ComMotionOptimizer::Impl {
       c[i] += w.soft_lin;
     }
     H.diagonal().array() += 1e-9;
+  }
 
-    // Equalities on β.
+  // Equalities on β: the initial state, continuity at every junction, ballistic flights.
+  void buildEqualities(const ComProblem& pr, const ComOptions& o) {
+    const int n_seg = static_cast<int>(pr.segments.size());
     std::vector<std::pair<Eigen::VectorXd, double>> rows;
     auto row = [&](int seg, double s, int deriv, int ax) {
       Eigen::VectorXd r = Eigen::VectorXd::Zero(nb);
@@ -312,8 +328,10 @@ struct ComMotionOptimizer::Impl {
       Aeq.row(static_cast<Eigen::Index>(i)) = rows[i].first.transpose();
       beq[static_cast<Eigen::Index>(i)] = rows[i].second;
     }
+  }
 
-    // Linear inequalities: |p_z(t_j) − π_z(t_j)| ≤ ε_z at every sample, and slacks ≥ 0.
+  // Linear inequalities: |p_z(t_j) − π_z(t_j)| ≤ ε_z at every sample, and slacks ≥ 0.
+  void buildLinearInequalities(const ComProblem& pr) {
     const int n_lin = 2 * static_cast<int>(samples.size()) + ns;
     Glin.setZero(n_lin, nv);
     hlin.setZero(n_lin);
@@ -398,19 +416,31 @@ struct ComMotionOptimizer::Impl {
 
   static Eigen::Vector3d edge3(const PolygonEdge& e) { return {e.d.x(), e.d.y(), 0.0}; }
 
-  // Every ZMP row c_e(p(t_j), p̈(t_j)) − slack_j ≤ 0, evaluated at ξ.
+  // One ZMP row at ξ: c_e(p(t_j), p̈(t_j)) − slack_j ≤ 0 for an edge e of sample j's polygon.
+  struct ZmpRow {
+    std::size_t sample = 0;
+    const Sample* s = nullptr;
+    double row = 0.0;                                                                    // c_e − slack_j
+    double value = 0.0;                                                                  // c_e
+    Eigen::Vector3d grad_p = Eigen::Vector3d::Zero(), grad_a = Eigen::Vector3d::Zero();  // ∂c_e/∂p, ∂c_e/∂p̈
+  };
+
+  // Every ZMP row, evaluated at ξ, in order (sample by sample, edge by edge).
   template <typename F>
   void forEachZmpRow(const Eigen::VectorXd& xi, F&& f) const {
     const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    ZmpRow r;
     for (std::size_t j = 0; j < samples.size(); ++j) {
       const Sample& s = samples[j];
       Eigen::Vector3d p, a;
       stateAt(s, xi, p, a);
+      r.sample = j;
+      r.s = &s;
       for (const PolygonEdge& e : s.polygon->edges) {
-        const double cv = zmpConstraint(p - ground, a, edge3(e), e.r - s.shrink, n, g);
-        Eigen::Vector3d gp, ga;
-        zmpConstraintGradient(p - ground, a, edge3(e), e.r - s.shrink, n, g, gp, ga);
-        f(j, s, cv - xi[s.slack], cv, gp, ga, p, a);
+        r.value = zmpConstraint(p - ground, a, edge3(e), e.r - s.shrink, n, g);
+        zmpConstraintGradient(p - ground, a, edge3(e), e.r - s.shrink, n, g, r.grad_p, r.grad_a);
+        r.row = r.value - xi[s.slack];
+        f(static_cast<const ZmpRow&>(r));
       }
     }
   }
@@ -419,9 +449,8 @@ struct ComMotionOptimizer::Impl {
 
   double hardViolation(const Eigen::VectorXd& xi) const {
     double v = -std::numeric_limits<double>::infinity();
-    forEachZmpRow(xi, [&](std::size_t, const Sample& s, double, double cv, const Eigen::Vector3d&,
-                          const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&) {
-      if (s.slack == slackHard()) v = std::max(v, cv);
+    forEachZmpRow(xi, [&](const ZmpRow& r) {
+      if (r.s->slack == slackHard()) v = std::max(v, r.value);
     });
     return samples.empty() ? 0.0 : v;
   }
@@ -429,9 +458,7 @@ struct ComMotionOptimizer::Impl {
   // ℓ1 merit: cost plus a large weight on the ZMP rows' violation beyond their slacks.
   double merit(const Eigen::VectorXd& xi) const {
     double viol = 0.0;
-    forEachZmpRow(xi,
-                  [&](std::size_t, const Sample&, double row, double, const Eigen::Vector3d&, const Eigen::Vector3d&,
-                      const Eigen::Vector3d&, const Eigen::Vector3d&) { viol += std::max(0.0, row); });
+    forEachZmpRow(xi, [&](const ZmpRow& r) { viol += std::max(0.0, r.row); });
     return objective(xi) + 1e6 * viol;
   }
 
@@ -522,9 +549,7 @@ struct ComMotionOptimizer::Impl {
       int r = static_cast<int>(Glin.rows());
       {
         Eigen::VectorXd lin = CI * y_qp + ci0;  // ≥ 0 rows; the ZMP part is −(linearized row)
-        forEachZmpRow(xi_new, [&](std::size_t, const Sample&, double row, double, const Eigen::Vector3d&,
-                                  const Eigen::Vector3d&, const Eigen::Vector3d&,
-                                  const Eigen::Vector3d&) { lin_err = std::max(lin_err, std::abs(row + lin[r++])); });
+        forEachZmpRow(xi_new, [&](const ZmpRow& z) { lin_err = std::max(lin_err, std::abs(z.row + lin[r++])); });
       }
       double step = 1.0;
       if (have_iterate) {
@@ -607,11 +632,11 @@ struct ComMotionOptimizer::Impl {
           Eigen::Map<RowMajor> G(grad, grad != nullptr ? m : 0, grad != nullptr ? nn : 0);
           if (grad != nullptr) G.topRows(nl) = dd->lin;
           int r = nl;
-          s.forEachZmpRow(xi, [&](std::size_t j, const Sample& smp, double row, double, const Eigen::Vector3d& gp,
-                                  const Eigen::Vector3d& ga, const Eigen::Vector3d&, const Eigen::Vector3d&) {
-            res[r] = row;
+          s.forEachZmpRow(xi, [&](const Impl::ZmpRow& row) {
+            res[r] = row.row;
             if (grad != nullptr)
-              G.row(r) = gp.transpose() * dd->PL[j] + ga.transpose() * dd->AL[j] - dd->SL.row(smp.slack - s.nb);
+              G.row(r) = row.grad_p.transpose() * dd->PL[row.sample] + row.grad_a.transpose() * dd->AL[row.sample] -
+                         dd->SL.row(row.s->slack - s.nb);
             ++r;
           });
         },
@@ -688,9 +713,7 @@ double ComMotionOptimizer::zmpGradientError(const ComProblem& problem, double sc
   auto rows = [&](const Eigen::VectorXd& yy) {
     Eigen::VectorXd r(m.zmp_rows);
     int k = 0;
-    m.forEachZmpRow(m.xiOf(yy),
-                    [&](std::size_t, const Impl::Sample&, double row, double, const Eigen::Vector3d&,
-                        const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&) { r[k++] = row; });
+    m.forEachZmpRow(m.xiOf(yy), [&](const Impl::ZmpRow& z) { r[k++] = z.row; });
     return r;
   };
   double worst = 0.0;

@@ -1,4 +1,4 @@
-// CoM motion optimization (DESIGN.md §4): quintic segments per axis over the horizon, a
+// CoM motion optimization (docs/method.md §3): quintic segments per axis over the horizon, a
 // constant-Hessian cost (acceleration, path regularizer, slacks), linear equalities (initial
 // state, junction continuity, ballistic flight), and ZMP inequalities linearized at each SQP
 // iterate. Two solvers behind one interface: an SQP whose every iteration is one convex QP on
@@ -70,7 +70,7 @@ struct ComProblem {
   double horizon() const;  // segments and flights
 };
 
-// The segments of a contact schedule (DESIGN.md §6): each stance interval split evenly into
+// The segments of a contact schedule (docs/method.md §2): each stance interval split evenly into
 // pieces no longer than max_segment, with the support polygon of its stance feet (feet[i]: the
 // ground-plane position of every leg during interval i); a flight interval becomes the
 // flight_before of the next segment, or ends_in_flight. A stance interval shorter than

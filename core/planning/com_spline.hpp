@@ -1,4 +1,4 @@
-// The algebra of the CoM motion optimization (DESIGN.md §4): quintic segments, their
+// The algebra of the CoM motion optimization (docs/method.md §3): quintic segments, their
 // closed-form acceleration cost, and the ZMP edge constraint with its gradients.
 //
 // Per axis a segment is x(t) = η(t)ᵀ α on t ∈ [0, Δt], η = [t⁵ t⁴ t³ t² t 1]ᵀ.

@@ -1,4 +1,4 @@
-// Foothold optimization (DESIGN.md §5): one QP per re-plan over the next foothold (x, y) of every
+// Foothold optimization (docs/method.md §4): one QP per re-plan over the next foothold (x, y) of every
 // leg. Cost: weighted squared distances to the default foothold (the hip projected on the
 // ground at touch-down, moved by the gait's stance offset), to the foothold the reference
 // velocity implies, to the previous solution, and to the inverted-pendulum stabilizer

@@ -98,6 +98,7 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
       if (g.lift_off[k] == g.touch_down[k]) r.fail(lw, "lift-off and touch-down at the same phase");
       g.swings[k] = true;
     }
+    g.full_stance_min = lib.full_stance_min;
     lib.gaits.push_back(g);
   }
   return lib;
@@ -115,15 +116,15 @@ GaitLibrary loadGaits(const std::string& path, const model::RobotConfig& robot) 
   return lib;
 }
 
-double transitionPause(const Gait& from, const Gait& to, double full_stance_min) {
-  return std::max({from.fullStance(), to.fullStance(), full_stance_min});
+double transitionPause(const Gait& from, const Gait& to) {
+  return std::max({from.fullStance(), to.fullStance(), from.full_stance_min, to.full_stance_min});
 }
 
 std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double horizon, const Gait* next,
-                                          double full_stance_min, double min_duration) {
+                                          double min_duration) {
   phase = wrap(phase);
   const double t_end = next ? (1.0 - phase) * gait.cycle : horizon;  // current cycle ends
-  const double pause = next ? transitionPause(gait, *next, full_stance_min) : 0.0;
+  const double pause = next ? transitionPause(gait, *next) : 0.0;
   const double t_next = t_end + pause;  // the next gait starts at its phase 0
   auto contacts_at = [&](double t) {
     if (t < t_end) return gait.contacts(phase + t / gait.cycle);

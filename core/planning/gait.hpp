@@ -1,4 +1,4 @@
-// Gaits as data and the contact schedule they give over a horizon (DESIGN.md §6). A gait is a
+// Gaits as data and the contact schedule they give over a horizon (docs/method.md §2). A gait is a
 // cycle duration and, per leg, the cycle phases of lift-off and touch-down; static walk, trots,
 // pace, bound and pronk are parameter sets in config/gaits.yaml, not code.
 #pragma once
@@ -11,7 +11,7 @@
 
 namespace pronk::planning {
 
-inline constexpr int kLegs = 4;
+using model::kLegs;
 using ContactState = std::array<bool, kLegs>;
 
 struct Gait {
@@ -24,6 +24,8 @@ struct Gait {
   // pair alone carries a bound: from under the hips, holding the base level would take more
   // friction than the feet have (d / h = 0.67-0.88 on the a30), so its feet land inward.
   double stance_length = 1.0;
+  // The library's full_stance_min: the shortest all-feet-down pause of a change to or from it, s.
+  double full_stance_min = 0.15;
 
   bool inStance(int leg, double phase) const;  // phase taken modulo 1
   ContactState contacts(double phase) const;
@@ -51,13 +53,13 @@ struct ContactPhase {
 };
 
 // The contact schedule over [0, horizon) running `gait` from `phase` (its position in the cycle).
-// With `next` given, the current gait finishes its cycle, all feet stay down for the longer of
-// the two gaits' full-stance phases (at least library.full_stance_min), then `next` starts at
+// With `next` given, the current gait finishes its cycle, all feet stay down for transitionPause, then `next` starts at
 // phase 0. Intervals shorter than `min_duration` are merged into their neighbours.
-// Length of the all-feet-down phase between `from` and `to`.
-double transitionPause(const Gait& from, const Gait& to, double full_stance_min = 0.15);
+// Length of the all-feet-down phase between `from` and `to`: the longer of their full-stance
+// phases, and at least their library's full_stance_min.
+double transitionPause(const Gait& from, const Gait& to);
 
 std::vector<ContactPhase> contactSchedule(const Gait& gait, double phase, double horizon, const Gait* next = nullptr,
-                                          double full_stance_min = 0.15, double min_duration = 0.05);
+                                          double min_duration = 0.05);
 
 }  // namespace pronk::planning

@@ -1,4 +1,4 @@
-// Inverse kinematics of one leg (issue 6 item 5): the joint angles that put the foot at a point
+// Inverse kinematics of one leg: the joint angles that put the foot at a point
 // given in the base frame, within the robot config's joint limits, by bounded nonlinear least
 // squares on Ceres with the model's analytic foot Jacobian. For the drivers' joint PD layer:
 // the planner turns its foot trajectories into joint targets with it.

@@ -63,10 +63,8 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
   PlannerInput in;
   in.gait = &gait;
   in.p_com = model::centerOfMass(robot.model, data, q);
-  for (int leg = 0; leg < kLegs; ++leg) {
-    in.feet[leg] = data.p_WF[robot.config.legs[leg].foot_frame];
-    in.feet[leg].z() -= robot.config.foot_radius;  // the contact point, not the sphere's centre
-  }
+  for (int leg = 0; leg < kLegs; ++leg)
+    in.feet[leg] = model::contactPoint(robot.config, data.p_WF[robot.config.legs[leg].foot_frame]);
   in.ground_feet = in.feet;
   return in;
 }
@@ -109,6 +107,12 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
   return next;
 }
 
+Eigen::Vector3d nominalComOffset(const model::Robot& robot) {
+  model::Data data(robot.model);
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  return model::centerOfMass(robot.model, data, q) - q.head<3>();
+}
+
 Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     : robot_(robot),
       config_(config),
@@ -123,16 +127,15 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
   const Eigen::VectorXd q = robot.nominalConfiguration();
   model::forwardKinematics(m, data, q);
   const Eigen::Vector3d p_WB = q.head<3>();
-  const Eigen::Vector3d p_WC = model::centerOfMass(m, data, q);
-  p_BC_nominal_ = p_WC - p_WB;
+  p_BC_nominal_ = nominalComOffset(robot);
   double foot_z = 0.0;
   for (int leg = 0; leg < kLegs; ++leg) {
     const model::Leg& l = robot.config.legs[leg];
     // The leg's "hip" for footholds: the nominal foot, under the hip's pitch joint (lateral
     // offsets in the links included), so the default foothold is where the leg stands.
-    p_BH_[leg] = data.p_WF[l.foot_frame] - p_WB;
-    p_BH_[leg].z() = data.p_AB[m.joint_body[l.joints[1]]].z();
-    p_CH_[leg] = p_BH_[leg].head<2>() - p_BC_nominal_.head<2>();
+    p_BN_[leg] = data.p_WF[l.foot_frame] - p_WB;
+    p_BN_[leg].z() = data.p_AB[m.joint_body[l.joints[1]]].z();
+    p_CN_[leg] = p_BN_[leg].head<2>() - p_BC_nominal_.head<2>();
     foot_z += data.p_WF[l.foot_frame].z() / kLegs;
   }
   // The leg's extension: from the hip's pitch joint (the second) to the foot's centre with every
@@ -154,30 +157,37 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
       std::max(0.05, robot.config.nominal_base_height + data.p_AB[m.joint_body[robot.config.legs[0].joints[1]]].z() -
                          robot.config.foot_radius);
   reach_length_ = config.reach_fraction * max_leg_length_;
-  nominal_height_ = p_WC.z() - foot_z + robot.config.foot_radius;
+  nominal_height_ = p_WB.z() + p_BC_nominal_.z() - foot_z + robot.config.foot_radius;
 }
 
 Planner::~Planner() = default;
 
-void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
-  const auto t_start = std::chrono::steady_clock::now();
-  out.valid = false;
+// The stages of one re-plan, in order. Each reads the input, what the stages before it wrote into
+// the plan, and its own small struct from the stage before.
+
+bool Planner::acceptsInput(const PlannerInput& in) const {
   if (in.gait == nullptr || !in.p_com.allFinite() || !in.v_com.allFinite() || !in.v_ref.allFinite() ||
       !std::isfinite(in.yaw) || !std::isfinite(in.yaw_rate) || !std::isfinite(in.phase) ||
       !std::isfinite(in.stance_lead))
-    return;
+    return false;
   for (int leg = 0; leg < kLegs; ++leg)
-    if (!in.feet[leg].allFinite() || !in.ground_feet[leg].allFinite()) return;
+    if (!in.feet[leg].allFinite() || !in.ground_feet[leg].allFinite()) return false;
+  return true;
+}
+
+// A transition's remaining full stance, then the gait, over the horizon.
+Planner::Horizon Planner::contactStage(const PlannerInput& in, Plan& out) const {
   const Gait& gait = *in.gait;
-  const double horizon = config_.horizon_cycles * gait.cycle;
-  // A transition's remaining full stance, then the gait.
-  const double lead = std::clamp(in.stance_lead, 0.0, horizon);
+  Horizon h;
+  h.length = config_.horizon_cycles * gait.cycle;
+  h.lead = std::clamp(in.stance_lead, 0.0, h.length);
+  h.cycle_end = h.lead + (1.0 - wrap01(in.phase)) * gait.cycle;
   out.schedule.clear();
-  if (lead > 1e-9) out.schedule.push_back({0.0, lead, ContactState{true, true, true, true}});
-  if (horizon - lead > 1e-9) {
-    for (ContactPhase p : contactSchedule(gait, in.phase, horizon - lead, in.next)) {
-      p.start += lead;
-      p.end += lead;
+  if (h.lead > 1e-9) out.schedule.push_back({0.0, h.lead, ContactState{true, true, true, true}});
+  if (h.length - h.lead > 1e-9) {
+    for (ContactPhase p : contactSchedule(gait, in.phase, h.length - h.lead, in.next)) {
+      p.start += h.lead;
+      p.end += h.lead;
       if (!out.schedule.empty() && out.schedule.back().stance == p.stance) {
         out.schedule.back().end = p.end;
       } else {
@@ -185,15 +195,13 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       }
     }
   }
-  out.t0 = in.time;
-  out.yaw0 = in.yaw;
-  // The CoM height asked for, within what the legs reach and above half the nominal height.
-  const double height = in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_,
-                                                   nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
-                                      : nominal_height_;
+  return h;
+}
 
-  // Ground: the plane through where the feet last stood, or, when they lie on no one plane (a
-  // step), level at the stance feet's mean height. The CoM height is taken from it under the CoM.
+// Ground: the plane through where the feet last stood, or, when they lie on no one plane (a
+// step), level at the stance feet's mean height; the base tilts to it through a low-pass.
+// Returns the ground's height under the CoM.
+double Planner::groundStage(const PlannerInput& in, const Plan* previous, Plan& out) const {
   out.terrain = fitTerrain(in.ground_feet);
   if (out.terrain.residual > config_.terrain_max_residual) {
     double z = 0.0;
@@ -208,13 +216,18 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     const double a = std::clamp((in.time - previous->t0) / std::max(config_.terrain_filter, 1e-6), 0.0, 1.0);
     out.base_slope = previous->base_slope + a * (out.terrain.gradient - previous->base_slope);
   }
-  const double ground = out.terrain.heightAt(in.p_com.head<2>());
+  return out.terrain.heightAt(in.p_com.head<2>());
+}
 
-  // Cap the command at what the legs reach: the velocity foothold lands half a stance ahead.
-  FootholdProblem fp;
-  fp.max_leg_length = reach_length_;
-  fp.pendulum_gain = config_.pendulum_gain;
-  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height_;
+// The command within what the legs reach (the velocity foothold lands half a stance ahead), and
+// the CoM height asked for, within the legs' reach and above half the nominal height.
+Planner::MotionCommand Planner::commandStage(const PlannerInput& in, Plan& out) const {
+  const Gait& gait = *in.gait;
+  MotionCommand c;
+  c.height = in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_,
+                                        nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
+                           : nominal_height_;
+  const FootholdProblem fp = footholdProblem();
   double v_max = 0.0;
   bool any_swing = false;
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -224,74 +237,91 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     v_max = any_swing ? std::min(v_max, v) : v;
     any_swing = true;
   }
-  Eigen::Vector2d v_ref = in.v_ref;
-  if (v_ref.norm() > config_.speed_margin * v_max) v_ref *= config_.speed_margin * v_max / v_ref.norm();
-  out.v_ref_world = Eigen::Rotation2Dd(in.yaw) * v_ref;
-  const double yaw_rate = any_swing ? in.yaw_rate : 0.0;
-  out.yaw_rate = yaw_rate;
+  c.v_ref = in.v_ref;
+  if (c.v_ref.norm() > config_.speed_margin * v_max) c.v_ref *= config_.speed_margin * v_max / c.v_ref.norm();
+  c.yaw_rate = any_swing ? in.yaw_rate : 0.0;
+  c.yaw0 = in.yaw;
+  c.p_com = in.p_com.head<2>();
+  out.v_ref_world = Eigen::Rotation2Dd(in.yaw) * c.v_ref;
+  out.yaw_rate = c.yaw_rate;
+  return c;
+}
 
-  // The base (CoM) predicted at the commanded velocity, for the hips at touch-down.
-  auto predict = [&](double t) {
-    Eigen::Vector2d c = in.p_com.head<2>();
-    const int n = 10;
-    for (int i = 0; i < n; ++i) c += Eigen::Rotation2Dd(in.yaw + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
-    return c;
-  };
-  auto hipAt = [&](int leg, double t) {
-    const Eigen::Rotation2Dd R(in.yaw + yaw_rate * t);
-    return Eigen::Vector2d(predict(t) + R * p_CH_[leg]);
-  };
+FootholdProblem Planner::footholdProblem() const {
+  FootholdProblem fp;
+  fp.max_leg_length = reach_length_;
+  fp.pendulum_gain = config_.pendulum_gain;
+  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height_;
+  return fp;
+}
 
-  // Per leg: lift-off and touch-down in the horizon, and the first foothold from the QP.
-  const double t_cycle_end = lead + (1.0 - wrap01(in.phase)) * gait.cycle;
-  std::array<double, kLegs> t_lift{}, t_touch{};
-  std::array<int, kLegs> touch_phase{};
+// The CoM predicted at the commanded velocity, and a hip on it, for the hips at touch-down.
+Eigen::Vector2d Planner::MotionCommand::comAt(double t) const {
+  Eigen::Vector2d c = p_com;
+  const int n = 10;
+  for (int i = 0; i < n; ++i) c += Eigen::Rotation2Dd(yaw0 + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
+  return c;
+}
+
+Eigen::Vector2d Planner::hipAt(const MotionCommand& c, int leg, double t) const {
+  return c.comAt(t) + Eigen::Rotation2Dd(c.yaw0 + c.yaw_rate * t) * p_CN_[leg];
+}
+
+// Per leg: lift-off and touch-down in the horizon, and the next footholds from the QP.
+Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* previous, const Horizon& h,
+                                         const MotionCommand& c, FootholdProblem& fp, Plan& out) {
+  const Gait& gait = *in.gait;
+  LegTimes lt;
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     lp = LegPlan{};
-    touch_phase[leg] = -1;
+    lt.touch_phase[leg] = -1;
     std::size_t i = 0;
     while (i < out.schedule.size() && out.schedule[i].stance[leg]) ++i;
     if (i == out.schedule.size()) continue;  // in stance over the whole horizon
     lp.swings = true;
-    t_lift[leg] = out.schedule[i].start;
+    lt.lift[leg] = out.schedule[i].start;
     std::size_t j = i;
     while (j < out.schedule.size() && !out.schedule[j].stance[leg]) ++j;
     if (j < out.schedule.size()) {
-      t_touch[leg] = out.schedule[j].start;
-      touch_phase[leg] = static_cast<int>(j);
+      lt.touch[leg] = out.schedule[j].start;
+      lt.touch_phase[leg] = static_cast<int>(j);
     } else {  // lands after the horizon: when the gait says
-      const double ph_end = in.phase + (horizon - lead) / gait.cycle;
-      t_touch[leg] = horizon + wrap01(gait.touch_down[leg] - ph_end) * gait.cycle;
+      const double ph_end = in.phase + (h.length - h.lead) / gait.cycle;
+      lt.touch[leg] = h.length + wrap01(gait.touch_down[leg] - ph_end) * gait.cycle;
     }
     FootholdLeg& fl = fp.legs[leg];
-    fl.hip_xy = hipAt(leg, t_touch[leg]);
+    fl.hip_xy = hipAt(c, leg, lt.touch[leg]);
     // The gait the foot lands in: a pending one once the current cycle is done.
-    const Gait& lands_in = in.next != nullptr && t_touch[leg] >= t_cycle_end - 1e-9 ? *in.next : gait;
-    fl.stance_offset = Eigen::Rotation2Dd(in.yaw + yaw_rate * t_touch[leg]) *
-                       Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CH_[leg].x(), 0.0);
+    const Gait& lands_in = in.next != nullptr && lt.touch[leg] >= h.cycle_end - 1e-9 ? *in.next : gait;
+    fl.stance_offset = Eigen::Rotation2Dd(in.yaw + c.yaw_rate * lt.touch[leg]) *
+                       Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CN_[leg].x(), 0.0);
     fl.hip_velocity = in.v_com.head<2>();
     fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     if (previous != nullptr && previous->valid && previous->legs[leg].swings &&
-        std::abs(previous->t0 + previous->legs[leg].swing.t_touch - (in.time + t_touch[leg])) < 0.05)
+        std::abs(previous->t0 + previous->legs[leg].swing.t_touch - (in.time + lt.touch[leg])) < 0.05)
       fl.previous = previous->legs[leg].foothold.head<2>();
   }
   fp.v_ref = out.v_ref_world;
   for (int leg = 0; leg < kLegs; ++leg)
     if (!out.legs[leg].swings) fp.legs[leg].hip_xy = in.feet[leg].head<2>();
   footholds_.solve(fp);
+  return lt;
+}
 
+// Swing trajectories to the footholds; a swing under way keeps where and when it started.
+void Planner::swingStage(const PlannerInput& in, const Plan* previous, const LegTimes& lt, Plan& out) const {
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     if (!lp.swings) continue;
     const Eigen::Vector2d xy = footholds_.footholds()[leg];
     lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), out.terrain.heightAt(xy));
     lp.swing.to = lp.foothold;
-    lp.swing.t_touch = t_touch[leg];
+    lp.swing.t_touch = lt.touch[leg];
     lp.swing.height = config_.swing_height;
     // A swing under way keeps where and when it started, so the foot target does not jump.
-    const bool under_way = t_lift[leg] <= 0.0 && previous != nullptr && previous->valid && previous->legs[leg].swings &&
-                           previous->t0 + previous->legs[leg].swing.t_lift <= in.time;
+    const bool under_way = lt.lift[leg] <= 0.0 && previous != nullptr && previous->valid &&
+                           previous->legs[leg].swings && previous->t0 + previous->legs[leg].swing.t_lift <= in.time;
     if (under_way) {
       const SwingSpec& was = previous->legs[leg].swing;
       lp.swing.t_lift = previous->t0 + was.t_lift - in.time;
@@ -310,13 +340,17 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       }
     } else {
       lp.swing.from = in.feet[leg];
-      lp.swing.t_lift = t_lift[leg];
+      lp.swing.t_lift = lt.lift[leg];
     }
   }
+}
 
-  // Feet of every schedule phase: measured until the leg lands, then the foothold; a leg that
-  // lands twice in the horizon lands the second time at its reference-velocity foothold.
-  std::vector<std::array<Eigen::Vector2d, kLegs>> feet(out.schedule.size());
+// Feet of every schedule phase (measured until the leg lands, then the foothold; a leg that lands
+// twice in the horizon lands the second time at its reference-velocity foothold) and the support
+// polygon of each.
+void Planner::supportStage(const PlannerInput& in, const MotionCommand& c, const LegTimes& lt,
+                           const FootholdProblem& fp, Plan& out, std::vector<PhaseFeet>& feet) const {
+  feet.resize(out.schedule.size());
   out.polygons.resize(out.schedule.size());
   for (int leg = 0; leg < kLegs; ++leg) {
     Eigen::Vector2d now = in.feet[leg].head<2>();
@@ -324,10 +358,10 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     for (std::size_t i = 0; i < out.schedule.size(); ++i) {
       const bool st = out.schedule[i].stance[leg];
       if (st && !was_stance) {
-        if (static_cast<int>(i) == touch_phase[leg]) {
+        if (static_cast<int>(i) == lt.touch_phase[leg]) {
           now = out.legs[leg].foothold.head<2>();
         } else {
-          now = footholdReferences(fp, leg).velocity + (hipAt(leg, out.schedule[i].start) - fp.legs[leg].hip_xy);
+          now = footholdReferences(fp, leg).velocity + (hipAt(c, leg, out.schedule[i].start) - fp.legs[leg].hip_xy);
         }
       }
       feet[i][leg] = now;
@@ -341,21 +375,25 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
       if (out.schedule[i].stance[leg]) pts[n++] = feet[i][leg];
     out.polygons[i] = supportPolygon(std::span<const Eigen::Vector2d>(pts.data(), n));
   }
+}
 
-  // The CoM motion over those polygons.
+// The CoM motion over those polygons; false if it is no plan (a solver failure, or ZMP rows or
+// z overshoot beyond their limits).
+bool Planner::comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,
+                       const std::vector<PhaseFeet>& feet, Plan& out) {
   ComProblem cp;
   setSegments(out.schedule, feet, config_.max_segment, cp);
   cp.p0 = in.p_com;
   cp.v0 = in.v_com;
-  // The regularizer starts at the CoM, not (as DESIGN §4 has it) at the footprint centre. The
+  // The regularizer starts at the CoM, not (as the method notes have it) at the footprint centre. The
   // centre of the feet in stance is behind the CoM whenever the legs step short to speed up (the
   // pendulum term), so a path from there holds the robot back: a trot asked for 1 m/s settled
   // at 0.84. The footprint averaged over the horizon instead runs ahead by about v τ / 2. The
   // hard ZMP rows keep the CoM over its support either way.
   cp.path_start = in.p_com.head<2>();
   cp.v_ref = out.v_ref_world;
-  cp.yaw_rate = yaw_rate;
-  cp.height = height;
+  cp.yaw_rate = c.yaw_rate;
+  cp.height = c.height;
   cp.ground_height = ground;
   cp.weights = config_.weights;
   cp.zmp_margin = config_.zmp_margin;
@@ -363,12 +401,13 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.info = com_.solve(cp, out.com, warm ? &previous->com : nullptr, warm ? in.time - previous->t0 : 0.0);
   // The overshoot the plan starts with (a CoM below or above its height) is not the plan's doing:
   // refusing it left a sagging bound on the end of its last plan, its front legs never landing.
-  const double start_overshoot = std::abs(in.p_com.z() - ground - height);
-  if (!out.info.ok || out.info.max_violation > config_.max_zmp_violation ||
-      out.info.overshoot > config_.max_overshoot + start_overshoot)
-    return;
+  const double start_overshoot = std::abs(in.p_com.z() - ground - c.height);
+  return out.info.ok && out.info.max_violation <= config_.max_zmp_violation &&
+         out.info.overshoot <= config_.max_overshoot + start_overshoot;
+}
 
-  // Joint targets along the plan, each knot's IK warm-started from the one before.
+// Joint targets along the plan, each knot's IK warm-started from the one before.
+void Planner::jointTargetStage(const PlannerInput& in, Plan& out) {
   out.knots.clear();
   Eigen::Matrix<double, 12, 1> q_prev;
   for (int j = 0; j < 12 && j < robot_.config.nominal_joints.size(); ++j) q_prev[j] = robot_.config.nominal_joints[j];
@@ -383,8 +422,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     knot.q = q_prev;
     for (int leg = 0; leg < kLegs && leg < static_cast<int>(robot_.config.legs.size()); ++leg) {
       const model::Leg& l = robot_.config.legs[leg];
-      Eigen::Vector3d p_W = out.foot(leg, t, in.feet).p;
-      p_W.z() += robot_.config.foot_radius;  // the foot frame is the sphere's centre
+      const Eigen::Vector3d p_W = model::footCentre(robot_.config, out.foot(leg, t, in.feet).p);
       Eigen::Vector3d ql(q_prev[l.joints[0]], q_prev[l.joints[1]], q_prev[l.joints[2]]);
       ik_.solve(leg, R_WB.transpose() * (p_W - p_WB), ql);
       for (int i = 0; i < 3; ++i) knot.q[l.joints[i]] = ql[i];
@@ -392,6 +430,23 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
     q_prev = knot.q;
     out.knots.push_back(knot);
   }
+}
+
+void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
+  const auto t_start = std::chrono::steady_clock::now();
+  out.valid = false;
+  if (!acceptsInput(in)) return;
+  out.t0 = in.time;
+  out.yaw0 = in.yaw;
+  const Horizon horizon = contactStage(in, out);
+  const double ground = groundStage(in, previous, out);
+  const MotionCommand command = commandStage(in, out);
+  FootholdProblem fp = footholdProblem();
+  const LegTimes times = footholdStage(in, previous, horizon, command, fp, out);
+  swingStage(in, previous, times, out);
+  supportStage(in, command, times, fp, out, phase_feet_);
+  if (!comStage(in, previous, command, ground, phase_feet_, out)) return;
+  jointTargetStage(in, out);
   out.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out.valid = true;
 }

@@ -1,4 +1,4 @@
-// One re-plan (DESIGN.md §4–6): the contact schedule from the gait, the next footholds by the
+// One re-plan (docs/method.md §2–4): the contact schedule from the gait, the next footholds by the
 // foothold QP, the support polygon sequence, the CoM motion by SQP, the swing trajectories and
 // joint targets for the drivers' PD layer. The Planner owns its solvers; a Plan is plain data
 // that the control loop reads (planner_thread.hpp hands it over).
@@ -121,6 +121,9 @@ void advanceGaitClock(PlannerInput& in, double dt);
 // gait (if any) taken over. For offline plans, tools and benchmarks.
 PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau);
 
+// The CoM in the base frame at the robot's nominal stance: where a plan's CoM puts the base.
+Eigen::Vector3d nominalComOffset(const model::Robot& robot);
+
 class Planner {
  public:
   Planner(const model::Robot& robot, const PlannerConfig& config = {});
@@ -137,11 +140,46 @@ class Planner {
   const Eigen::Vector3d& comOffset() const { return p_BC_nominal_; }
 
  private:
+  // What one stage hands the next.
+  struct Horizon {
+    double length = 0.0;     // s
+    double lead = 0.0;       // s of a transition's full stance first
+    double cycle_end = 0.0;  // s: the running gait's cycle ends (a pending gait starts after)
+  };
+  struct MotionCommand {
+    Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();  // heading frame, within the legs' reach
+    double yaw_rate = 0.0;                            // zero for a gait that never lifts a foot
+    double height = 0.0;                              // CoM above the ground
+    double yaw0 = 0.0;
+    Eigen::Vector2d p_com = Eigen::Vector2d::Zero();
+    Eigen::Vector2d comAt(double t) const;  // predicted at the command
+  };
+  struct LegTimes {
+    std::array<double, kLegs> lift{}, touch{};  // plan time
+    std::array<int, kLegs> touch_phase{};       // schedule phase the leg lands in, −1 after the horizon
+  };
+  using PhaseFeet = std::array<Eigen::Vector2d, kLegs>;
+
+  bool acceptsInput(const PlannerInput& in) const;
+  Horizon contactStage(const PlannerInput& in, Plan& out) const;
+  double groundStage(const PlannerInput& in, const Plan* previous, Plan& out) const;
+  MotionCommand commandStage(const PlannerInput& in, Plan& out) const;
+  LegTimes footholdStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const MotionCommand& c,
+                         FootholdProblem& fp, Plan& out);
+  void swingStage(const PlannerInput& in, const Plan* previous, const LegTimes& lt, Plan& out) const;
+  void supportStage(const PlannerInput& in, const MotionCommand& c, const LegTimes& lt, const FootholdProblem& fp,
+                    Plan& out, std::vector<PhaseFeet>& feet) const;
+  bool comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,
+                const std::vector<PhaseFeet>& feet, Plan& out);
+  void jointTargetStage(const PlannerInput& in, Plan& out);
+  FootholdProblem footholdProblem() const;
+  Eigen::Vector2d hipAt(const MotionCommand& c, int leg, double t) const;
+
   const model::Robot& robot_;
   PlannerConfig config_;
-  std::array<Eigen::Vector3d, kLegs> p_BH_{};  // base frame: x, y of the nominal foot, z of the hip pitch joint
+  std::array<Eigen::Vector3d, kLegs> p_BN_{};  // base frame: x, y of the nominal foot, z of the hip pitch joint
   Eigen::Vector3d p_BC_nominal_ = Eigen::Vector3d::Zero();  // CoM in the base frame, nominal stance
-  std::array<Eigen::Vector2d, kLegs> p_CH_{};               // base frame: x, y of the nominal foot from the CoM
+  std::array<Eigen::Vector2d, kLegs> p_CN_{};               // base frame: x, y of the nominal foot from the CoM
   double nominal_height_ = 0.45;                            // of the CoM above the feet
   double max_leg_length_ = 0.6;
   double hip_height_ = 0.45;   // hip pitch joint above the foot's centre, nominal stance
@@ -149,6 +187,7 @@ class Planner {
   ComMotionOptimizer com_;
   FootholdOptimizer footholds_;
   LegIk ik_;
+  std::vector<PhaseFeet> phase_feet_;  // the feet of each schedule phase, reused across plans
 };
 
 }  // namespace pronk::planning

@@ -1,4 +1,4 @@
-// The planner beside the control loop (DESIGN.md §4, issue 6 item 6). The loop hands the planner
+// The planner beside the control loop (docs/architecture.md, threads). The loop hands the planner
 // its latest state and command and takes the newest good plan; neither side ever waits for the
 // other: each hand-off is a triple buffer (one writer, one reader, three slots, one atomic).
 // A plan that fails, or arrives later than the deadline after the state it was made from, is
@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/common/triple_buffer.hpp"
+#include "core/planning/plan_source.hpp"
 #include "core/planning/planner.hpp"
 
 namespace pronk::planning {
@@ -22,7 +23,7 @@ struct PlannerThreadStats {
   std::uint64_t published = 0, failed = 0, late = 0;
 };
 
-class PlannerThread {
+class PlannerThread final : public PlanSource {
  public:
   // period: how often the thread looks for a new input, s (the loop submits one every re-plan
   // interval τ, so a period well below τ re-plans soon after each submission); deadline: a plan older than this
@@ -40,8 +41,8 @@ class PlannerThread {
   void stop();
 
   // Control-loop side: no waiting, no allocation.
-  void submit(const PlannerInput& input);
-  const Plan* latest();  // the newest good plan, or nullptr before the first
+  void submit(const PlannerInput& input) override;
+  const Plan* latest() override;  // the newest good plan, or nullptr before the first
 
   // Planner side, or a lockstep caller instead of start(): one re-plan from the newest input.
   // False if there was no new input.

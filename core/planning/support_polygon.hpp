@@ -1,4 +1,4 @@
-// Support polygons (DESIGN.md §4, §6): the convex hull of the stance feet in the ground plane,
+// Support polygons (docs/method.md §2): the convex hull of the stance feet in the ground plane,
 // as edges d·p + r ≥ 0 (d the inward unit normal) for the ZMP constraints. Two feet give a line
 // and one foot a point: they are inflated to a thin rectangle (default 1 mm wide) and a small
 // square (default 1 cm), so every polygon has well-defined edges.

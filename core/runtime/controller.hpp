@@ -1,34 +1,37 @@
-// One control period of the robot (issue 5): read the replies and the IMU, estimate, run the
-// safety state machine, control for the mode, send every command. The controller owns no
-// thread and no clock: pronk-controller calls tick() at its rate (real time or lockstep), and
-// a test or benchmark can call it directly. After bringUp() a tick allocates nothing.
+// One control period of the robot, as a pipeline of short stages over one per-tick RobotState:
 //
-// Modes: PASSIVE sends zero commands; STAND_UP moves the joints from where they are to the
-// nominal stance along a minimum-jerk path under joint PD; STAND holds the base at the nominal
-// height with the whole-body controller (gravity carried by the contact forces, low joint gains
-// as backup); LOCOMOTION runs the gait: the loop hands its state and the operator's command to
-// the planner thread every re-plan interval, takes the newest plan, and has the whole-body
-// controller track its CoM, heading, stance feet and swing trajectories. A walk that ends
-// (operator "stand" or a command timeout) keeps the planner running with the all-feet-down gait
-// and zero velocity, so the swings under way land before the robot stands. DAMPING and E_STOP
-// send damping only. A tick that comes later than the drivers' watchdog after the one before
-// (the process was stalled) means the drivers have gone limp: DAMPING, and motor mode again so
-// that the damping acts.
+//   read       the hardware: every driver's reply and the IMU, until the reply deadline
+//   estimate   contacts from the legs' torques, the base state (IMU + leg kinematics Kalman
+//              filter), foot positions at the estimate: the RobotState, read-only from here on
+//   supervise  the safety state machine, its inputs built by the SafetySupervisor
+//   update     the mode's object (modes.hpp, locomotion.hpp) writes one command per joint
+//   write      the commands to the hardware (re-arming motor mode after a stall)
+//   record     what the tick did, for telemetry
+//
+// The controller owns no thread and no clock: pronk-controller calls tick() at its rate (real
+// time or lockstep), and a test or benchmark can call it directly with any HardwareInterface and
+// PlanSource. After bringUp() a tick allocates nothing.
+//
+// A tick that comes later than the drivers' watchdog after the one before (the process was
+// stalled) means the drivers have gone limp: DAMPING, and motor mode again so the damping acts.
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/estimation/contact_detector.hpp"
 #include "core/estimation/state_estimator.hpp"
 #include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
-#include "core/planning/planner_thread.hpp"
+#include "core/planning/plan_source.hpp"
+#include "core/runtime/hardware_interface.hpp"
+#include "core/runtime/locomotion.hpp"
+#include "core/runtime/modes.hpp"
 #include "core/runtime/operator_command.hpp"
-#include "core/runtime/robot_io.hpp"
-#include "core/runtime/safety.hpp"
+#include "core/runtime/safety_supervisor.hpp"
+#include "core/runtime/tick_record.hpp"
 #include "core/wbc/whole_body_controller.hpp"
 
 namespace pronk::runtime {
@@ -43,57 +46,18 @@ struct ControllerOptions {
   double damping_kd = 0.0;
   double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
   double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
-  double replan_period = 0.05;   // s, τ: the state goes to the planner this often in LOCOMOTION
-  double load_ramp = 0.04;       // s over which a foot is loaded after touch-down and unloaded before lift-off
-  double plan_max_age = 0.3;     // s: an older plan is not tracked (the feet hold where they are)
-  // The command to the planner has an integral of the velocity error (heading frame v_x, v_y,
-  // yaw rate) added: each re-plan starts from the measured state, and without it a trot settles
-  // at about 80 % of the speed asked for.
-  // The operator's velocity reaches the planner through an acceleration limit; the integral runs
-  // only once the ramp is done and, per axis, while the error is below integral_band (it is
-  // there for the steady-state deficit, not for transients: no wind-up).
-  double velocity_integral_gain = 0.6;   // 1/s
-  double velocity_integral_band = 0.35;  // m/s, rad/s
-  double velocity_integral_limit = 0.3;  // m/s, rad/s
-  double command_acceleration = 1.0;     // m/s², rad/s² of the ramp
-  // Swing legs: the drivers' PD follows the plan's joint targets (its IK of the swing), so a leg
-  // in the air keeps a sane posture whatever the task-space tracking does; kp per N·m of the
-  // joint's torque limit.
-  double swing_joint_kp = 1.0;   // 1/rad: kp = this × effort
-  double swing_joint_kd = 0.05;  // s/rad: kd = this × effort
-  double velocity_filter = 0.3;  // s, time constant of the measured velocity's low-pass
+  LocomotionOptions locomotion;
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
 };
 
-// What one tick did, for telemetry (fixed size: copied into a lock-free queue).
-struct TickRecord {
-  double time = 0.0;
-  Mode mode = Mode::kPassive;
-  std::array<double, 12> q{}, qd{}, tau_measured{}, tau_command{};
-  std::array<double, 3> p_WB{}, v_WB{}, omega_B{};
-  std::array<double, 4> q_WB{};  // x y z w
-  std::array<bool, 4> contact{};
-  std::array<double, 4> normal_force{};
-  int wbc_status = 0;  // 0 ok, 1 slack used, 2 failed, −1 not run
-  int missed_max = 0;  // the most consecutive periods a motor has missed
-  bool all_answered = false;
-  double estimator_innovation = 0.0;
-  // Locomotion: the reference tracked and the command behind it.
-  std::array<bool, 4> planned_stance{};
-  std::array<double, 3> p_ref{}, v_ref{};  // base origin, world
-  std::array<double, 3> command{};         // v_x, v_y (heading frame), yaw rate
-  int gait = -1;                           // index into the gait library, −1 not walking
-  double plan_age = -1.0;                  // s since the tracked plan's state, −1 none
-};
-
 class Controller {
  public:
-  // Without gaits and a planner thread, LOCOMOTION holds the stance. The planner thread is
+  // Without gaits and a planner, LOCOMOTION holds the stance. The planner (a PlannerThread) is
   // started (real time) or stepped after each tick (lockstep) by the caller.
-  Controller(const model::Robot& robot, RobotIo& io, const ControllerOptions& options,
-             const planning::GaitLibrary* gaits = nullptr, planning::PlannerThread* planner = nullptr);
+  Controller(const model::Robot& robot, HardwareInterface& io, const ControllerOptions& options,
+             const planning::GaitLibrary* gaits = nullptr, planning::PlanSource* planner = nullptr);
 
   // Motor mode on every driver; true once every one answered (why says who did not).
   bool bringUp(double timeout_s, std::string& why);
@@ -103,59 +67,55 @@ class Controller {
 
   // The operator's side (set from the loop's thread, from what the command thread handed over).
   void command(const OperatorCommand& c, double received_s);
-  void estop() { estop_ = true; }
-  void shutdown() { shutdown_ = true; }  // DAMPING for good (reason "controller stopping")
+  void estop() { op_.estop = true; }
+  void shutdown() { op_.shutdown = true; }  // DAMPING for good (reason "controller stopping")
 
   const TickRecord& record() const { return rec_; }
-  const SafetyMonitor& safety() const { return safety_; }
+  const SafetyMonitor& safety() const { return supervisor_.monitor(); }
   const estimation::StateEstimator& estimator() const { return est_; }
-  const RobotIo& io() const { return io_; }
+  const RobotState& state() const { return state_; }
+  const HardwareInterface& io() const { return io_; }
 
  private:
-  void fillContacts();
-  void controlStandUp(double now_s);
-  void controlStand();
-  void controlLocomotion(double now_s, Mode mode);
-  void submitPlannerInput(double now_s, Mode mode);
-  void uniform(double kp, double kd);
+  // The stages of a tick, in order.
+  void estimate();
+  SupervisedMode supervise();
+  void update(const SupervisedMode& m);
+  void write(const SupervisedMode& m);
+  void recordTick(Mode mode);
+
+  static double standUpKp(const model::Robot& robot, const ControllerOptions& o);
 
   const model::Robot& robot_;
-  RobotIo& io_;
+  HardwareInterface& io_;
   ControllerOptions opt_;
+  const planning::GaitLibrary* gaits_;
+  double dt_;
+  double kp_up_, kd_up_, kd_damp_;
+
+  // Estimation.
+  estimation::ContactDetector contacts_;
   estimation::StateEstimator est_;
   estimation::EstimatorInput ein_;
-  SafetyMonitor safety_;
-  SafetyInputs sin_;
-  wbc::WholeBodyController wbc_;
-  wbc::WbcReference ref_;
-  model::Data data_;
-  Eigen::VectorXd q_, u_, q_stand_start_;
-  Eigen::MatrixXd J_;
-  std::array<Eigen::Matrix3d, 4> J_leg_{};  // foot Jacobians in the leg's joints, base level
-  std::vector<wbc::JointCommand> cmd_;
-  std::vector<double> lim_min_, lim_max_, qj_;  // the fault check's joint limits; joint angles
-  double stand_up_start_ = -1.0, last_command_s_ = -1e9, last_tick_s_ = -1.0;
-  double kp_up_ = 0.0, kd_up_ = 0.0, kd_damp_ = 0.0;
-  bool estop_ = false, shutdown_ = false, request_stand_ = false, request_walk_ = false, reset_ = false;
+  model::Data data_;  // kinematics at the IMU's orientation and the joints, for contacts and feet
+  Eigen::VectorXd q_kin_;
   bool estimator_started_ = false;
-  Mode last_mode_ = Mode::kPassive;
-  TickRecord rec_;
+  RobotState state_;
 
-  // Locomotion.
-  const planning::GaitLibrary* gaits_;
-  planning::PlannerThread* planner_;
-  planning::Gait stand_gait_;   // all feet down: where a walk starts and ends
-  planning::PlannerInput pin_;  // the gait clock and the command; the state is filled at each submission
-  double plan_t0_ = -1.0, plan_shift_ = 0.0, next_submit_s_ = 0.0;
-  bool walking_ = false;
-  int op_gait_ = -1;
-  double op_vx_ = 0.0, op_vy_ = 0.0, op_yaw_rate_ = 0.0, op_height_ = 0.0;
-  std::array<bool, 4> planned_stance_{};
-  std::array<double, 4> touch_down_s_{};
-  Eigen::VectorXd knot_q_, knot_q_next_;  // the plan's joint targets now and a period later
-  Eigen::Vector3d p_BC_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero(), v_integral_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_ramped_ = Eigen::Vector3d::Zero();  // the operator's command, acceleration-limited
+  // Supervision and the operator.
+  SafetySupervisor supervisor_;
+  OperatorRequests op_;
+  OperatorMotion motion_;
+
+  // Modes.
+  BodyTracking body_;
+  UniformMode passive_, damping_;
+  StandUpMode stand_up_;
+  StandMode stand_;
+  LocomotionMode locomotion_;
+
+  std::vector<JointCommand> cmd_;
+  TickRecord rec_;
 };
 
 }  // namespace pronk::runtime

@@ -1,4 +1,4 @@
-// Operator commands (issue 5 item 6): a command_t received over LCM becomes the controller's
+// Operator commands: a command_t received over LCM becomes the controller's
 // command only if every field is sane. Non-finite numbers, unknown modes or gaits, stale or
 // reordered messages are rejected and counted by reason; motion fields out of range are
 // clamped (and counted as clamped). An e-stop is taken even from a message whose other fields

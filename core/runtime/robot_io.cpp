@@ -49,10 +49,10 @@ void RobotIo::sendSpecial(can::mit::Special s) {
   }
 }
 
-void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
+void RobotIo::write(const std::vector<JointCommand>& commands) {
   for (std::size_t k = 0; k < motor_slot_.size() && k < commands.size(); ++k) {
     const model::MotorMapEntry& m = robot_.config.motors[k];
-    const wbc::JointCommand& c = commands[k];
+    const JointCommand& c = commands[k];
     // Joint side → motor side: angle = direction · (motor − zero) ⇒ motor = direction · angle + zero.
     const can::mit::Command mc{m.direction * c.q_des + m.zero_offset, m.direction * c.qd_des, c.kp, c.kd,
                                m.direction * c.tau_ff};
@@ -67,6 +67,16 @@ void RobotIo::sendCommands(const std::vector<wbc::JointCommand>& commands) {
     if (!buses_[motor_slot_[k]]->send(f)) ++stats_.send_failures;
     ++sent_;
   }
+  closePeriod();
+}
+
+void RobotIo::closePeriod() {
+  if (lockstep_) {
+    if (!buses_[imu_slot_]->send(can::sync::encode({period_, sent_}))) ++stats_.send_failures;
+  }
+  sync_period_ = period_;
+  ++period_;
+  sent_ = 0;
 }
 
 void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
@@ -99,13 +109,7 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
   r_.answered[static_cast<std::size_t>(k)] = 1;
 }
 
-bool RobotIo::collect(std::int64_t deadline_ns) {
-  if (lockstep_) {
-    if (!buses_[imu_slot_]->send(can::sync::encode({period_, sent_}))) ++stats_.send_failures;
-  }
-  sync_period_ = period_;
-  ++period_;
-  sent_ = 0;
+bool RobotIo::read(std::int64_t deadline_ns) {
   std::fill(r_.answered.begin(), r_.answered.end(), 0);
   r_.imu_fresh = false;
   done_ = false;

@@ -1,7 +1,7 @@
-// The controller's side of the robot's CAN buses: one MIT-mode command per joint (joint side
-// through the motor map), the special frames, the lockstep SYNC, and per period the replies and
-// the IMU sample. Buses are opened at construction; after that nothing allocates and the only
-// system calls are the sockets' send/receive and poll.
+// The hardware interface over the robot's CAN buses: one MIT-mode command per joint (joint side
+// through the motor map), the special frames, the lockstep SYNC at the end of each period, and
+// per period the replies and the IMU sample. Buses are opened at construction; after that
+// nothing allocates and the only system calls are the sockets' send/receive and poll.
 #pragma once
 
 #include <poll.h>
@@ -15,27 +15,14 @@
 #include <vector>
 
 #include "core/model/robot_config.hpp"
-#include "core/wbc/whole_body_controller.hpp"
+#include "core/runtime/hardware_interface.hpp"
 #include "firmware_if/can_bus.hpp"
 #include "firmware_if/imu_protocol.hpp"
 #include "firmware_if/mit_protocol.hpp"
 
 namespace pronk::runtime {
 
-struct JointReadings {
-  Eigen::VectorXd q, qd, tau;          // joint side, from the newest replies
-  std::vector<int> missed;             // consecutive periods without a reply, per joint
-  std::vector<std::uint8_t> answered;  // this period
-  can::imu::Sample imu;
-  bool imu_fresh = false;  // a complete sample arrived this period
-  int imu_missed = 0;      // consecutive periods without one
-};
-
-struct IoStats {
-  std::uint64_t periods = 0, malformed_replies = 0, unknown_frames = 0, send_failures = 0;
-};
-
-class RobotIo {
+class RobotIo final : public HardwareInterface {
  public:
   // bus_base: "vcan0", "can0", "udp" or "udp:GROUP:PORT": logical bus k is the k-th from it.
   // lockstep: every period ends with a SYNC on the IMU bus.
@@ -44,14 +31,13 @@ class RobotIo {
   using BusOpener = std::function<std::unique_ptr<can::CanBus>(int bus)>;
   RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep);
 
-  void sendSpecial(can::mit::Special s);
-  void sendCommands(const std::vector<wbc::JointCommand>& commands);  // joint side, q_j order
-  // Ends the period's sends (SYNC in lockstep), then collects replies and the IMU until all are
-  // in or deadline_ns (CLOCK_MONOTONIC). Returns true if every motor answered.
-  bool collect(std::int64_t deadline_ns);
+  bool read(std::int64_t deadline_ns) override;
+  void sendSpecial(can::mit::Special s) override;
+  void write(const std::vector<JointCommand>& commands) override;
+  void closePeriod() override;  // lockstep: the SYNC naming the period and its frames
 
-  const JointReadings& readings() const { return r_; }
-  const IoStats& stats() const { return stats_; }
+  const JointReadings& readings() const override { return r_; }
+  const IoStats& stats() const override { return stats_; }
   int buses() const { return static_cast<int>(buses_.size()); }
   const can::CanBus& bus(int slot) const { return *buses_[slot]; }
 

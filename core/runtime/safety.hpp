@@ -1,4 +1,4 @@
-// The safety state machine (issue 5 item 5):
+// The safety state machine:
 //
 //   PASSIVE ──stand──▶ STAND_UP ──done──▶ STAND ──walk──▶ LOCOMOTION ──stand──▶ STAND
 //      ▲

@@ -96,7 +96,7 @@ void Telemetry::publish(const TelemetryItem& it) {
     s.contact[i] = r.contact[i];
     s.normal_force[i] = r.normal_force[i];
   }
-  for (int k = 0; k < 12; ++k) {
+  for (int k = 0; k < model::kJoints; ++k) {
     s.q[k] = r.q[k];
     s.qd[k] = r.qd[k];
     s.tau_measured[k] = r.tau_measured[k];

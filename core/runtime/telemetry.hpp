@@ -1,4 +1,4 @@
-// The controller's non-real-time side (issue 5 item 6): one thread that publishes what the loop
+// The controller's non-real-time side: one thread that publishes what the loop
 // hands it (through a lock-free queue, decimated) and receives the operator's commands
 // (validated, then handed to the loop through a triple buffer). The loop never waits for it.
 #pragma once
@@ -11,8 +11,9 @@
 #include <vector>
 
 #include "core/common/triple_buffer.hpp"
-#include "core/runtime/controller.hpp"
+#include "core/runtime/hardware_interface.hpp"
 #include "core/runtime/operator_command.hpp"
+#include "core/runtime/tick_record.hpp"
 
 namespace lcm {
 class LCM;

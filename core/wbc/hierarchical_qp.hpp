@@ -1,4 +1,4 @@
-// Hierarchical optimization with strict priorities (DESIGN.md §7; Bellicoso et al.). A level is
+// Hierarchical optimization with strict priorities (docs/method.md §6; Bellicoso et al.). A level is
 // a task (A, b, D, f): A x = b in the least-squares sense and D x ≤ f. Level k is solved in the
 // null space of every equality above it and subject to every inequality above it (their slacks
 // frozen); its own inequalities get slacks only if they cannot be met. Each level is one convex

@@ -1,12 +1,13 @@
-// Whole-body control by hierarchical optimization (DESIGN.md §7). Decision ξ = [u̇; λ] with
-// λ the stance feet's contact forces. Levels, highest priority first:
-//   1. floating-base equations of motion   [M_fb  −J_s,fbᵀ] ξ = −h_fb
-//   2. no motion at the stance feet        [J_s  0] ξ = −J̇_s u
-//   3. friction pyramid and normal-force bounds per stance foot (the bounds ramp with the foot's
-//      load, so forces rise and fall smoothly at touch-down and lift-off), joint torque limits
-//   4. base linear and angular motion and swing feet, tracked in the control frame C (terrain-
-//      and heading-aligned): PD plus feed-forward
-//   5. contact force minimization          [0  I] ξ = 0
+// Whole-body control by hierarchical optimization (docs/method.md §6). Decision ξ = [u̇; λ] with
+// λ the stance feet's contact forces. Levels, highest priority first, each a list of named tasks
+// (tasks.hpp):
+//   kDynamics  equations of motion                 [M_fb  −J_s,fbᵀ] ξ = −h_fb
+//   kContacts  stance feet still                   [J_s  0] ξ = −J̇_s u
+//   kLimits    friction pyramids and normal-force bounds per stance foot (ramped with the foot's
+//              load, so forces rise and fall smoothly at touch-down and lift-off); joint torques
+//   kMotion    base linear and angular motion in the control frame (heading-aligned), swing
+//              feet: PD plus feed-forward
+//   kForces    least contact forces                [0  I] ξ = 0
 // Torques τ = [M_j  −J_s,jᵀ] ξ + h_j, and per joint an MIT-mode command with τ as feed-forward
 // and low joint gains as a damping backup.
 #pragma once
@@ -17,13 +18,17 @@
 #include <memory>
 #include <vector>
 
+#include "core/common/joint_command.hpp"
 #include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
 #include "core/wbc/hierarchical_qp.hpp"
+#include "core/wbc/tasks.hpp"
 
 namespace pronk::wbc {
 
-inline constexpr int kMaxFeet = 4;
+// The levels of the hierarchy by name, highest priority first (indices into the solver's levels).
+enum WbcLevel : int { kDynamics = 0, kContacts, kLimits, kMotion, kForces, kLevelCount };
+const char* levelName(WbcLevel level);
 
 struct WbcGains {
   Eigen::Vector3d base_kp{100.0, 100.0, 150.0};  // control frame axes, 1/s²
@@ -40,6 +45,14 @@ struct WbcGains {
   double command_lookahead = 0.001;      // s: p_des, v_des = the state integrated this far ahead
 };
 
+// Eigen's default constructor leaves coefficients uninitialized, and so does `{}` on an array of
+// them: every vector of a reference starts at zero.
+inline std::array<Eigen::Vector3d, model::kLegs> zeroFeet() {
+  std::array<Eigen::Vector3d, model::kLegs> a;
+  a.fill(Eigen::Vector3d::Zero());
+  return a;
+}
+
 struct WbcReference {
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // base origin, world
   Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
@@ -47,25 +60,21 @@ struct WbcReference {
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();   // angular velocity, world
   Eigen::Vector3d dw_WB = Eigen::Vector3d::Zero();  // angular acceleration, world
-  double yaw = 0.0;                                 // heading of the control frame C
+  double yaw = 0.0;                                 // heading of the control frame
   Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
-  std::array<bool, kMaxFeet> stance{true, true, true, true};
-  std::array<double, kMaxFeet> load{1.0, 1.0, 1.0, 1.0};  // stance feet: 0..1 of the force bounds
-  std::array<Eigen::Vector3d, kMaxFeet> p_foot{};         // swing feet: position, velocity, acceleration
-  std::array<Eigen::Vector3d, kMaxFeet> v_foot{};
-  std::array<Eigen::Vector3d, kMaxFeet> a_foot{};
-};
-
-struct JointCommand {
-  double q_des = 0.0, qd_des = 0.0, tau_ff = 0.0, kp = 0.0, kd = 0.0;
+  std::array<bool, model::kLegs> stance{true, true, true, true};
+  std::array<double, model::kLegs> load{1.0, 1.0, 1.0, 1.0};      // stance feet: 0..1 of the force bounds
+  std::array<Eigen::Vector3d, model::kLegs> p_foot = zeroFeet();  // swing feet: position, velocity, acceleration
+  std::array<Eigen::Vector3d, model::kLegs> v_foot = zeroFeet();
+  std::array<Eigen::Vector3d, model::kLegs> a_foot = zeroFeet();
 };
 
 struct WbcOutput {
   QpStatus status = QpStatus::kFailed;
-  Eigen::VectorXd u_dot;                          // nu
-  Eigen::VectorXd tau;                            // nj, joint torques (joint side)
-  std::array<Eigen::Vector3d, kMaxFeet> force{};  // contact forces on the feet, world (zero in swing)
-  std::vector<JointCommand> commands;             // nj
+  Eigen::VectorXd u_dot;                              // nu
+  Eigen::VectorXd tau;                                // nj, joint torques (joint side)
+  std::array<Eigen::Vector3d, model::kLegs> force{};  // contact forces on the feet, world (zero in swing)
+  std::vector<JointCommand> commands;                 // nj
 };
 
 class WholeBodyController {
@@ -80,20 +89,30 @@ class WholeBodyController {
   const HierarchicalQp& solver() const { return *solvers_[last_nc_]; }
   const model::Data& data() const { return data_; }
   int variables(int stance_feet) const { return robot_.model.nu + 3 * stance_feet; }
+  const TaskLevel& level(WbcLevel l) const { return levels_[l]; }
 
  private:
-  void fill(HierarchicalQp& qp, const Eigen::VectorXd& u, const WbcReference& ref, int nc);
-
   const model::Robot& robot_;
   WbcGains gains_;
   model::Data data_;
   int base_frame_;
   int feet_;
+  EquationsOfMotion eom_;
+  StanceFeetStill stance_still_;
+  FrictionPyramids friction_;
+  TorqueLimits torque_limits_;
+  BaseLinearMotion base_linear_;
+  BaseAngularMotion base_angular_;
+  SwingFeet swing_feet_;
+  LeastForces least_forces_;
+  std::array<TaskLevel, kLevelCount> levels_;
+  std::vector<int> foot_frames_;
+  std::vector<double> effort_;
   std::vector<std::unique_ptr<HierarchicalQp>> solvers_;  // by number of stance feet
-  std::array<int, kMaxFeet> stance_index_{};              // foot -> its λ block, or −1
+  std::array<int, model::kLegs> stance_index_{};          // foot -> its λ block, or −1
   Eigen::MatrixXd J_foot_;                                // 3 × nu per foot, stacked
   Eigen::MatrixXd J_base_;                                // 6 × nu
-  Eigen::Matrix<double, 3 * kMaxFeet, 1> drift_foot_;
+  Eigen::Matrix<double, 3 * model::kLegs, 1> drift_foot_;
   WbcOutput out_;
   int last_nc_ = 0;
 };

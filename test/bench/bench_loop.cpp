@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/runtime/controller.hpp"
+#include "core/runtime/robot_io.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "sim/emulator.hpp"
 #include "test/bench/latency.hpp"

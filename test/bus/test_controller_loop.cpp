@@ -9,6 +9,7 @@
 
 #include "core/planning/planner_thread.hpp"
 #include "core/runtime/controller.hpp"
+#include "core/runtime/robot_io.hpp"
 #include "firmware_if/can_bus.hpp"
 #include "sim/emulator.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -140,7 +141,7 @@ TEST(ControllerLoop, TrottingTicksAllocateNothingAndTheRobotGoesWhereItIsSent) {
   }
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(swung);
-  EXPECT_LE(oldest, 2 * opt.replan_period + 0.002);
+  EXPECT_LE(oldest, 2 * opt.locomotion.replan_period + 0.002);
   const double moved = c.estimator().estimate().p_WB.x() - x0;
   EXPECT_GT(moved, 0.6) << "3 s at 0.3 m/s";
   EXPECT_LT(moved, 1.2);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/model/robot_config.hpp"
+#include "core/runtime/bus_load.hpp"
 #include "firmware_if/bus_budget.hpp"
 #include "test/support/random_robot.hpp"
 
@@ -31,16 +32,16 @@ TEST(BusBudget, DefaultMotorMapCarriesOneKilohertz) {
 // The whole robot: four leg buses at 75 %, the IMU's own bus at 3 × 135 bits per period.
 TEST(BusBudget, RobotConfigsFitAtOneKilohertzAndNotWithTheImuOnALegBus) {
   auto robot = model::loadRobot(test::robotConfigPath("a30"));
-  model::BusBudget b = model::busBudget(robot.config, 1000.0);
+  runtime::BusBudget b = runtime::busBudget(robot.config, 1000.0);
   EXPECT_TRUE(b.ok) << b.message;
   ASSERT_EQ(b.loads.size(), 5u);
   EXPECT_NEAR(b.loads[4].utilization, 0.405, 1e-12);
   robot.config.imu_bus = 0;
-  b = model::busBudget(robot.config, 1000.0);
+  b = runtime::busBudget(robot.config, 1000.0);
   EXPECT_FALSE(b.ok);
   EXPECT_NE(b.message.find("bus 0: 1155 kbit/s at 1000 Hz = 115.5 %"), std::string::npos) << b.message;
   // At 400 Hz the same bus carries (750 + 405) · 0.4 = 462 kbit/s: allowed.
-  EXPECT_TRUE(model::busBudget(robot.config, 400.0).ok);
+  EXPECT_TRUE(runtime::busBudget(robot.config, 400.0).ok);
 }
 
 TEST(BusBudget, OverBudgetIsRefusedWithTheNumbers) {

@@ -102,7 +102,7 @@ TEST(ContactSchedule, SliversShorterThanTheMinimumAreMerged) {
   expectWellFormed(s, 1.8, 0.05);
   for (std::size_t i = 1; i + 1 < s.size(); ++i) EXPECT_EQ(stanceCount(s[i].stance), 2) << i;
   // With a 30 ms minimum the slivers stay.
-  const auto kept = contactSchedule(g, 0.1, 1.8, nullptr, 0.15, 0.03);
+  const auto kept = contactSchedule(g, 0.1, 1.8, nullptr, 0.03);
   EXPECT_TRUE(std::any_of(kept.begin(), kept.end(), [](const ContactPhase& p) { return stanceCount(p.stance) == 4; }));
 }
 
@@ -110,7 +110,7 @@ TEST(ContactSchedule, TransitionsAtTheCycleEndThroughFullStance) {
   const Gait& trot = gait("trot");
   const Gait& walk = gait("static_walk");
   const double phase = 0.6;
-  const auto s = contactSchedule(trot, phase, 3.0, &walk, library().full_stance_min);
+  const auto s = contactSchedule(trot, phase, 3.0, &walk);
   expectWellFormed(s, 3.0, 0.05);
   const double t_end = (1.0 - phase) * trot.cycle;
   const double pause = std::max({trot.fullStance(), walk.fullStance(), library().full_stance_min});
@@ -150,6 +150,28 @@ TEST(Gaits, BadFilesAreNamed) {
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
   expect("gaits: {bound: {cycle: 0.5, legs: {}, stance_length: 0.1}}\n", "gaits.bound.stance_length");
   std::filesystem::remove(path);
+}
+
+// The library's full_stance_min is the shortest pause of a gait change, wherever a pause is made
+// (it was read and then ignored: every caller used 0.15).
+TEST(Gaits, TheLibrarysFullStanceMinIsThePause) {
+  const std::string path = (std::filesystem::temp_directory_path() / "pronk_gaits_pause.yaml").string();
+  std::ofstream(path) << "gaits: {stand: {cycle: 1.0, legs: {}}, trot: {cycle: 0.5, legs: {LF: [0, 0.5], RH: [0, 0.5], "
+                         "RF: [0.5, 0], LH: [0.5, 0]}}}\nfull_stance_min: 0.4\n";
+  const GaitLibrary lib = loadGaits(path, kLegNames);
+  std::filesystem::remove(path);
+  const Gait& trot = *lib.find("trot");
+  const Gait& stand = *lib.find("stand");
+  EXPECT_DOUBLE_EQ(transitionPause(trot, stand), std::max(0.4, stand.fullStance()));
+  EXPECT_DOUBLE_EQ(transitionPause(trot, trot), 0.4);
+  // The schedule of a change holds every foot down that long after the trot's cycle.
+  const auto s = contactSchedule(trot, 0.0, 2.0, &trot);
+  ASSERT_GE(s.size(), 3u);
+  double longest = 0.0;
+  for (const ContactPhase& p : s)
+    if (p.stance == ContactState{true, true, true, true}) longest = std::max(longest, p.end - p.start);
+  EXPECT_NEAR(longest, 0.4, 1e-9);
+  EXPECT_DOUBLE_EQ(gait("trot").full_stance_min, library().full_stance_min);
 }
 
 // Footholds under the hips for every gait but the bound, whose pairs land inward.

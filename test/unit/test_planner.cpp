@@ -407,7 +407,7 @@ TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   EXPECT_LT(worst_foot, 1e-9);
   EXPECT_LT(worst_q, 0.05);
   EXPECT_EQ(in.gait, &gait("walking_trot")) << "the transition happened";
-  // Through the full stance of DESIGN §6 between the gaits (the longer of the two, ≥ 0.15 s).
+  // Through the full stance between the gaits (the longer of the two, ≥ 0.15 s).
   EXPECT_GT(lead_seen, transitionPause(gait("trot"), gait("walking_trot")) - tau - 1e-9);
 }
 

@@ -28,8 +28,8 @@ const model::Robot& robot() {
 struct Truth {
   Eigen::Vector3d p, v, a;
   Eigen::Quaterniond q;
-  std::array<Eigen::Vector3d, kFeet> feet;
-  std::array<bool, kFeet> contact;
+  std::array<Eigen::Vector3d, model::kLegs> feet;
+  std::array<bool, model::kLegs> contact;
 };
 
 class Motion {
@@ -39,7 +39,7 @@ class Motion {
     const Eigen::VectorXd q = robot().nominalConfiguration();
     model::forwardKinematics(robot().model, d, q);
     p0_ = q.head<3>();
-    for (int f = 0; f < kFeet; ++f) nominal_[f] = d.p_WF[robot().config.legs[f].foot_frame];
+    for (int f = 0; f < model::kLegs; ++f) nominal_[f] = d.p_WF[robot().config.legs[f].foot_frame];
   }
 
   // Sway of a few cm and a few degrees; in the trot also vx forward.
@@ -59,7 +59,7 @@ class Motion {
     Truth tr;
     base(t, tr.p, tr.v, tr.a, tr.q);
     const double cycle = 0.6;
-    for (int f = 0; f < kFeet; ++f) {
+    for (int f = 0; f < model::kLegs; ++f) {
       tr.feet[f] = nominal_[f];
       tr.contact[f] = true;
       if (!trot_) continue;
@@ -84,7 +84,7 @@ class Motion {
   Eigen::VectorXd joints(const Truth& tr) {
     const auto& cfg = robot().config;
     if (q_.size() == 0) q_ = cfg.nominal_joints;
-    for (int f = 0; f < kFeet; ++f) {
+    for (int f = 0; f < model::kLegs; ++f) {
       const model::Leg& l = cfg.legs[f];
       Eigen::Vector3d ql(q_[l.joints[0]], q_[l.joints[1]], q_[l.joints[2]]);
       ik_.solve(f, tr.q.inverse() * (tr.feet[f] - tr.p), ql);
@@ -98,7 +98,7 @@ class Motion {
   double vx_;
   planning::LegIk ik_;
   Eigen::Vector3d p0_;
-  std::array<Eigen::Vector3d, kFeet> nominal_{};
+  std::array<Eigen::Vector3d, model::kLegs> nominal_{};
   Eigen::VectorXd q_;
 };
 
@@ -127,9 +127,9 @@ RunResult run(const RunOptions& o) {
   Motion m(o.trot, o.vx);
   StateEstimator est(robot());
   model::Data truth_kin(robot().model);
-  std::array<Eigen::Vector3d, kFeet> rolled{};  // of each foot's centre so far
+  std::array<Eigen::Vector3d, model::kLegs> rolled{};  // of each foot's centre so far
   rolled.fill(Eigen::Vector3d::Zero());
-  std::array<Eigen::Matrix3d, kFeet> R_WF_before{};
+  std::array<Eigen::Matrix3d, model::kLegs> R_WF_before{};
   const double r_foot = robot().config.foot_radius;
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -137,11 +137,12 @@ RunResult run(const RunOptions& o) {
   EstimatorInput in;
   Truth tr = m.at(0.0);
   Eigen::VectorXd q_now = m.joints(tr);
-  auto footOrientations = [&](const Truth& at, const Eigen::VectorXd& q_j, std::array<Eigen::Matrix3d, kFeet>& R) {
+  auto footOrientations = [&](const Truth& at, const Eigen::VectorXd& q_j,
+                              std::array<Eigen::Matrix3d, model::kLegs>& R) {
     Eigen::VectorXd q(7 + 12);
     q << at.p, at.q.coeffs(), q_j;
     model::forwardKinematics(robot().model, truth_kin, q);
-    for (int f = 0; f < kFeet; ++f) R[f] = truth_kin.R_WF[robot().config.legs[f].foot_frame];
+    for (int f = 0; f < model::kLegs; ++f) R[f] = truth_kin.R_WF[robot().config.legs[f].foot_frame];
   };
   footOrientations(tr, q_now, R_WF_before);
   in.q_j = q_now;
@@ -155,12 +156,12 @@ RunResult run(const RunOptions& o) {
   for (int k = 1; k <= static_cast<int>(o.seconds / dt); ++k) {
     const double t = k * dt;
     tr = m.at(t);
-    for (int f = 0; f < kFeet; ++f) tr.feet[f] += rolled[f];
+    for (int f = 0; f < model::kLegs; ++f) tr.feet[f] += rolled[f];
     const Eigen::VectorXd q = m.joints(tr);
     if (o.rolling) {
-      std::array<Eigen::Matrix3d, kFeet> R_WF;
+      std::array<Eigen::Matrix3d, model::kLegs> R_WF;
       footOrientations(tr, q, R_WF);
-      for (int f = 0; f < kFeet; ++f) {
+      for (int f = 0; f < model::kLegs; ++f) {
         const Eigen::AngleAxisd d(R_WF[f] * R_WF_before[f].transpose());  // world-frame increment
         const Eigen::Vector3d w = d.axis() * d.angle() / dt;
         if (tr.contact[f]) rolled[f] += r_foot * Eigen::Vector3d(w.y(), -w.x(), 0.0) * dt;

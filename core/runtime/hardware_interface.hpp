@@ -1,0 +1,51 @@
+// The robot's hardware as the control loop sees it, one period at a time (the shape of
+// ros2_control's hardware interface): read() waits, until a deadline at most, for every
+// driver's reply and the IMU sample; write() sends the period's commands and closes the period
+// (in lockstep the SYNC that lets the emulator simulate it goes with them). Special frames
+// (enter or leave motor mode) go out in the period they are asked for, before its commands.
+// Joint side throughout: the motor map (direction, zero offset, actuator ranges) is the
+// implementation's business. After construction nothing here allocates.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/common/joint_command.hpp"
+#include "firmware_if/imu_protocol.hpp"
+#include "firmware_if/mit_protocol.hpp"
+
+namespace pronk::runtime {
+
+struct JointReadings {
+  Eigen::VectorXd q, qd, tau;          // joint side, from the newest replies
+  std::vector<int> missed;             // consecutive periods without a reply, per joint
+  std::vector<std::uint8_t> answered;  // this period
+  can::imu::Sample imu;
+  bool imu_fresh = false;  // a complete sample arrived this period
+  int imu_missed = 0;      // consecutive periods without one
+};
+
+struct IoStats {
+  std::uint64_t periods = 0, malformed_replies = 0, unknown_frames = 0, send_failures = 0;
+};
+
+class HardwareInterface {
+ public:
+  virtual ~HardwareInterface() = default;
+
+  // Collects this period's replies and IMU sample until all are in or deadline_ns
+  // (CLOCK_MONOTONIC). True if every motor answered.
+  virtual bool read(std::int64_t deadline_ns) = 0;
+  // A special frame to every driver, this period.
+  virtual void sendSpecial(can::mit::Special s) = 0;
+  // The period's commands (model joint order), then the end of the period.
+  virtual void write(const std::vector<JointCommand>& commands) = 0;
+  // The end of a period that sent no commands (only special frames).
+  virtual void closePeriod() = 0;
+
+  virtual const JointReadings& readings() const = 0;
+  virtual const IoStats& stats() const = 0;
+};
+
+}  // namespace pronk::runtime

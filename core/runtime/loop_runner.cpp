@@ -1,0 +1,133 @@
+#include "core/runtime/loop_runner.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+
+#include "firmware_if/can_bus.hpp"
+
+namespace pronk::runtime {
+
+void LatencyHistogram::add(double us) {
+  bins[static_cast<std::size_t>(std::clamp(us, 0.0, 20000.0))]++;
+  ++n;
+  max_us = std::max(max_us, us);
+}
+
+double LatencyHistogram::pct(double p) const {
+  std::uint64_t acc = 0;
+  for (std::size_t i = 0; i < bins.size(); ++i)
+    if ((acc += bins[i]) >= static_cast<std::uint64_t>(p * static_cast<double>(n))) return static_cast<double>(i);
+  return max_us;
+}
+
+// Each step that is not permitted says so once and the loop runs without it.
+void RealTimeClock::prepare() {
+  // The planner (and the telemetry) threads start before SCHED_FIFO is asked for, so they stay
+  // ordinary threads: only the loop is real time.
+  if (planner_ != nullptr) planner_->start();
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::fprintf(stderr, "pronk-controller: warning: mlockall failed (%s): pages may fault in the loop\n",
+                 std::strerror(errno));
+  sched_param sp{};
+  sp.sched_priority = priority_;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+    std::fprintf(stderr,
+                 "pronk-controller: warning: SCHED_FIFO %d refused (%s): running at normal priority "
+                 "(needs root or CAP_SYS_NICE / an rtprio limit)\n",
+                 priority_, std::strerror(errno));
+  if (cpu_ >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu_, &set);
+    if (sched_setaffinity(0, sizeof(set), &set) != 0)
+      std::fprintf(stderr, "pronk-controller: warning: CPU affinity %d refused (%s)\n", cpu_, std::strerror(errno));
+  }
+}
+
+void RealTimeClock::start() {
+  t0_ = can::monotonicNs();
+  next_ = t0_;
+}
+
+std::int64_t RealTimeClock::wait() {
+  const timespec ts{static_cast<time_t>(next_ / 1000000000), static_cast<long>(next_ % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+  return can::monotonicNs();
+}
+
+bool RealTimeClock::finish(std::int64_t done_ns) {
+  const bool missed = done_ns > next_ + period_ns_;
+  next_ += period_ns_;
+  if (can::monotonicNs() > next_ + 10 * period_ns_) next_ = can::monotonicNs();  // fell far behind: resync
+  return missed;
+}
+
+std::int64_t LockstepClock::wait() {
+  return can::monotonicNs();
+}
+
+bool LockstepClock::finish(std::int64_t) {
+  if (planner_ != nullptr) planner_->step();
+  return false;
+}
+
+LoopRunner::LoopRunner(Controller& controller, Telemetry& telemetry, LoopClock& clock, double rate, double duration,
+                       double shutdown_s)
+    : controller_(controller),
+      telemetry_(telemetry),
+      clock_(clock),
+      rate_(rate),
+      duration_(duration),
+      shutdown_s_(shutdown_s) {}
+
+void LoopRunner::run(const std::atomic<bool>& stop) {
+  std::int64_t stop_at = -1;
+  std::uint64_t transitions = controller_.safety().transitions();
+  ReceivedCommand rc;
+  clock_.start();
+  for (std::int64_t k = 0;; ++k) {
+    const std::int64_t wake = clock_.wait();
+    const double jitter_us = clock_.jitterUs(wake);
+    timing_.jitter.add(jitter_us);
+    const double now_s = clock_.now(wake);
+    while (telemetry_.takeCommand(rc)) {
+      if (rc.accepted) controller_.command(rc.command, now_s);
+      if (rc.estop) controller_.estop();
+    }
+    // Stop: damping for a while, then the loop ends (the caller takes the drivers out of motor mode).
+    if ((stop || (duration_ > 0 && now_s >= duration_)) && stop_at < 0) {
+      controller_.shutdown();
+      stop_at = k + static_cast<std::int64_t>(shutdown_s_ * rate_);
+    }
+    if (stop_at >= 0 && k >= stop_at) break;
+    controller_.tick(now_s, clock_.replyDeadline(wake));
+    const std::int64_t done = can::monotonicNs();
+    const double compute_us = static_cast<double>(done - wake) * 1e-3;
+    if (clock_.finish(done)) ++timing_.deadline_misses;
+    timing_.compute.add(compute_us);
+    timing_.periods = k + 1;
+
+    TelemetryItem item;
+    item.rec = controller_.record();
+    item.compute_us = compute_us;
+    item.wake_jitter_us = jitter_us;
+    item.deadline_misses = timing_.deadline_misses;
+    item.periods = timing_.periods;
+    item.io = controller_.io().stats();
+    if (controller_.safety().transitions() != transitions) {
+      transitions = controller_.safety().transitions();
+      item.has_transition = true;
+      item.transition = controller_.safety().transition(0);
+    }
+    telemetry_.push(item);
+  }
+}
+
+}  // namespace pronk::runtime

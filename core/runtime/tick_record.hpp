@@ -1,0 +1,31 @@
+// What one control tick did, for telemetry: fixed size, so it is copied into a lock-free queue.
+#pragma once
+
+#include <array>
+
+#include "core/model/robot_config.hpp"
+#include "core/runtime/safety.hpp"
+
+namespace pronk::runtime {
+
+struct TickRecord {
+  double time = 0.0;
+  Mode mode = Mode::kPassive;
+  std::array<double, model::kJoints> q{}, qd{}, tau_measured{}, tau_command{};
+  std::array<double, 3> p_WB{}, v_WB{}, omega_B{};
+  std::array<double, 4> q_WB{};  // x y z w
+  std::array<bool, model::kLegs> contact{};
+  std::array<double, model::kLegs> normal_force{};
+  int wbc_status = 0;  // 0 ok, 1 slack used, 2 failed, −1 not run
+  int missed_max = 0;  // the most consecutive periods a motor has missed
+  bool all_answered = false;
+  double estimator_innovation = 0.0;
+  // Locomotion: the reference tracked and the command behind it.
+  std::array<bool, model::kLegs> planned_stance{};
+  std::array<double, 3> p_ref{}, v_ref{};  // base origin, world
+  std::array<double, 3> command{};         // v_x, v_y (heading frame), yaw rate
+  int gait = -1;                           // index into the gait library, −1 not walking
+  double plan_age = -1.0;                  // s since the tracked plan's state, −1 none
+};
+
+}  // namespace pronk::runtime

@@ -1,0 +1,248 @@
+// The controller's tick without an emulator: a fake hardware interface (a robot held in one
+// posture, every driver answering unless told not to) and a fake plan source (plans made by the
+// real planner, handed out as the planner thread would). Modes, transitions and what each mode
+// writes, checked against closed forms.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/common/min_jerk.hpp"
+#include "core/planning/gait.hpp"
+#include "core/planning/planner.hpp"
+#include "core/runtime/controller.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::runtime {
+namespace {
+
+class FakeHardware final : public HardwareInterface {
+ public:
+  explicit FakeHardware(const model::Robot& robot) {
+    const int nj = robot.model.nj;
+    r_.q = robot.config.nominal_joints;
+    r_.qd = Eigen::VectorXd::Zero(nj);
+    r_.tau = Eigen::VectorXd::Zero(nj);
+    r_.missed.assign(static_cast<std::size_t>(nj), 0);
+    r_.answered.assign(static_cast<std::size_t>(nj), 1);
+    r_.imu.f_B = Eigen::Vector3d(0, 0, 9.81);
+  }
+  bool read(std::int64_t) override {
+    bool all = true;
+    for (std::size_t k = 0; k < r_.answered.size(); ++k) {
+      r_.answered[k] = static_cast<int>(k) == silent ? 0 : 1;
+      r_.missed[k] = r_.answered[k] ? 0 : r_.missed[k] + 1;
+      all = all && r_.answered[k];
+    }
+    r_.imu_fresh = true;
+    ++stats_.periods;
+    return all;
+  }
+  void sendSpecial(can::mit::Special s) override { specials.push_back(s); }
+  void write(const std::vector<JointCommand>& c) override {
+    commands = c;
+    ++writes;
+  }
+  void closePeriod() override {}
+  const JointReadings& readings() const override { return r_; }
+  const IoStats& stats() const override { return stats_; }
+
+  JointReadings r_;
+  IoStats stats_;
+  int silent = -1;
+  std::vector<can::mit::Special> specials;
+  std::vector<JointCommand> commands;
+  int writes = 0;
+};
+
+// Plans from the real planner, one per submission, with the state and time submitted.
+class FakePlans final : public planning::PlanSource {
+ public:
+  explicit FakePlans(const model::Robot& robot) : planner(robot) {}
+  void submit(const planning::PlannerInput& in) override {
+    inputs.push_back(in);
+    planning::Plan next;
+    planner.plan(in, have ? &plan : nullptr, next);
+    if (next.valid) {
+      next.t0 = in.time;
+      plan = next;
+      have = true;
+    }
+  }
+  const planning::Plan* latest() override { return have ? &plan : nullptr; }
+
+  planning::Planner planner;
+  planning::Plan plan;
+  bool have = false;
+  std::vector<planning::PlannerInput> inputs;
+};
+
+struct Rig {
+  explicit Rig(const std::string& name = "a30", bool with_planner = false)
+      : robot(model::loadRobot(test::robotConfigPath(name))),
+        gaits(planning::loadGaits(test::sourceDir() + "/config/gaits.yaml", robot.config)),
+        hw(robot),
+        plans(robot),
+        controller(robot, hw, options(), &gaits, with_planner ? &plans : nullptr) {
+    std::string why;
+    EXPECT_TRUE(controller.bringUp(1.0, why)) << why;
+  }
+  static ControllerOptions options() {
+    ControllerOptions o;
+    o.stand_up_time = 0.2;
+    return o;
+  }
+  void tick() {
+    controller.tick(now, 0);
+    now += 0.001;
+  }
+  void command(CommandMode mode, double vx = 0.0, int gait = -1) {
+    OperatorCommand c;
+    c.mode = mode;
+    c.v_x = vx;
+    c.gait = gait;
+    controller.command(c, now);
+  }
+  Mode mode() const { return controller.safety().mode(); }
+
+  model::Robot robot;
+  planning::GaitLibrary gaits;
+  FakeHardware hw;
+  FakePlans plans;
+  Controller controller;
+  double now = 0.001;
+};
+
+TEST(Controller, PassiveWritesZeroCommandsEveryPeriod) {
+  Rig rig;
+  const int before = rig.hw.writes;
+  for (int k = 0; k < 10; ++k) rig.tick();
+  EXPECT_EQ(rig.hw.writes - before, 10);
+  EXPECT_EQ(rig.mode(), Mode::kPassive);
+  for (const JointCommand& c : rig.hw.commands) {
+    EXPECT_EQ(c.kp, 0.0);
+    EXPECT_EQ(c.kd, 0.0);
+    EXPECT_EQ(c.tau_ff, 0.0);
+  }
+}
+
+// STAND_UP follows q(s) = q0 + b(s) (q_nominal − q0), b the minimum-jerk blend, from where the
+// joints were when it started, with the weight as feed-forward; then STAND.
+TEST(Controller, TheStandUpFollowsTheMinimumJerkPathFromWhereTheJointsWere) {
+  Rig rig;
+  Eigen::VectorXd q0 = rig.robot.config.nominal_joints;
+  q0.array() += 0.3;
+  rig.hw.r_.q = q0;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  rig.tick();  // enters STAND_UP at this tick's time
+  ASSERT_EQ(rig.mode(), Mode::kStandUp);
+  const double t_start = rig.now - 0.001;
+  for (int k = 0; k < 100; ++k) rig.tick();  // halfway through 0.2 s
+  const double s = (rig.now - 0.001 - t_start) / 0.2;
+  const double b = minJerk(s).q;
+  for (int j = 0; j < rig.robot.model.nj; ++j) {
+    const double want = q0[j] + b * (rig.robot.config.nominal_joints[j] - q0[j]);
+    EXPECT_NEAR(rig.hw.commands[static_cast<std::size_t>(j)].q_des, want, 1e-12) << j;
+    EXPECT_GT(rig.hw.commands[static_cast<std::size_t>(j)].kp, 0.0);
+  }
+  // The feed-forward carries the weight: the knees push (a leg's torques are not all zero).
+  double sum = 0.0;
+  for (const JointCommand& c : rig.hw.commands) sum += std::abs(c.tau_ff);
+  EXPECT_GT(sum, 1.0);
+  for (int k = 0; k < 150; ++k) rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kStand);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("stand-up done"));
+}
+
+TEST(Controller, AMotorSilentForEightPeriodsIsAFaultWithItsJoint) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 5; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kStandUp);
+  rig.hw.silent = 4;
+  for (int k = 0; k < 7; ++k) rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kStandUp);  // K = 8 periods
+  rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kDamping);
+  EXPECT_EQ(rig.controller.safety().transition(0).detail, 4);
+  for (const JointCommand& c : rig.hw.commands) {
+    EXPECT_EQ(c.kp, 0.0);
+    EXPECT_GT(c.kd, 0.0);
+  }
+}
+
+// A tick later than the drivers' watchdog allows (they went limp): DAMPING, and motor mode is
+// asked for again in that same period, before its commands.
+TEST(Controller, AStalledLoopDampsAndReArmsTheDrivers) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 5; ++k) rig.tick();
+  rig.hw.specials.clear();
+  rig.now += 0.2;
+  rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kDamping);
+  ASSERT_EQ(rig.hw.specials.size(), 1u);
+  EXPECT_EQ(rig.hw.specials[0], can::mit::Special::kEnterMotorMode);
+}
+
+// LOCOMOTION: the state goes to the planner once every re-plan interval, and the WBC's base
+// reference is the plan's CoM minus the base-to-CoM offset (the plan entered within two periods
+// of where its CoM is nearest the estimate).
+TEST(Controller, AWalkSubmitsEveryReplanIntervalAndTracksThePlansCom) {
+  Rig rig("a30", true);
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 300; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kStand);
+  const int trot = static_cast<int>(rig.gaits.find("trot") - rig.gaits.gaits.data());
+  rig.command(CommandMode::kWalk, 0.3, trot);
+  for (int k = 0; k < 200; ++k) {
+    if (k % 100 == 0) rig.command(CommandMode::kKeep, 0.3, trot);  // within the command timeout
+    rig.tick();
+  }
+  ASSERT_EQ(rig.mode(), Mode::kLocomotion);
+  ASSERT_EQ(rig.plans.inputs.size(), 4u);  // at 0, 50, 100 and 150 ms of the walk
+  for (std::size_t i = 1; i < rig.plans.inputs.size(); ++i)
+    EXPECT_NEAR(rig.plans.inputs[i].time - rig.plans.inputs[i - 1].time, 0.05, 1e-9);
+  ASSERT_TRUE(rig.plans.have);
+  const planning::Plan& p = rig.plans.plan;
+  const TickRecord& rec = rig.controller.record();
+  const double t = rec.time - p.t0;
+  const Eigen::Vector3d p_BC = planning::nominalComOffset(rig.robot);
+  const Eigen::Vector3d p_ref(rec.p_ref[0], rec.p_ref[1], rec.p_ref[2]);
+  double best = 1e9;
+  for (double shift = -0.002; shift <= 0.002 + 1e-12; shift += 0.0005) {
+    const Eigen::Vector3d want = p.com.at(t + shift).p - p.baseOrientation(t) * p_BC;
+    best = std::min(best, (p_ref - want).norm());
+  }
+  EXPECT_LT(best, 1e-3);
+  EXPECT_EQ(rec.gait, trot);
+  EXPECT_GE(rec.plan_age, 0.0);
+  EXPECT_LE(rec.plan_age, 0.05 + 1e-9);
+}
+
+// A command timeout ends the walk: back to STAND, still planning with every foot down and zero
+// velocity until the swings under way have landed.
+TEST(Controller, ACommandTimeoutEndsTheWalkWithZeroVelocity) {
+  Rig rig("a30", true);
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 300; ++k) rig.tick();
+  const int trot = static_cast<int>(rig.gaits.find("trot") - rig.gaits.gaits.data());
+  rig.command(CommandMode::kWalk, 0.3, trot);
+  for (int k = 0; k < 700; ++k) rig.tick();  // no command for 0.7 s
+  EXPECT_EQ(rig.mode(), Mode::kStand);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("command timeout"));
+  const planning::PlannerInput& last = rig.plans.inputs.back();
+  EXPECT_GT(last.time, rig.now - 0.06);  // still submitting
+  EXPECT_EQ(last.v_ref.norm(), 0.0);
+  EXPECT_EQ(last.yaw_rate, 0.0);
+}
+
+}  // namespace
+}  // namespace pronk::runtime

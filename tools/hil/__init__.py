@@ -1,0 +1,1 @@
+"""pronk-hil's parts: the scenario model, the runner, metrics, criteria and plots."""

@@ -1,0 +1,212 @@
+"""Metrics of a run, each from the recorded ground truth and the controller's telemetry: velocity
+and yaw-rate tracking in the heading frame, falls, joint limits and hard stops, cost of transport,
+and the controller's side (modes, deadline misses, the estimator against the truth)."""
+import math
+
+import numpy as np
+
+AVERAGE_WINDOW = 0.5  # s: tracking is judged on the true velocity averaged over this
+
+
+def yaw_of(q):
+    x, y, z, w = q
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def heading_frame(t, quats, v_w):
+    """Unwrapped heading, heading-frame (x, y) velocity and yaw rate of the samples."""
+    yaw = np.unwrap(np.array([yaw_of(q) for q in quats]))
+    c, sn = np.cos(yaw), np.sin(yaw)
+    v_h = np.stack([c * v_w[:, 0] + sn * v_w[:, 1], -sn * v_w[:, 0] + c * v_w[:, 1]], axis=1)
+    return yaw, v_h, np.gradient(yaw, t)
+
+
+def roll_pitch(q):
+    x, y, z, w = q
+    # The world's z axis in the base frame: tilt without a wrap-around.
+    zx = 2 * (x * z - w * y)
+    zy = 2 * (y * z + w * x)
+    zz = 1 - 2 * (x * x + y * y)
+    return math.atan2(zy, zz), -math.asin(max(-1.0, min(1.0, zx)))
+
+
+def moving_average(t, v, width):
+    """Centred average of v over `width` seconds (samples roughly uniform)."""
+    if len(t) < 2:
+        return v.copy()
+    dt = max(np.median(np.diff(t)), 1e-6)
+    n = max(1, int(round(width / dt)))
+    kernel = np.ones(n) / n
+    pad = n // 2
+    padded = np.concatenate([np.repeat(v[:1], pad, axis=0), v, np.repeat(v[-1:], n - 1 - pad, axis=0)])
+    return np.stack([np.convolve(padded[:, i], kernel, mode="valid") for i in range(v.shape[1])], axis=1)
+
+
+def rms(x):
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else None
+
+
+def truth_series(s, rec):
+    """The ground truth as arrays, and where the controller still runs (after its own stop it
+    damps and lets the robot down)."""
+    t = np.array([g.utime * 1e-6 for g in rec.truth])
+    stop_times = [e.utime * 1e-6 for e in rec.events if e.reason == "controller stopping"]
+    quat = [g.quaternion for g in rec.truth]
+    v_w = np.array([g.linear_velocity for g in rec.truth])
+    _, v_h, yaw_rate = heading_frame(t, quat, v_w)
+    return {"t": t, "running": t < min(stop_times + [float(s["duration"])]), "p": np.array([g.position for g in rec.truth]),
+            "v_w": v_w, "rp": np.array([roll_pitch(q) for q in quat]), "v_h": v_h, "yaw_rate": yaw_rate,
+            "v_avg": moving_average(t, v_h, AVERAGE_WINDOW),
+            "yr_avg": moving_average(t, yaw_rate[:, None], AVERAGE_WINDOW)[:, 0]}
+
+
+def settle_time(s):
+    v_crit = s["criteria"].get("velocity_rms")
+    return float(v_crit.get("settle", 1.5)) if isinstance(v_crit, dict) else 1.5
+
+
+def command_in_force(timeline, t, settle):
+    """The command in force at each sample, and where tracking is judged: walking, a gait that
+    moves, and `settle` seconds after every change of command."""
+    cmd = np.zeros((len(t), 3))
+    judged = np.zeros(len(t), dtype=bool)
+    walking = False
+    gait = ""
+    k = 0
+    last_change = 0.0
+    for i, ti in enumerate(t):
+        while k < len(timeline) and timeline[k][0] <= ti:
+            at, mode, motion = timeline[k]
+            if mode == "walk":
+                walking = True
+            if mode == "stand":
+                walking = False
+            gait = motion["gait"] or gait
+            last_change = at
+            k += 1
+        if k > 0:
+            mo = timeline[k - 1][2]
+            cmd[i] = (mo["vx"], mo["vy"], mo["yaw_rate"]) if walking else (0, 0, 0)
+        judged[i] = walking and gait not in ("", "stand") and ti >= last_change + settle
+    return cmd, judged
+
+
+def tracking_metrics(x, cmd, judged):
+    t, running, rp, p = x["t"], x["running"], x["rp"], x["p"]
+    e_v = x["v_avg"] - cmd[:, :2]
+    return {"velocity_rms": rms(np.linalg.norm(e_v[judged], axis=1)),
+            "velocity_rms_instantaneous": rms(np.linalg.norm((x["v_h"] - cmd[:, :2])[judged], axis=1)),
+            "yaw_rate_rms": rms((x["yr_avg"] - cmd[:, 2])[judged]),
+            "judged_seconds": round(float(np.sum(judged)) * float(np.median(np.diff(t))), 2),
+            "average_window": AVERAGE_WINDOW,
+            "top_speed": float(np.max(np.linalg.norm(x["v_avg"], axis=1))),
+            # Roll and pitch while the controller runs (after its own stop the robot is let down).
+            "max_roll": float(np.max(np.abs(rp[running, 0]))) if np.any(running) else 0.0,
+            "max_pitch": float(np.max(np.abs(rp[running, 1]))) if np.any(running) else 0.0,
+            "distance": float(np.sum(np.linalg.norm(np.diff(p[::20, :2], axis=0), axis=1))),
+            "final_position": [round(float(v), 3) for v in p[-1]]}
+
+
+def fall_metrics(x, rec, facts):
+    """Falls: tipped over, or the base sunk to half its height above the lowest feet for half a
+    second on end (a hard landing that recovers is not a fall), from the end of the stand-up to the
+    controller's own stop."""
+    t, p, rp = x["t"], x["p"], x["rp"]
+    feet = [np.array(g.foot_position) for g in rec.truth]
+    ground = np.array([np.sort(f[:, 2])[:2].mean() if len(f) else 0.0 for f in feet])
+    height = p[:, 2] - ground
+    up = (t > 3.0) & x["running"]
+    tipped = (np.abs(rp[:, 0]) > 1.0) | (np.abs(rp[:, 1]) > 1.0)
+    low = up & (height < 0.5 * facts["base_height"])
+    sunk = np.zeros(len(t), dtype=bool)
+    start = None
+    for i in range(len(t)):
+        if low[i]:
+            start = t[i] if start is None else start
+            sunk[i] = t[i] - start >= 0.5
+        else:
+            start = None
+    fall_idx = np.where(up & (tipped | sunk))[0]
+    return {"falls": 0 if len(fall_idx) == 0 else 1, "fall_time": float(t[fall_idx[0]]) if len(fall_idx) else None,
+            "min_height": float(np.min(height[up])) if np.any(up) else None}
+
+
+def joint_metrics(s, rec, facts):
+    """The worst excursion beyond the config's joint limits, and how fast the powered joints reach
+    the hardware's stops (the URDF's limits): the fastest joint speed within 0.05 rad of a stop. A
+    joint whose driver the scenario kills is limp and cannot be held: it is left out."""
+    q = np.array([g.q for g in rec.truth])
+    lo = np.array([lim[0] for lim in facts["limits"]])
+    hi = np.array([lim[1] for lim in facts["limits"]])
+    dead = set(((s.get("world_overrides") or {}).get("faults") or {}).get("silent_joints", []))
+    keep = [j for j, n in enumerate(facts["joints"]) if n not in dead]
+    excess = np.maximum(q - hi, lo - q)[:, keep].max(axis=1)
+    qd = np.array([g.qd for g in rec.truth])
+    hlo = np.array([lim[0] for lim in facts["hard_limits"]])
+    hhi = np.array([lim[1] for lim in facts["hard_limits"]])
+    near = (np.minimum(q - hlo, hhi - q) < 0.05)[:, keep]
+    speeds = np.abs(qd[:, keep])[near]
+    return {"joint_limit_violation": float(max(0.0, excess.max())), "joints_left_out": sorted(dead),
+            "hard_stop_speed": float(speeds.max()) if speeds.size else 0.0}
+
+
+def cost_of_transport(x, cmd, rec, facts):
+    """Positive mechanical power of the joints over weight × distance walked."""
+    t, p = x["t"], x["p"]
+    tau = np.array([g.tau for g in rec.truth])
+    qd = np.array([g.qd for g in rec.truth])
+    power = np.clip(np.sum(tau * qd, axis=1), 0, None)
+    walk = np.array([c.any() for c in (cmd != 0)])
+    dt = np.diff(t, prepend=t[0])
+    energy = float(np.sum(power[walk] * dt[walk]))
+    dist_walk = float(np.sum(np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1)[walk[1:]])) if len(p) > 1 else 0.0
+    return {"cost_of_transport": energy / (facts["mass"] * 9.81 * dist_walk) if dist_walk > 0.5 else None}
+
+
+def controller_metrics(x, rec, summary, clock):
+    """Deadline misses, compute time, the estimator's velocity against the truth (lockstep only:
+    only there are both clocks the simulated time), the controller's exit summary."""
+    t, v_w = x["t"], x["v_w"]
+    m = {"deadline_misses": int(rec.state[-1].deadline_misses) if rec.state else None,
+         "compute_us_max": float(max((st.compute_us_max for st in rec.state), default=0.0))}
+    st_t = np.array([st.utime * 1e-6 for st in rec.state]) if rec.state else np.zeros(0)
+    if len(st_t) and clock == "lockstep":
+        # The nearest truth sample to each state (the controller's state of period k is stamped k + 1).
+        hi = np.clip(np.searchsorted(t, st_t), 1, len(t) - 1)
+        idx = np.where(np.abs(t[hi] - st_t) < np.abs(t[hi - 1] - st_t), hi, hi - 1)
+        ok = np.abs(t[idx] - st_t) <= 1.5e-3
+        est_v = np.array([st.velocity for st in rec.state])
+        err = est_v[ok] - v_w[idx][ok]
+        in_use = np.array([st.mode in ("STAND", "LOCOMOTION") for st in rec.state])[ok]
+        m["estimator_velocity_rms"] = rms(np.linalg.norm(err[in_use], axis=1)) if np.any(in_use) else None
+    m["controller_summary"] = summary.strip().splitlines()[-1] if summary.strip() else ""
+    return m
+
+
+def modes(rec):
+    """Every transition, the last mode seen, and the last mode before the controller's own stop."""
+    transitions = [{"t": round(e.utime * 1e-6, 4), "from": e.from_mode, "to": e.to_mode, "reason": e.reason}
+                   for e in rec.events]
+    before_stop = [st for st in rec.state if not any(ev.reason == "controller stopping" and st.utime >= ev.utime
+                                                       for ev in rec.events)]
+    return transitions, rec.state[-1].mode if rec.state else None, before_stop[-1].mode if before_stop else None
+
+
+def evaluate(s, robot, facts, rec, summary, timeline, clock):
+    """The report of a run without its checks (hil.criteria.judge adds them)."""
+    r = {"scenario": s["name"], "robot": robot, "description": s.get("description", "").strip(),
+         "duration": s["duration"], "checks": {}, "metrics": {}}
+    if len(rec.truth) < 10:
+        r["error"] = "no ground truth recorded"
+        return r
+    x = truth_series(s, rec)
+    cmd, judged = command_in_force(timeline, x["t"], settle_time(s))
+    judged &= x["running"]
+    m = r["metrics"]
+    m.update(tracking_metrics(x, cmd, judged))
+    m.update(fall_metrics(x, rec, facts))
+    m.update(joint_metrics(s, rec, facts))
+    m.update(cost_of_transport(x, cmd, rec, facts))
+    r["transitions"], r["final_mode"], r["mode_at_end"] = modes(rec)
+    m.update(controller_metrics(x, rec, summary, clock))
+    return r

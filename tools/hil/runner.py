@@ -1,0 +1,198 @@
+"""The runner: one scenario on one robot as two processes over CAN, the scenario's commands sent
+over LCM at their simulated times, everything recorded to an LCM log by lcm-logger."""
+import json
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+
+import lcm
+from pronk_lcm import command_t, controller_state_t, ground_truth_t, safety_event_t
+
+from hil.criteria import judge
+from hil.metrics import evaluate
+from hil.plots import plot
+from hil.scenario import MODES, ROOT, ScenarioError, command_timeline, merged_world, robot_facts
+
+
+class Recorder:
+    """The run's LCM traffic: lcm-logger (C, never falls behind) writes the log; this process
+    follows only the controller's state live, for the simulated clock the commands go by, and
+    reads everything back from the log when the run is over."""
+
+    def __init__(self, url, log_path):
+        self.lc = lcm.LCM(url)
+        self.log_path = log_path
+        self.logger = subprocess.Popen(["lcm-logger", "-q", "--lcm-url=" + url, "-f", log_path, "--force"],
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                       preexec_fn=_die_with_parent)
+        self.truth, self.state, self.events = [], [], []
+        self.sim_time = 0.0
+        self.live_states = 0
+        self.lc.subscribe("PRONK_STATE", self.on_state)
+
+    def on_state(self, channel, data):
+        try:
+            self.sim_time = controller_state_t.decode(data).utime * 1e-6
+            self.live_states += 1
+        except (ValueError, struct.error):
+            pass
+
+    def finish(self):
+        time.sleep(0.3)  # the last messages in flight
+        self.logger.send_signal(signal.SIGINT)
+        try:
+            self.logger.wait(10)
+        except subprocess.TimeoutExpired:
+            self.logger.kill()
+        decoders = {"PRONK_GROUND_TRUTH": (ground_truth_t, self.truth), "PRONK_STATE": (controller_state_t, self.state),
+                    "PRONK_SAFETY": (safety_event_t, self.events)}
+        try:
+            log = lcm.EventLog(self.log_path, "r")
+        except OSError as e:
+            raise ScenarioError(f"{self.log_path}: {e}")
+        for ev in log:
+            d = decoders.get(ev.channel)
+            if d is None:
+                continue
+            try:
+                d[1].append(d[0].decode(ev.data))
+            except (ValueError, struct.error) as e:  # a truncated message is a struct.error
+                print(f"pronk-hil: skipped a malformed {ev.channel} message: {e}", file=sys.stderr)
+
+
+def spawn(argv, log_path):
+    f = open(log_path, "w")
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=f, start_new_session=True,
+                            preexec_fn=_die_with_parent)
+    os.set_blocking(proc.stdout.fileno(), False)
+    return proc, f
+
+
+def read_available(proc):
+    try:
+        data = os.read(proc.stdout.fileno(), 65536)
+    except BlockingIOError:
+        return ""
+    return data.decode(errors="replace")
+
+
+def _die_with_parent():
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def read_line_until(proc, needle, timeout):
+    end = time.monotonic() + timeout
+    buf = ""
+    while time.monotonic() < end:
+        chunk = read_available(proc)
+        if chunk:
+            buf += chunk
+            if needle in buf:
+                return buf
+        if proc.poll() is not None:
+            return buf
+        time.sleep(0.02)
+    return buf
+
+
+def run_one(s, robot, args, index):
+    out_dir = os.path.join(args.out, f"{s['name']}.{robot}")
+    os.makedirs(out_dir, exist_ok=True)
+    facts = robot_facts(robot)
+    world = merged_world(s, out_dir)
+    url = args.lcm_url or f"udpm://239.255.76.67:{args.lcm_port + index}?ttl=0"
+    bus = args.bus
+    if bus == "udp":
+        bus = f"udp:239.74.164.{1 + index % 200}:{44000 + index}"
+    tools = os.path.join(args.build, "tools")
+    print(f"pronk-hil: {s['name']} on {robot}: {args.bus}, {args.clock}, LCM {url}, reports in {out_dir}", flush=True)
+    rec = Recorder(url, os.path.join(out_dir, "log.lcm"))
+    emu_argv = [os.path.join(tools, "pronk-emulator"), facts["config"], "--world", world, "--bus", bus, "--clock",
+                args.clock, "--lcm", url, "--ground-truth-every", "5", "--idle-timeout", "60"]
+    ctl_argv = [os.path.join(tools, "pronk-controller"), facts["config"], "--bus", bus, "--clock", args.clock,
+                "--lcm", url, "--decimation", "5", "--duration", str(s["duration"]), "--lockstep-timeout", "60",
+                "--gaits", os.path.join(ROOT, "config", "gaits.yaml")]
+    timeline = command_timeline(s)
+    if timeline and timeline[0][0] <= 0.0 and timeline[0][1] == "stand":
+        ctl_argv.append("--stand")  # from the first period, not when the first message arrives
+    if args.clock == "lockstep":
+        # The commands come on the wall clock into a controller on the simulated one, which runs
+        # faster than real time here: a hiccup of this process must not read as a lost operator.
+        ctl_argv += ["--command-timeout", "2.0"]
+    emu, emu_log = spawn(emu_argv, os.path.join(out_dir, "emulator.log"))
+    ctl = None
+    summary = ""
+    wall0 = time.monotonic()
+    try:
+        if "ready" not in read_line_until(emu, "ready", 120):
+            raise ScenarioError("the emulator did not come up: see " + os.path.join(out_dir, "emulator.log"))
+        ctl, ctl_log = spawn(ctl_argv, os.path.join(out_dir, "controller.log"))
+        sent_modes = set()
+        seq = 0
+        next_send = 0.0
+        wall_limit = args.wall_limit if args.wall_limit > 0 else 120 + 40 * s["duration"]
+        while True:
+            rec.lc.handle_timeout(5)
+            summary += read_available(ctl)
+            if ctl.poll() is not None:
+                time.sleep(0.05)
+                summary += read_available(ctl)
+                break
+            if time.monotonic() - wall0 > wall_limit:
+                raise ScenarioError(f"wall-clock limit of {wall_limit:.0f} s reached at simulated {rec.sim_time:.2f} s")
+            if not rec.live_states:
+                continue  # the controller is not up yet
+            t = rec.sim_time
+            current = None
+            for k, (at, mode, motion) in enumerate(timeline):
+                if at > t:
+                    break
+                current = (k, mode, motion)
+            if current is None:
+                continue
+            k, mode, motion = current
+            now = time.monotonic()
+            fresh_mode = mode != "keep" and k not in sent_modes
+            if fresh_mode or now >= next_send:
+                m = command_t()
+                m.utime = int(time.time() * 1e6)
+                seq += 1
+                m.sequence = m.utime * 16 + seq % 16
+                m.mode = MODES[mode] if fresh_mode else 0
+                m.estop = False
+                m.v_x, m.v_y, m.yaw_rate = motion["vx"], motion["vy"], motion["yaw_rate"]
+                m.body_height = motion["height"]
+                m.gait = motion["gait"]
+                rec.lc.publish("PRONK_COMMAND", m.encode())
+                if fresh_mode:
+                    sent_modes.add(k)
+                next_send = now + 0.03
+    finally:
+        for p in (ctl, emu):
+            if p is not None and p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+                try:
+                    p.wait(10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        emu_log.close()
+        rec.finish()
+        if ctl is not None:
+            with open(os.path.join(out_dir, "controller.log"), "a") as f:
+                f.write(summary)
+    wall = time.monotonic() - wall0
+    report = judge(s, evaluate(s, robot, facts, rec, summary, timeline, args.clock))
+    report.update(wall_seconds=round(wall, 1), bus=args.bus, clock=args.clock,
+                  log=os.path.join(out_dir, "log.lcm"), world=world)
+    with open(os.path.join(out_dir, "report.json"), "w") as f:
+        json.dump(report, f, indent=2)
+    if args.plots:
+        plot(out_dir, report, rec, facts, timeline)
+    return report

@@ -1,0 +1,126 @@
+"""The scenario model: a scenario file read and checked, its command timeline, its world file with
+overrides, and the facts of a robot that the judgement needs (read independently of the C++ model)."""
+import os
+import random
+import xml.etree.ElementTree as ET
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCENARIOS = os.path.join(ROOT, "config", "scenarios")
+MOTION_KEYS = {"vx", "vy", "yaw_rate", "height", "gait"}
+COMMAND_KEYS = {"at", "mode"} | MOTION_KEYS
+MODES = {"keep": 0, "stand": 1, "walk": 2, "reset": 3}
+
+
+class ScenarioError(Exception):
+    pass
+
+
+def criterion_names():
+    from hil.criteria import CRITERIA  # the criteria judge metrics; the model only names them
+    return CRITERIA.keys()
+
+
+def load_scenario(path):
+    name = os.path.splitext(os.path.basename(path))[0]
+    try:
+        with open(path) as f:
+            s = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise ScenarioError(f"{path}: {e}")
+    if not isinstance(s, dict):
+        raise ScenarioError(f"{path}: not a mapping")
+    known = {"description", "robots", "world", "world_overrides", "duration", "commands", "random_commands",
+             "criteria", "ci"}
+    for k in s:
+        if k not in known:
+            raise ScenarioError(f"{path}: unknown key '{k}'")
+    for k in ("robots", "world", "duration", "commands", "criteria"):
+        if k not in s:
+            raise ScenarioError(f"{path}: '{k}' is required")
+    if not (isinstance(s["duration"], (int, float)) and 0 < s["duration"] <= 600):
+        raise ScenarioError(f"{path}: duration: must be in (0, 600] s")
+    last = -1.0
+    for c in s["commands"]:
+        if not isinstance(c, dict) or "at" not in c:
+            raise ScenarioError(f"{path}: commands: each needs 'at'")
+        for k in c:
+            if k not in COMMAND_KEYS:
+                raise ScenarioError(f"{path}: commands: unknown key '{k}'")
+        if c["at"] < last:
+            raise ScenarioError(f"{path}: commands: times must not decrease")
+        if "mode" in c and c["mode"] not in MODES:
+            raise ScenarioError(f"{path}: commands: mode must be one of {sorted(MODES)}")
+        last = c["at"]
+    if "ci" in s and not (isinstance(s["ci"], list) and set(s["ci"]) <= set(s["robots"])):
+        raise ScenarioError(f"{path}: ci: a list of the scenario's robots")
+    for k in s["criteria"]:
+        if k not in criterion_names():
+            raise ScenarioError(f"{path}: criteria: unknown '{k}'")
+    s["name"] = name
+    s["path"] = path
+    return s
+
+
+def command_timeline(s):
+    """The scenario's commands, with random_commands expanded (seeded): (time, mode, motion) in order,
+    motion the full state that holds from that time on."""
+    out = []
+    motion = {"vx": 0.0, "vy": 0.0, "yaw_rate": 0.0, "height": 0.0, "gait": ""}
+    for c in s["commands"]:
+        for k in MOTION_KEYS & c.keys():
+            motion[k] = c[k]
+        out.append((float(c["at"]), c.get("mode", "keep"), dict(motion)))
+    r = s.get("random_commands")
+    if r:
+        rng = random.Random(r.get("seed", 1))
+        t = float(r["start"])
+        lo, hi = r.get("every", [2.0, 4.0])
+        while t < r["end"]:
+            m = dict(out[-1][2] if out and out[-1][0] <= t else motion)
+            for k in ("vx", "vy", "yaw_rate"):
+                if k in r:
+                    m[k] = round(rng.uniform(*r[k]), 3)
+            out.append((t, "keep", m))
+            t += rng.uniform(lo, hi)
+        m = dict(out[-1][2])
+        m.update(vx=0.0, vy=0.0, yaw_rate=0.0)
+        out.append((float(r["end"]), "keep", m))
+        out.sort(key=lambda e: e[0])
+    return out
+
+
+def merged_world(s, out_dir):
+    base = s["world"]
+    path = base if base.endswith(".yaml") else os.path.join(ROOT, "config", "worlds", base + ".yaml")
+    with open(path) as f:
+        w = yaml.safe_load(f)
+    for k, v in (s.get("world_overrides") or {}).items():
+        if isinstance(v, dict) and isinstance(w.get(k), dict):
+            w[k].update(v)
+        else:
+            w[k] = v
+    w["description"] = f"{s['name']}: {w.get('description', '')} (written by pronk-hil from {os.path.relpath(path, ROOT)})"
+    dst = os.path.join(out_dir, "world.yaml")
+    with open(dst, "w") as f:
+        yaml.safe_dump(w, f, sort_keys=False)
+    return dst
+
+
+def robot_facts(robot):
+    """Mass, nominal base height and joint limits, read independently of the C++ model."""
+    cfg_path = os.path.join(ROOT, "config", "robots", robot + ".yaml")
+    with open(cfg_path) as f:
+        cfg = yaml.safe_load(f)
+    urdf = ET.parse(os.path.join(os.path.dirname(cfg_path), cfg["urdf"])).getroot()
+    mass = sum(float(m.get("value")) for m in urdf.iter("mass"))
+    names = [j for leg in cfg["legs"] for j in leg["joints"]]
+    limits = [cfg["joint_limits"][n]["position"] for n in names]
+    hard = {}
+    for j in urdf.iter("joint"):
+        lim = j.find("limit")
+        if lim is not None and j.get("name") in names:
+            hard[j.get("name")] = (float(lim.get("lower")), float(lim.get("upper")))
+    return {"config": cfg_path, "mass": mass, "base_height": cfg["nominal_stance"]["base_height"],
+            "joints": names, "limits": limits, "hard_limits": [hard[n] for n in names]}
