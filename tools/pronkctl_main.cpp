@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <thread>
 
 #include "core/runtime/telemetry.hpp"
@@ -51,6 +52,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pronkctl: --rate must be in (0, 1000] Hz\n");
     return 2;
   }
+  // A sender id of its own: replay protection is per sender, so no other sender's sequence
+  // numbers (or a hostile INT64_MAX) can make this invocation's commands look old.
+  m.sender =
+      static_cast<std::int64_t>((static_cast<std::uint64_t>(std::random_device{}()) << 31) ^ std::random_device{}());
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   int sent = 0;
   do {

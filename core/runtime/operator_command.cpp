@@ -39,23 +39,50 @@ bool CommandValidator::reject(Rejection r) {
   return false;
 }
 
+CommandValidator::Sender* CommandValidator::findSender(std::int64_t id, std::int64_t receipt_us) {
+  const double window_us = (limits_.max_age + limits_.max_future) * 1e6;
+  for (Sender& s : senders_) {
+    // Everything a sender sent before the window is stale by now: its sequence need not be kept.
+    if (s.used && static_cast<double>(receipt_us) - static_cast<double>(s.last_receipt_us) > window_us) s.used = false;
+    if (s.used && s.id == id) return &s;
+  }
+  return nullptr;
+}
+
+void CommandValidator::remember(Sender* known, std::int64_t id, std::int64_t sequence, std::int64_t receipt_us) {
+  Sender* slot = known;
+  if (slot == nullptr) {  // a free entry, else the one heard from longest ago
+    slot = &senders_[0];
+    for (Sender& s : senders_) {
+      if (!s.used) {
+        slot = &s;
+        break;
+      }
+      if (s.last_receipt_us < slot->last_receipt_us) slot = &s;
+    }
+  }
+  *slot = Sender{id, sequence, receipt_us, true};
+}
+
 bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t receipt_us, OperatorCommand& out,
                                 bool& estop_seen) {
   estop_seen = m.estop;
   if (!std::isfinite(m.v_x) || !std::isfinite(m.v_y) || !std::isfinite(m.yaw_rate) || !std::isfinite(m.body_height))
     return reject(Rejection::kNonFinite);
   if (m.mode < 0 || m.mode > 3) return reject(Rejection::kMode);
-  const double age = static_cast<double>(receipt_us - m.utime) * 1e-6;
+  // In double: the difference of two arbitrary int64 values overflows.
+  const double age = (static_cast<double>(receipt_us) - static_cast<double>(m.utime)) * 1e-6;
   if (age > limits_.max_age) return reject(Rejection::kStale);
   if (age < -limits_.max_future) return reject(Rejection::kFuture);
-  if (m.sequence <= last_sequence_) return reject(Rejection::kReordered);
+  Sender* sender = findSender(m.sender, receipt_us);
+  if (sender != nullptr && m.sequence <= sender->last_sequence) return reject(Rejection::kReordered);
   int gait = -1;
   if (!m.gait.empty()) {
     const auto it = std::find(gaits_.begin(), gaits_.end(), m.gait);
     if (it == gaits_.end()) return reject(Rejection::kGait);
     gait = static_cast<int>(it - gaits_.begin());
   }
-  last_sequence_ = m.sequence;
+  remember(sender, m.sender, m.sequence, receipt_us);
   bool clamped = false;
   auto clamp = [&](double v, double lo, double hi) {
     const double c = std::clamp(v, lo, hi);

@@ -1,8 +1,14 @@
-// Operator commands: a command_t received over LCM becomes the controller's
-// command only if every field is sane. Non-finite numbers, unknown modes or gaits, stale or
-// reordered messages are rejected and counted by reason; motion fields out of range are
-// clamped (and counted as clamped). An e-stop is taken even from a message whose other fields
-// are rejected: stopping must never depend on the rest of a message being right.
+// Operator commands: a command_t received over LCM becomes the controller's command only if every
+// field is sane. Non-finite numbers, unknown modes or gaits, stale or reordered messages are
+// rejected and counted by reason; motion fields out of range are clamped (and counted as
+// clamped). An e-stop is taken even from a message whose other fields are rejected: stopping
+// must never depend on the rest of a message being right.
+//
+// Replay protection is per sender (command_t.sender, random per session) and bounded by the
+// freshness window: a message older than max_age is stale whatever its sequence number, so a
+// sender's last sequence only needs remembering that long. No one message can lock anybody out
+// for longer: a sequence of INT64_MAX blocks its own sender id for max_age + max_future, and
+// every other sender (a new pronkctl, a reset from another terminal) not at all.
 #pragma once
 
 #include <array>
@@ -52,9 +58,18 @@ class CommandValidator {
  private:
   bool reject(Rejection r);
 
+  // The senders heard within the freshness window (a fixed table: the oldest makes way).
+  struct Sender {
+    std::int64_t id = 0, last_sequence = 0, last_receipt_us = 0;
+    bool used = false;
+  };
+  static constexpr int kSenders = 16;
+  Sender* findSender(std::int64_t id, std::int64_t receipt_us);
+  void remember(Sender* known, std::int64_t id, std::int64_t sequence, std::int64_t receipt_us);
+
   CommandLimits limits_;
   std::vector<std::string> gaits_;
-  std::int64_t last_sequence_ = -1;
+  std::array<Sender, kSenders> senders_{};
   std::uint64_t accepted_ = 0, clamped_ = 0;
   std::array<std::uint64_t, static_cast<int>(Rejection::kCount)> rejected_{};
 };

@@ -27,10 +27,11 @@ pronk_lcm::command_t stand(std::int64_t seq, const char* gait = "trot") {
 }
 
 TEST(BadLcmCommand, TheDatagramThatKilledTheControllerIsCounted) {
-  // 63 bytes: a command_t with an empty gait whose length field says 0 instead of 1.
+  // A command_t with an empty gait whose length field says 0 instead of 1 (63 bytes before the
+  // sender id was added, 71 now); the length field stands 5 bytes before the end.
   test::Bytes b = test::encode(stand(1, ""));
-  ASSERT_EQ(b.size(), 63u);
-  test::putInt32(b, 58, 0);
+  ASSERT_EQ(b.size(), 71u);
+  test::putInt32(b, b.size() - 5, 0);
   CommandReceiver rx({}, {"trot"});
   rx.inbox().log_interval = 1e9;
   EXPECT_NO_THROW(rx.receive(b.data(), b.size(), kNow));
@@ -46,7 +47,7 @@ TEST(BadLcmCommand, TheDatagramThatKilledTheControllerIsCounted) {
 TEST(BadLcmCommand, TheGeneratedDecodersRefuseBadLengthsThemselves) {
   for (std::int32_t n : {0, -1, -1000, INT32_MIN}) {
     test::Bytes b = test::encode(stand(1, ""));
-    test::putInt32(b, 58, n);
+    test::putInt32(b, b.size() - 5, n);
     pronk_lcm::command_t m;
     EXPECT_EQ(m.decode(b.data(), 0, static_cast<int>(b.size())), -1) << n;
   }
@@ -97,7 +98,7 @@ TEST(BadLcmCommand, AnEstopInAMalformedDatagramCannotBeTrusted) {
   pronk_lcm::command_t m = stand(1, "");
   m.estop = true;
   test::Bytes b = test::encode(m);
-  test::putInt32(b, 58, -7);
+  test::putInt32(b, b.size() - 5, -7);
   CommandReceiver rx({}, {"trot"});
   rx.inbox().log_interval = 1e9;
   rx.receive(b.data(), b.size(), kNow);
@@ -119,6 +120,72 @@ TEST(BadLcmCommand, AHandlerThatThrowsIsCountedNotPropagated) {
       good.data(), good.size(), [](const pronk_lcm::command_t&) { throw std::runtime_error("boom"); }));
   EXPECT_EQ(inbox.counters().handler_errors, 1u);
   EXPECT_EQ(inbox.counters().undecodable, 0u);
+}
+
+pronk_lcm::command_t from(std::int64_t sender, std::int64_t seq, std::int64_t utime, int mode = 0) {
+  pronk_lcm::command_t m{};
+  m.utime = utime;
+  m.sender = sender;
+  m.sequence = seq;
+  m.mode = static_cast<std::int8_t>(mode);
+  return m;
+}
+
+// A valid command with sequence INT64_MAX used to make every later command "not newer", forever:
+// after an e-stop no reset was ever accepted again. Now it blocks only its own sender id, and only
+// for the freshness window.
+TEST(BadLcmCommand, ASequenceOfInt64MaxLocksNobodyOut) {
+  const CommandLimits lim;
+  CommandValidator v(lim, {});
+  OperatorCommand out;
+  bool estop = false;
+  ASSERT_TRUE(v.validate(from(1, INT64_MAX, kNow), kNow, out, estop));
+  // Its own sender, within the window: not newer.
+  EXPECT_FALSE(v.validate(from(1, 5, kNow + 1000), kNow + 1000, out, estop));
+  EXPECT_EQ(v.rejected(Rejection::kReordered), 1u);
+  // Another sender (a new pronkctl, the operator's reset) at once.
+  ASSERT_TRUE(v.validate(from(2, 1, kNow + 2000, 3), kNow + 2000, out, estop));
+  EXPECT_EQ(out.mode, CommandMode::kReset);
+  // The same sender once the window has passed: the INT64_MAX message is stale by then, so its
+  // sequence is no longer held against anyone.
+  const std::int64_t later = kNow + static_cast<std::int64_t>((lim.max_age + lim.max_future) * 1e6) + 1000;
+  EXPECT_TRUE(v.validate(from(1, 6, later), later, out, estop));
+}
+
+TEST(BadLcmCommand, AReplayIsRefusedInsideTheWindowAndStaleAfterIt) {
+  CommandValidator v({}, {});
+  OperatorCommand out;
+  bool estop = false;
+  const pronk_lcm::command_t m = from(9, 100, kNow, 1);
+  ASSERT_TRUE(v.validate(m, kNow, out, estop));
+  EXPECT_FALSE(v.validate(m, kNow + 100000, out, estop));  // 0.1 s later: reordered
+  EXPECT_EQ(v.rejected(Rejection::kReordered), 1u);
+  EXPECT_FALSE(v.validate(m, kNow + 400000, out, estop));  // 0.4 s later: stale
+  EXPECT_EQ(v.rejected(Rejection::kStale), 1u);
+}
+
+// receipt − utime used to be computed in int64 (undefined for INT64_MIN): extreme timestamps are
+// stale or from the future, nothing else.
+TEST(BadLcmCommand, ExtremeTimestampsAreStaleOrFromTheFuture) {
+  CommandValidator v({}, {});
+  OperatorCommand out;
+  bool estop = false;
+  EXPECT_FALSE(v.validate(from(1, 1, INT64_MIN), kNow, out, estop));
+  EXPECT_FALSE(v.validate(from(1, 2, INT64_MAX), kNow, out, estop));
+  EXPECT_FALSE(v.validate(from(1, 3, kNow), INT64_MIN, out, estop));
+  EXPECT_EQ(v.rejected(Rejection::kStale), 1u);
+  EXPECT_EQ(v.rejected(Rejection::kFuture), 2u);
+}
+
+// More senders than the table holds: the one heard from longest ago makes way, and a sender just
+// heard from keeps its replay protection.
+TEST(BadLcmCommand, ManySendersAtOnce) {
+  CommandValidator v({}, {});
+  OperatorCommand out;
+  bool estop = false;
+  for (int s = 0; s < 40; ++s) ASSERT_TRUE(v.validate(from(s, 10, kNow + s), kNow + s, out, estop)) << s;
+  EXPECT_FALSE(v.validate(from(39, 10, kNow + 50), kNow + 50, out, estop));  // the newest is still held
+  EXPECT_EQ(v.accepted(), 40u);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Bad LCM input to the running processes: malformed datagrams on PRONK_COMMAND (the controller)
-and PRONK_SIM_COMMAND (the emulator), among them the 63-byte command_t whose string length of 0
-used to abort both. Both keep running, the controller counts them in PRONK_STATE
+and PRONK_SIM_COMMAND (the emulator), among them a command_t whose string length of 0 used to abort
+both. Both keep running, the controller counts them in PRONK_STATE
 (commands_undecodable) and logs them at most once a second, and the robot still stands up on a
-good command afterwards. Runs inside test/support/in-netns.
+good command afterwards. And a valid e-stop whose sequence is INT64_MAX does not lock the operator
+out: a reset from pronkctl is still taken. Runs inside test/support/in-netns.
 
 usage: test_lcm_processes.py <tools dir> <source dir> <build dir>
 """
@@ -38,6 +39,15 @@ def pump(seconds):
         lc.handle_timeout(20)
 
 
+def wait_for(mode, seconds=30):
+    end = time.time() + seconds
+    while time.time() < end:
+        lc.handle_timeout(20)
+        if events and events[-1].to_mode == mode:
+            return events[-1]
+    raise AssertionError(f"no transition to {mode}; events: {[(e.to_mode, e.reason) for e in events]}")
+
+
 def command(**fields):
     m = command_t()
     m.utime = int(time.time() * 1e6)
@@ -54,11 +64,11 @@ def with_string_length(data, at, n):
 
 def bad_commands():
     good = command(mode=1)
-    assert len(good) == 63
+    at = len(good) - 5  # the gait's length field (empty gait: one NUL after it)
     return [
-        with_string_length(good, 58, 0),  # the one that aborted the controller
-        with_string_length(good, 58, -1),
-        with_string_length(good, 58, 2**31 - 1),
+        with_string_length(good, at, 0),  # the one that aborted the controller
+        with_string_length(good, at, -1),
+        with_string_length(good, at, 2**31 - 1),
         good[:40],
         good + b"\0",
         b"",
@@ -115,6 +125,13 @@ try:
     while time.time() < end and not any(e.to_mode == "STAND" for e in events):
         lc.handle_timeout(20)
     assert any(e.to_mode == "STAND" for e in events), [(e.to_mode, e.reason) for e in events]
+
+    # An e-stop whose sequence is INT64_MAX used to make every later command "not newer": no reset
+    # was ever accepted again. pronkctl's reset (a sender of its own) brings the robot back.
+    lc.publish("PRONK_COMMAND", command(estop=True, sequence=2**63 - 1))
+    wait_for("E_STOP")
+    subprocess.run([f"{tools}/pronkctl", "--lcm", URL, "reset"], check=True, capture_output=True, timeout=30)
+    assert wait_for("PASSIVE").reason == "operator reset"
     print("ok:", [(e.to_mode, e.reason) for e in events])
 finally:
     ctl.terminate()

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   auto cmd = [&](int mode, bool estop, double vx, double yaw, const char* gait) {
     pronk_lcm::command_t m{};
     m.utime = t;
+    m.sender = 7;
     m.sequence = t;
     m.mode = static_cast<std::int8_t>(mode);
     m.estop = estop;

@@ -2,6 +2,7 @@
 over LCM at their simulated times, everything recorded to an LCM log by lcm-logger."""
 import json
 import os
+import random
 import signal
 import struct
 import subprocess
@@ -136,6 +137,7 @@ def run_one(s, robot, args, index):
         ctl, ctl_log = spawn(ctl_argv, os.path.join(out_dir, "controller.log"))
         sent_modes = set()
         seq = 0
+        sender = random.getrandbits(62)  # replay protection is per sender
         next_send = 0.0
         wall_limit = args.wall_limit if args.wall_limit > 0 else 120 + 40 * s["duration"]
         while True:
@@ -164,7 +166,8 @@ def run_one(s, robot, args, index):
                 m = command_t()
                 m.utime = int(time.time() * 1e6)
                 seq += 1
-                m.sequence = m.utime * 16 + seq % 16
+                m.sender = sender
+                m.sequence = seq
                 m.mode = MODES[mode] if fresh_mode else 0
                 m.estop = False
                 m.v_x, m.v_y, m.yaw_rate = motion["vx"], motion["vy"], motion["yaw_rate"]
