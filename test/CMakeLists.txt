@@ -224,3 +224,8 @@ add_test(NAME bad_input.lcm_processes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suppor
          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_lcm_processes.py $<TARGET_FILE_DIR:pronk-controller>
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(bad_input.lcm_processes PROPERTIES LABELS bus TIMEOUT 300)
+add_executable(test_bad_can_frames bad_input/test_can_frames.cpp)
+target_link_libraries(test_bad_can_frames PRIVATE pronk::runtime pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_bad_can_frames)
+add_test(NAME bad_input.can_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bad_can_frames>)
+set_tests_properties(bad_input.can_frames PROPERTIES LABELS bus TIMEOUT 120 ENVIRONMENT "${PRONK_TEST_ENV}")

@@ -76,6 +76,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
                  "the wall clock may need more)")
       ->capture_default_str();
   app.add_flag("--stand", stand, "stand up at start (as if the operator asked)");
+  bool allow_foreign = false;
+  app.add_flag("--allow-foreign-commands", allow_foreign,
+               "count command frames from another master on the robot's buses without going to DAMPING (a bench "
+               "with a second tool attached; never on a robot that stands)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -99,6 +103,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     ControllerOptions opt;
     opt.rate = rate;
     opt.safety.command_timeout = command_timeout;
+    opt.safety.foreign_commands_fault = !allow_foreign;
     if (!gaits_path.empty()) {
       gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, robot.config));
       for (const planning::Gait& g : gaits->gaits) gait_names.push_back(g.name);

@@ -24,10 +24,14 @@ struct JointReadings {
   can::imu::Sample imu;
   bool imu_fresh = false;  // a complete sample arrived this period
   int imu_missed = 0;      // consecutive periods without one
+  // Command frames to our motors that this process did not send (another master), this period.
+  int foreign_commands = 0;
+  int foreign_joint = -1;  // the joint the last one addressed
 };
 
 struct IoStats {
   std::uint64_t periods = 0, malformed_replies = 0, unknown_frames = 0, send_failures = 0;
+  std::uint64_t foreign_commands = 0;  // since start
 };
 
 class HardwareInterface {

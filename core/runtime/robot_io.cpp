@@ -91,6 +91,14 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
     }
     return;
   }
+  // A frame to one of our motors' ids is a command (or special frame) from some master. A bus
+  // never hands a process its own frames, so it is someone else's.
+  if (!f.extended && f.id != 0 && f.id < 256 && joint_of_[slot][f.id] >= 0) {
+    ++stats_.foreign_commands;
+    ++r_.foreign_commands;
+    r_.foreign_joint = joint_of_[slot][f.id];
+    return;
+  }
   // MIT replies go to the master id 0 and carry the motor id in byte 0.
   const int k = f.id == 0 && f.len >= 1 ? joint_of_[slot][f.data[0]] : -1;
   if (k < 0) {
@@ -112,6 +120,8 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
 bool RobotIo::read(std::int64_t deadline_ns) {
   std::fill(r_.answered.begin(), r_.answered.end(), 0);
   r_.imu_fresh = false;
+  r_.foreign_commands = 0;
+  r_.foreign_joint = -1;
   done_ = false;
   auto all = [&] {
     return r_.imu_fresh && std::all_of(r_.answered.begin(), r_.answered.end(), [](std::uint8_t a) { return a; });

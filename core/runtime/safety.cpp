@@ -79,6 +79,12 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "loop stalled past the drivers' watchdog");
       return mode_;
     }
+    // Another master on the bus (a second controller, a stray tool) commands our motors: what
+    // they do is no longer ours to know.
+    if (limits_.foreign_commands_fault && in.foreign_commands > 0) {
+      go(Mode::kDamping, in.time, "foreign command frames on the bus", in.foreign_joint);
+      return mode_;
+    }
     if (in.estimator_diverged) {
       go(Mode::kDamping, in.time, "state estimator diverged");
       return mode_;

@@ -7,9 +7,10 @@
 //
 // Faults: a motor that missed K replies in a row, the IMU silent, a joint beyond its limits, base roll or pitch
 // beyond limits, estimator divergence, a loop stalled past the drivers' watchdog (they went
-// limp). In LOCOMOTION, where the robot moves on the operator's word, a command timeout stops
-// the walk (back to STAND). Every transition carries its reason; the last ones are kept in a
-// ring for telemetry. Fixed-size throughout: a step allocates nothing.
+// limp), command frames to our motors that this controller did not send (another master on
+// the bus; a fault unless configured off). In LOCOMOTION, where the robot moves on the operator's word, a command
+// timeout stops the walk (back to STAND). Every transition carries its reason; the last ones are kept in a ring for
+// telemetry. Fixed-size throughout: a step allocates nothing.
 #pragma once
 
 #include <array>
@@ -23,11 +24,12 @@ const char* modeName(Mode m);
 struct SafetyLimits {
   // K: a motor silent this many periods in a row is lost (8: 5 % frame loss trips it once in hours).
   int missed_replies = 8;
-  int imu_missed = 10;           // periods in a row without an IMU sample: the IMU is lost
-  double max_roll = 0.7;         // rad
-  double max_pitch = 0.7;        // rad
-  double joint_margin = 0.02;    // rad beyond the config's limits before it is a fault
-  double command_timeout = 0.5;  // s without a valid command in LOCOMOTION: back to STAND
+  int imu_missed = 10;                 // periods in a row without an IMU sample: the IMU is lost
+  double max_roll = 0.7;               // rad
+  double max_pitch = 0.7;              // rad
+  double joint_margin = 0.02;          // rad beyond the config's limits before it is a fault
+  double command_timeout = 0.5;        // s without a valid command in LOCOMOTION: back to STAND
+  bool foreign_commands_fault = true;  // another master's command frames while powered: DAMPING
 };
 
 struct SafetyInputs {
@@ -45,6 +47,8 @@ struct SafetyInputs {
   bool reset = false;              // operator reset (leaves DAMPING and E_STOP for PASSIVE)
   bool shutdown = false;           // the controller is stopping: DAMPING, for good
   bool loop_stalled = false;       // this tick came later than the drivers' watchdog allows
+  int foreign_commands = 0;        // command frames to our motors this period that we did not send
+  int foreign_joint = -1;          // the joint the last of them addressed
   bool request_stand = false;      // PASSIVE → STAND_UP, LOCOMOTION → STAND
   bool request_walk = false;       // STAND → LOCOMOTION
   bool stand_up_done = false;      // the stand-up trajectory reached the nominal stance

@@ -37,6 +37,8 @@ SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, cons
   in_.estop = op.estop;
   in_.shutdown = op.shutdown;
   in_.loop_stalled = last_tick_s_ >= 0 && now_s - last_tick_s_ > 0.8 * driver_watchdog_;
+  in_.foreign_commands = r.foreign_commands;
+  in_.foreign_joint = r.foreign_joint;
   last_tick_s_ = now_s;
   in_.reset = op.reset;
   in_.request_stand = op.stand;

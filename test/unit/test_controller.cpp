@@ -37,6 +37,8 @@ class FakeHardware final : public HardwareInterface {
       all = all && r_.answered[k];
     }
     r_.imu_fresh = true;
+    r_.foreign_commands = foreign;
+    r_.foreign_joint = foreign > 0 ? 2 : -1;
     ++stats_.periods;
     return all;
   }
@@ -52,6 +54,7 @@ class FakeHardware final : public HardwareInterface {
   JointReadings r_;
   IoStats stats_;
   int silent = -1;
+  int foreign = 0;  // command frames from another master, each period
   std::vector<can::mit::Special> specials;
   std::vector<JointCommand> commands;
   int writes = 0;
@@ -242,6 +245,20 @@ TEST(Controller, ACommandTimeoutEndsTheWalkWithZeroVelocity) {
   EXPECT_GT(last.time, rig.now - 0.06);  // still submitting
   EXPECT_EQ(last.v_ref.norm(), 0.0);
   EXPECT_EQ(last.yaw_rate, 0.0);
+}
+
+// Frames from another master reach the supervisor through the readings: DAMPING, naming the joint.
+TEST(Controller, AnotherMasterOnTheBusDampsTheRobot) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 5; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kStandUp);
+  rig.hw.foreign = 1;
+  rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kDamping);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("foreign command frames on the bus"));
+  EXPECT_EQ(rig.controller.safety().transition(0).detail, 2);
 }
 
 }  // namespace

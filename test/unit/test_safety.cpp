@@ -228,5 +228,31 @@ TEST(Safety, TheRingKeepsTheNewestTransitionsAndAStepAllocatesNothing) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
+// Another master's command frames: a fault in every powered mode (with the joint they addressed),
+// counted but harmless in PASSIVE, and no fault at all when configured off.
+TEST(Safety, ForeignCommandFramesAreAFaultWhilePowered) {
+  for (Mode target : {Mode::kStandUp, Mode::kStand, Mode::kLocomotion}) {
+    SafetyMonitor s;
+    Bench b;
+    driveTo(s, b, target);
+    b.in.foreign_commands = 2;
+    b.in.foreign_joint = 7;
+    EXPECT_EQ(b.step(s), Mode::kDamping) << modeName(target);
+    EXPECT_STREQ(s.transition(0).reason, "foreign command frames on the bus");
+    EXPECT_EQ(s.transition(0).detail, 7);
+  }
+  SafetyMonitor passive;
+  Bench b;
+  b.in.foreign_commands = 1;
+  EXPECT_EQ(b.step(passive), Mode::kPassive);
+  SafetyLimits off;
+  off.foreign_commands_fault = false;
+  SafetyMonitor lenient(off);
+  Bench c;
+  driveTo(lenient, c, Mode::kStand);
+  c.in.foreign_commands = 1;
+  EXPECT_EQ(c.step(lenient), Mode::kStand);
+}
+
 }  // namespace
 }  // namespace pronk::runtime

@@ -1,0 +1,58 @@
+// Bad input at the controller's CAN boundary, on a real bus (the userspace bus, in a network
+// namespace of its own): frames that another master sends to our motors are counted as foreign
+// with the joint they address (they used to be obeyed by the drivers and unseen by the
+// controller); frames from no motor of ours are counted as unknown; a reply that does not decode
+// is counted as malformed. None of them changes a reading.
+#include <gtest/gtest.h>
+
+#include "core/runtime/robot_io.hpp"
+#include "firmware_if/bus_factory.hpp"
+#include "firmware_if/mit_protocol.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::runtime {
+namespace {
+
+TEST(BadCanFrames, AnotherMastersCommandsAreForeign) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const std::string base = "udp:239.74.163.9:45100";
+  RobotIo io(robot, base, false);
+  const int j = robot.model.jointIndex("LF_KFE");
+  const model::MotorMapEntry& m = robot.config.motors[static_cast<std::size_t>(j)];
+  auto other = can::openBus(can::busSpec(base, m.bus));
+  const auto id = static_cast<std::uint32_t>(m.id);
+  ASSERT_TRUE(other->send(can::mit::specialFrame(can::mit::Special::kEnterMotorMode, id)));
+  can::CanFrame cmd;
+  ASSERT_EQ(can::mit::encodeCommand({0.3, 0.0, 20.0, 1.0, 0.0}, *can::mit::findActuator(m.model), id, cmd),
+            can::mit::EncodeStatus::kOk);
+  ASSERT_TRUE(other->send(cmd));
+  can::CanFrame stray;  // a "reply" from a motor id nobody has
+  stray.id = 0;
+  stray.len = 6;
+  stray.data[0] = 0x7e;
+  ASSERT_TRUE(other->send(stray));
+  io.read(can::monotonicNs() + 200000000);
+  EXPECT_EQ(io.readings().foreign_commands, 2);
+  EXPECT_EQ(io.readings().foreign_joint, j);
+  EXPECT_EQ(io.stats().foreign_commands, 2u);
+  EXPECT_EQ(io.stats().unknown_frames, 1u);
+  EXPECT_EQ(io.readings().q[j], 0.0);  // nothing read from them
+  // The next period starts clean: the count is per period.
+  io.read(can::monotonicNs() + 20000000);
+  EXPECT_EQ(io.readings().foreign_commands, 0);
+  EXPECT_EQ(io.stats().foreign_commands, 2u);
+}
+
+// Our own commands are never foreign: a bus does not hand a process the frames it sent.
+TEST(BadCanFrames, OurOwnCommandsAreNotForeign) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  RobotIo io(robot, "udp:239.74.163.9:45200", false);
+  std::vector<JointCommand> cmd(static_cast<std::size_t>(robot.model.nj));
+  io.sendSpecial(can::mit::Special::kEnterMotorMode);
+  io.write(cmd);
+  io.read(can::monotonicNs() + 100000000);
+  EXPECT_EQ(io.stats().foreign_commands, 0u);
+}
+
+}  // namespace
+}  // namespace pronk::runtime
