@@ -63,6 +63,7 @@ pronk_target_warnings(pronk_estimation)
 add_library(pronk_runtime
   runtime/bus_load.cpp
   runtime/controller.cpp
+  runtime/driver_monitor.cpp
   runtime/locomotion.cpp
   runtime/loop_runner.cpp
   runtime/modes.cpp

@@ -188,6 +188,11 @@ void Emulator::applyScheduledFaults() {
       if (std::count(f.garbage_joints.begin(), f.garbage_joints.end(), d.spec().joint)) d.setGarbage(true);
     }
   }
+  if (!f.rest_joints.empty() && !scheduled_rest_done_ && t >= f.rest_after_s) {
+    scheduled_rest_done_ = true;
+    for (VirtualMotorDriver& d : drivers_)
+      if (std::count(f.rest_joints.begin(), f.rest_joints.end(), d.spec().joint)) d.rest();
+  }
   if (f.imu_dropout && !scheduled_imu_done_ && t >= f.imu_dropout_after_s) {
     scheduled_imu_done_ = true;
     imu_dropped_ = true;
@@ -300,6 +305,9 @@ void Emulator::apply(const SimCommand& c) {
     case A::kRevive:
       drivers_[static_cast<std::size_t>(c.joint)].setSilent(false);
       drivers_[static_cast<std::size_t>(c.joint)].setGarbage(false);
+      break;
+    case A::kRest:
+      drivers_[static_cast<std::size_t>(c.joint)].rest();
       break;
     case A::kImuDropout:
       imu_dropped_ = true;

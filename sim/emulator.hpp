@@ -126,6 +126,7 @@ class Emulator {
   bool imu_dropped_ = false;
   std::vector<int> unplugged_;
   bool scheduled_silence_done_ = false, scheduled_imu_done_ = false, scheduled_unplug_done_ = false;
+  bool scheduled_rest_done_ = false;
   struct Push {
     double start, end;
     Eigen::Vector3d force, torque;

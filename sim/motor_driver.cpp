@@ -13,9 +13,13 @@ void VirtualMotorDriver::onFrame(const can::CanFrame& frame, double t) {
   if (const auto s = can::mit::decodeSpecial(frame)) {
     switch (*s) {
       case can::mit::Special::kEnterMotorMode:
-        enabled_ = true;
-        cmd_ = {};
-        last_command_t_ = t;
+        // Only from rest: in motor mode the firmware ignores it (its state machine has no
+        // transition from MOTOR_MODE on this command), so the command in force stays.
+        if (!enabled_) {
+          enabled_ = true;
+          cmd_ = {};
+          last_command_t_ = t;
+        }
         break;
       case can::mit::Special::kExitMotorMode:
         enabled_ = false;
@@ -42,11 +46,11 @@ double VirtualMotorDriver::jointTorque(double q, double qd, double t) {
   }
   const double omega = spec_.direction * qd;
   double tau = 0.0;
-  if (enabled_ && !silent_ && t - last_command_t_ > model_.watchdog_s) {
-    enabled_ = false;
-    ++watchdog_trips_;
-  }
-  if (enabled_ && !silent_) {
+  // The firmware's CAN timeout zeroes the commands and stays in motor mode: the next command acts.
+  const bool timed_out = t - last_command_t_ > model_.watchdog_s;
+  if (enabled_ && !silent_ && timed_out && !watchdog_limp_) ++watchdog_trips_;
+  watchdog_limp_ = timed_out;
+  if (enabled_ && !silent_ && !timed_out) {
     const double pos = spec_.direction * q + spec_.zero_offset;
     tau = cmd_.kp * (cmd_.p_des - pos) + cmd_.kd * (cmd_.v_des - omega) + cmd_.t_ff;
     const double limit = std::min(spec_.torque_limit, spec_.ranges->t.max);

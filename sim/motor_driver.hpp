@@ -3,6 +3,10 @@
 // set zero; in motor mode τ = kp(p_des − θ) + kd(v_des − ω) + t_ff evaluated at the physics rate,
 // then the torque limit and the torque–speed limit; Coulomb and viscous friction always; encoder
 // resolution; direction and zero offset; a watchdog that goes limp without valid commands.
+// As in the firmware (bgkatz/motorcontrol): every frame gets a reply in every state, its torque
+// from the motor's current, so a driver in rest mode answers with zero torque whatever it is
+// asked; enter motor mode acts only from rest; the watchdog zeroes the commands but stays in
+// motor mode, so the next command acts again.
 #pragma once
 
 #include <cstdint>
@@ -46,6 +50,12 @@ class VirtualMotorDriver {
   void setSilent(bool s) { silent_ = s; }
   bool silent() const { return silent_; }
   void setGarbage(bool g) { garbage_ = g; }
+  // Back to rest mode, as a driver that lost power for a moment or reset: it answers, and acts
+  // again only after enter motor mode.
+  void rest() {
+    enabled_ = false;
+    cmd_ = {};
+  }
 
  private:
   DriverSpec spec_;
@@ -55,6 +65,7 @@ class VirtualMotorDriver {
   bool silent_ = false;
   bool garbage_ = false;
   bool zero_pending_ = false;
+  bool watchdog_limp_ = false;
   can::mit::Command cmd_{};
   double last_command_t_ = 0.0;
   double last_motor_torque_ = 0.0;

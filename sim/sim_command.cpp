@@ -42,11 +42,9 @@ bool SimCommandValidator::reject(SimRejection r) {
 bool SimCommandValidator::validate(const pronk_lcm::sim_command_t& m, SimCommand& out) {
   using A = SimCommand::Action;
   static constexpr std::pair<const char*, A> kActions[] = {
-      {"silence", A::kSilence},        {"garbage", A::kGarbage},
-      {"revive", A::kRevive},          {"imu_dropout", A::kImuDropout},
-      {"imu_restore", A::kImuRestore}, {"unplug", A::kUnplug},
-      {"replug", A::kReplug},          {"frame_loss", A::kFrameLoss},
-      {"extra_delay", A::kExtraDelay}, {"push", A::kPush}};
+      {"silence", A::kSilence},        {"garbage", A::kGarbage},        {"revive", A::kRevive}, {"rest", A::kRest},
+      {"imu_dropout", A::kImuDropout}, {"imu_restore", A::kImuRestore}, {"unplug", A::kUnplug}, {"replug", A::kReplug},
+      {"frame_loss", A::kFrameLoss},   {"extra_delay", A::kExtraDelay}, {"push", A::kPush}};
   const auto* action =
       std::find_if(std::begin(kActions), std::end(kActions), [&](const auto& a) { return m.action == a.first; });
   if (action == std::end(kActions)) return reject(SimRejection::kAction);
@@ -55,7 +53,8 @@ bool SimCommandValidator::validate(const pronk_lcm::sim_command_t& m, SimCommand
   switch (c.action) {
     case A::kSilence:
     case A::kGarbage:
-    case A::kRevive: {
+    case A::kRevive:
+    case A::kRest: {
       const auto it = std::find(joints_.begin(), joints_.end(), m.joint);
       if (it == joints_.end()) return reject(SimRejection::kJoint);
       c.joint = static_cast<int>(it - joints_.begin());

@@ -27,6 +27,7 @@ struct SimCommand {
     kSilence,
     kGarbage,
     kRevive,
+    kRest,
     kImuDropout,
     kImuRestore,
     kUnplug,
@@ -36,7 +37,7 @@ struct SimCommand {
     kPush
   };
   Action action = Action::kRevive;
-  int joint = -1;      // silence, garbage, revive: index into the robot's joints
+  int joint = -1;      // silence, garbage, revive, rest: index into the robot's joints
   int bus = -1;        // unplug, replug: a logical bus in use
   double value = 0.0;  // frame_loss: probability; extra_delay: s
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero(), torque_W = Eigen::Vector3d::Zero();

@@ -148,7 +148,7 @@ WorldConfig loadWorldConfig(const std::string& path) {
   if (const YAML::Node f = root["faults"]) {
     r.onlyKeys(f, "faults",
                {"frame_loss", "extra_delay", "silent_joints", "garbage_joints", "silent_after", "imu_dropout_after",
-                "unplugged_buses", "unplugged_after", "seed"});
+                "unplugged_buses", "unplugged_after", "rest_joints", "rest_after", "seed"});
     w.faults.frame_loss = r.optional(f, "frame_loss", "faults", 0.0, [&](const YAML::Node& v, const std::string& wh) {
       return r.inRange(v, wh, 0.0, 1.0);
     });
@@ -156,6 +156,8 @@ WorldConfig loadWorldConfig(const std::string& path) {
     if (f["silent_joints"]) w.faults.silent_joints = strings(r, f["silent_joints"], "faults.silent_joints");
     if (f["garbage_joints"]) w.faults.garbage_joints = strings(r, f["garbage_joints"], "faults.garbage_joints");
     w.faults.silent_after_s = r.optional(f, "silent_after", "faults", 0.0, nonneg);
+    if (f["rest_joints"]) w.faults.rest_joints = strings(r, f["rest_joints"], "faults.rest_joints");
+    w.faults.rest_after_s = r.optional(f, "rest_after", "faults", 0.0, nonneg);
     if (f["imu_dropout_after"]) {
       w.faults.imu_dropout = true;
       w.faults.imu_dropout_after_s = r.nonNegative(f["imu_dropout_after"], "faults.imu_dropout_after");

@@ -51,6 +51,8 @@ struct Faults {
   double silent_after_s = 0.0;              // from this simulated time on
   bool imu_dropout = false;                 // the IMU stops sending
   double imu_dropout_after_s = 0.0;
+  std::vector<std::string> rest_joints;  // drivers that drop back to rest mode (a reset), once
+  double rest_after_s = 0.0;
   std::vector<int> unplugged_buses;  // nothing gets through these buses
   double unplugged_after_s = 0.0;
   unsigned seed = 1;

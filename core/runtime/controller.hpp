@@ -14,6 +14,11 @@
 //
 // A tick that comes later than the drivers' watchdog after the one before (the process was
 // stalled) means the drivers have gone limp: DAMPING, and motor mode again so the damping acts.
+// Drivers are asked into motor mode again (a no-op for one already in it) on entering STAND_UP,
+// DAMPING or E_STOP, every half second in PASSIVE, DAMPING and E_STOP, and during a stand-up
+// while the DriverMonitor finds one that has left it; in STAND and LOCOMOTION such a driver is a
+// fault. So a driver that reset, or a robot whose drivers all left motor mode, comes back with
+// an operator reset and stand, without a restart.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +31,7 @@
 #include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
 #include "core/planning/plan_source.hpp"
+#include "core/runtime/driver_monitor.hpp"
 #include "core/runtime/hardware_interface.hpp"
 #include "core/runtime/locomotion.hpp"
 #include "core/runtime/modes.hpp"
@@ -82,6 +88,7 @@ class Controller {
   SupervisedMode supervise();
   void update(const SupervisedMode& m);
   void write(const SupervisedMode& m);
+  bool rearm(const SupervisedMode& m);
   void recordTick(Mode mode);
 
   static double standUpKp(const model::Robot& robot, const ControllerOptions& o);
@@ -103,6 +110,9 @@ class Controller {
   RobotState state_;
 
   // Supervision and the operator.
+  DriverMonitor drivers_;
+  int driver_out_ = -1;
+  double next_rearm_s_ = 0.0;
   SafetySupervisor supervisor_;
   OperatorRequests op_;
   OperatorMotion motion_;

@@ -79,6 +79,10 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "loop stalled past the drivers' watchdog");
       return mode_;
     }
+    if (in.driver_out_of_motor_mode >= 0 && (mode_ == Mode::kStand || mode_ == Mode::kLocomotion)) {
+      go(Mode::kDamping, in.time, "driver out of motor mode", in.driver_out_of_motor_mode);
+      return mode_;
+    }
     // Another master on the bus (a second controller, a stray tool) commands our motors: what
     // they do is no longer ours to know.
     if (limits_.foreign_commands_fault && in.foreign_commands > 0) {

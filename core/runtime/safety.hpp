@@ -8,7 +8,9 @@
 // Faults: a motor that missed K replies in a row, the IMU silent, a joint beyond its limits, base roll or pitch
 // beyond limits, estimator divergence, a loop stalled past the drivers' watchdog (they went
 // limp), command frames to our motors that this controller did not send (another master on
-// the bus; a fault unless configured off). In LOCOMOTION, where the robot moves on the operator's word, a command
+// the bus; a fault unless configured off); in STAND and LOCOMOTION, where the robot carries its
+// weight on its joints, a driver that has left motor mode (during a stand-up the controller
+// re-arms it instead). In LOCOMOTION, where the robot moves on the operator's word, a command
 // timeout stops the walk (back to STAND). Every transition carries its reason; the last ones are kept in a ring for
 // telemetry. Fixed-size throughout: a step allocates nothing.
 #pragma once
@@ -42,16 +44,17 @@ struct SafetyInputs {
   int joints = 0;
   double roll = 0.0, pitch = 0.0;
   bool estimator_diverged = false;
-  double last_command_time = 0.0;  // s, of the last valid operator command
-  bool estop = false;              // operator e-stop (latches)
-  bool reset = false;              // operator reset (leaves DAMPING and E_STOP for PASSIVE)
-  bool shutdown = false;           // the controller is stopping: DAMPING, for good
-  bool loop_stalled = false;       // this tick came later than the drivers' watchdog allows
-  int foreign_commands = 0;        // command frames to our motors this period that we did not send
-  int foreign_joint = -1;          // the joint the last of them addressed
-  bool request_stand = false;      // PASSIVE → STAND_UP, LOCOMOTION → STAND
-  bool request_walk = false;       // STAND → LOCOMOTION
-  bool stand_up_done = false;      // the stand-up trajectory reached the nominal stance
+  double last_command_time = 0.0;     // s, of the last valid operator command
+  bool estop = false;                 // operator e-stop (latches)
+  bool reset = false;                 // operator reset (leaves DAMPING and E_STOP for PASSIVE)
+  bool shutdown = false;              // the controller is stopping: DAMPING, for good
+  bool loop_stalled = false;          // this tick came later than the drivers' watchdog allows
+  int driver_out_of_motor_mode = -1;  // a joint whose driver answers but no longer acts, or −1
+  int foreign_commands = 0;           // command frames to our motors this period that we did not send
+  int foreign_joint = -1;             // the joint the last of them addressed
+  bool request_stand = false;         // PASSIVE → STAND_UP, LOCOMOTION → STAND
+  bool request_walk = false;          // STAND → LOCOMOTION
+  bool stand_up_done = false;         // the stand-up trajectory reached the nominal stance
 };
 
 struct Transition {

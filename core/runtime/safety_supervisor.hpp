@@ -33,8 +33,9 @@ class SafetySupervisor {
 
   // One step: now_s, the readings, the IMU orientation, whether the estimator diverged, whether
   // the stand-up is done, and the operator's requests (consumed: the flags are cleared).
+  // driver_out: a joint whose driver has left motor mode (DriverMonitor), or −1.
   SupervisedMode step(double now_s, const JointReadings& r, const Eigen::Quaterniond& q_WB, bool estimator_diverged,
-                      bool stand_up_done, OperatorRequests& op);
+                      bool stand_up_done, int driver_out, OperatorRequests& op);
 
   const SafetyMonitor& monitor() const { return monitor_; }
 

@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     SimCommand c;
     if (!validator->validate(m, c)) return;
     using A = SimCommand::Action;
-    if ((c.action == A::kSilence || c.action == A::kGarbage || c.action == A::kRevive) &&
+    if ((c.action == A::kSilence || c.action == A::kGarbage || c.action == A::kRevive || c.action == A::kRest) &&
         !(c.joint >= 0 && c.joint < 3))
       __builtin_trap();
     if ((c.action == A::kUnplug || c.action == A::kReplug) && !(c.bus == 0 || c.bus == 1 || c.bus == 4))

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ class FakeHardware final : public HardwareInterface {
  public:
   explicit FakeHardware(const model::Robot& robot) {
     const int nj = robot.model.nj;
+    for (int k = 0; k < nj; ++k) effort.push_back(robot.config.joint_limits[static_cast<std::size_t>(k)].effort);
     r_.q = robot.config.nominal_joints;
     r_.qd = Eigen::VectorXd::Zero(nj);
     r_.tau = Eigen::VectorXd::Zero(nj);
@@ -43,9 +45,16 @@ class FakeHardware final : public HardwareInterface {
     return all;
   }
   void sendSpecial(can::mit::Special s) override { specials.push_back(s); }
+  // A driver in motor mode answers with the torque its command asks at the state it is held in;
+  // one in rest mode (`resting`) with none.
   void write(const std::vector<JointCommand>& c) override {
     commands = c;
     ++writes;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      const double tau = c[k].kp * (c[k].q_des - r_.q[i]) + c[k].kd * (c[k].qd_des - r_.qd[i]) + c[k].tau_ff;
+      r_.tau[i] = static_cast<int>(k) == resting ? 0.0 : std::clamp(tau, -effort[k], effort[k]);
+    }
   }
   void closePeriod() override {}
   const JointReadings& readings() const override { return r_; }
@@ -54,7 +63,9 @@ class FakeHardware final : public HardwareInterface {
   JointReadings r_;
   IoStats stats_;
   int silent = -1;
-  int foreign = 0;  // command frames from another master, each period
+  int resting = -1;  // a driver in rest mode: it answers, with no torque
+  int foreign = 0;   // command frames from another master, each period
+  std::vector<double> effort;
   std::vector<can::mit::Special> specials;
   std::vector<JointCommand> commands;
   int writes = 0;
@@ -259,6 +270,52 @@ TEST(Controller, AnotherMasterOnTheBusDampsTheRobot) {
   EXPECT_EQ(rig.mode(), Mode::kDamping);
   EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("foreign command frames on the bus"));
   EXPECT_EQ(rig.controller.safety().transition(0).detail, 2);
+}
+
+// A driver that drops to rest mode while the robot stands answers with no torque: DAMPING within a
+// few periods, naming it; every driver is asked back into motor mode in DAMPING (the damping must
+// act), and a reset and a stand bring the robot up again without a restart.
+TEST(Controller, ADriverOutOfMotorModeIsFoundAndTheRobotComesBack) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 300; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kStand);
+  const int knee = rig.robot.model.jointIndex("LF_KFE");
+  rig.hw.resting = knee;
+  int periods = 0;
+  while (rig.mode() == Mode::kStand && periods < 50) {
+    rig.tick();
+    ++periods;
+  }
+  ASSERT_EQ(rig.mode(), Mode::kDamping);
+  EXPECT_LE(periods, 6);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("driver out of motor mode"));
+  EXPECT_EQ(rig.controller.safety().transition(0).detail, knee);
+  EXPECT_FALSE(rig.hw.specials.empty());
+  EXPECT_EQ(rig.hw.specials.back(), can::mit::Special::kEnterMotorMode);
+  // The driver is back in motor mode (re-armed): reset, stand.
+  rig.hw.resting = -1;
+  rig.command(CommandMode::kReset);
+  rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kPassive);
+  const std::size_t before = rig.hw.specials.size();
+  rig.command(CommandMode::kStand);
+  rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kStandUp);
+  EXPECT_EQ(rig.hw.specials.size(), before + 1);  // asked into motor mode as the stand-up starts
+  for (int k = 0; k < 300; ++k) rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kStand);
+}
+
+// PASSIVE asks every driver into motor mode every half second (a no-op for one already in it),
+// so a driver that reset is armed again before the operator stands the robot up.
+TEST(Controller, PassiveReArmsTheDriversEveryHalfSecond) {
+  Rig rig;
+  rig.hw.specials.clear();
+  for (int k = 0; k < 1200; ++k) rig.tick();
+  EXPECT_GE(rig.hw.specials.size(), 2u);
+  EXPECT_LE(rig.hw.specials.size(), 3u);
 }
 
 }  // namespace

@@ -89,7 +89,9 @@ TEST(VirtualDriver, FrictionOpposesMotionEvenWhenLimp) {
   EXPECT_NEAR(d.jointTorque(0.0, -2.0, 0.0), 0.2 + 0.1, 1e-6);
 }
 
-TEST(VirtualDriver, WatchdogGoesLimpWithoutCommands) {
+// As the firmware's CAN timeout: limp without commands, still in motor mode, and the next command
+// acts again.
+TEST(VirtualDriver, WatchdogGoesLimpWithoutCommandsAndTheNextOneActs) {
   DriverModel m;
   m.watchdog_s = 0.05;
   VirtualMotorDriver d(spec(), m);
@@ -97,10 +99,32 @@ TEST(VirtualDriver, WatchdogGoesLimpWithoutCommands) {
   d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.0);
   EXPECT_GT(d.jointTorque(0.0, 0.0, 0.04), 2.9);
   EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.051), 0.0);
-  EXPECT_FALSE(d.enabled());
+  EXPECT_TRUE(d.enabled());
   EXPECT_EQ(d.watchdogTrips(), 1u);
-  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.06);  // a command alone does not re-enable
-  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.061), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.06);
+  EXPECT_GT(d.jointTorque(0.0, 0.0, 0.061), 2.9);
+}
+
+// Rest mode (after exit motor mode, or a reset): every frame answered, nothing acts, the reply's
+// torque is zero; enter motor mode acts only from rest, and in motor mode changes nothing.
+TEST(VirtualDriver, RestModeAnswersWithZeroTorqueAndEnterActsOnlyFromRest) {
+  DriverModel m;
+  VirtualMotorDriver d(spec(), m);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.0);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.001);  // in motor mode: no effect
+  EXPECT_GT(d.jointTorque(0.0, 0.0, 0.001), 2.9);
+  d.rest();
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.002);
+  EXPECT_TRUE(d.replyDue());
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.002), 0.0);
+  const auto r = mit::decodeReply(d.reply(0.0, 0.0), *mit::findActuator("ak80-9"));
+  ASSERT_TRUE(r);
+  EXPECT_LT(std::abs(r->t), 0.05);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.003);
+  EXPECT_DOUBLE_EQ(d.jointTorque(0.0, 0.0, 0.003), 0.0);  // commands zero until the next one
+  d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.004);
+  EXPECT_GT(d.jointTorque(0.0, 0.0, 0.004), 2.9);
 }
 
 TEST(VirtualDriver, RepliesEncodeTheTrueStateAndSetZeroWorks) {
