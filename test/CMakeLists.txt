@@ -78,7 +78,7 @@ add_dependencies(test_can_transport can_echo_node)
 set(PRONK_TEST_ENV "PRONK_SOURCE_DIR=${PROJECT_SOURCE_DIR};PRONK_TEST_BIN_DIR=${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME can_transport.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_can_transport>)
 set_tests_properties(can_transport.udp PROPERTIES LABELS bus
-                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:43200")
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:23200")
 add_test(NAME can_transport.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_can_transport>)
 set_tests_properties(can_transport.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
@@ -113,7 +113,7 @@ pronk_target_warnings(test_emulator)
 add_dependencies(test_emulator pronk-emulator)
 add_test(NAME emulator.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_emulator>)
 set_tests_properties(emulator.udp PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
-  "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:43400;PRONK_TEST_LCM=udpm://239.255.76.67:7667?ttl=0")
+  "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:23400;PRONK_TEST_LCM=udpm://239.255.76.67:7667?ttl=0")
 add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>)
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")

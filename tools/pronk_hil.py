@@ -52,7 +52,11 @@ def main():
                     continue
                 if a.ci and robot not in s["ci"]:
                     continue
-                rep = run_one(s, robot, a, index)
+                try:
+                    rep = run_one(s, robot, a, index)
+                except ScenarioError as e:  # this run could not be made: reported, and the suite goes on
+                    rep = {"scenario": s["name"], "robot": robot, "passed": False, "error": str(e), "checks": {},
+                           "metrics": {}, "wall_seconds": 0.0}
                 index += 1
                 results.append(rep)
                 mark = "PASS" if rep["passed"] else "FAIL"

@@ -15,7 +15,7 @@ namespace {
 
 TEST(BadCanFrames, AnotherMastersCommandsAreForeign) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  const std::string base = "udp:239.74.163.9:45100";
+  const std::string base = "udp:239.74.163.9:25100";
   RobotIo io(robot, base, false);
   const int j = robot.model.jointIndex("LF_KFE");
   const model::MotorMapEntry& m = robot.config.motors[static_cast<std::size_t>(j)];
@@ -46,7 +46,7 @@ TEST(BadCanFrames, AnotherMastersCommandsAreForeign) {
 // Our own commands are never foreign: a bus does not hand a process the frames it sent.
 TEST(BadCanFrames, OurOwnCommandsAreNotForeign) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  RobotIo io(robot, "udp:239.74.163.9:45200", false);
+  RobotIo io(robot, "udp:239.74.163.9:25200", false);
   std::vector<JointCommand> cmd(static_cast<std::size_t>(robot.model.nj));
   io.sendSpecial(can::mit::Special::kEnterMotorMode);
   io.write(cmd);

@@ -21,7 +21,7 @@ import lcm  # noqa: E402
 from pronk_lcm import command_t, controller_state_t, safety_event_t, sim_command_t  # noqa: E402
 
 URL = "udpm://239.255.76.67:7684?ttl=0"
-BUS = "udp:239.74.163.2:44000"
+BUS = "udp:239.74.163.2:24900"
 robot = f"{src}/config/robots/a30.yaml"
 events, states = [], []
 lc = lcm.LCM(URL)

@@ -73,7 +73,7 @@ class TapeBus final : public can::CanBus {
 
 void BM_ControllerTick(benchmark::State& state) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  const std::string bus = "udp:239.74.163.2:43950";
+  const std::string bus = "udp:239.74.163.2:23950";
   sim::EmulatorOptions eo;
   eo.bus = bus;
   eo.lcm_url = "";

@@ -19,7 +19,7 @@ void BM_EmulatorPeriod(benchmark::State& state) {
   sim::WorldConfig w = sim::flatWorld();
   w.physics_dt = physics_dt;
   sim::EmulatorOptions o;
-  o.bus = "udp:239.74.163.2:43500";
+  o.bus = "udp:239.74.163.2:23500";
   o.lcm_url = "";
   sim::Emulator e(robot, w, o);
   std::vector<can::CanFrame> commands;

@@ -24,7 +24,7 @@ namespace {
 
 std::string baseSpec() {
   const char* s = std::getenv("PRONK_TEST_BUS");
-  return s != nullptr ? s : "udp:239.74.163.2:43200";
+  return s != nullptr ? s : "udp:239.74.163.2:23200";
 }
 bool isUdp() {
   return baseSpec().rfind("udp", 0) == 0;

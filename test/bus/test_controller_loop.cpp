@@ -41,7 +41,7 @@ TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   sim::WorldConfig world = sim::loadWorldConfig(test::sourceDir() + "/config/worlds/flat_lying.yaml");
-  const std::string bus = "udp:239.74.163.2:43800";
+  const std::string bus = "udp:239.74.163.2:23800";
   Emulated emu(robot, world, bus);
   RobotIo io(robot, bus, true);
   ControllerOptions opt;

@@ -26,7 +26,7 @@ namespace {
 
 std::string busBase(int offset) {
   const char* s = std::getenv("PRONK_TEST_BUS");
-  const std::string base = s != nullptr ? s : "udp:239.74.163.2:43400";
+  const std::string base = s != nullptr ? s : "udp:239.74.163.2:23400";
   if (base.rfind("udp", 0) == 0) {  // a port range of its own per test
     return "udp:239.74.163.2:" + std::to_string(std::stoi(base.substr(base.rfind(':') + 1)) + 10 * offset);
   }

@@ -73,7 +73,7 @@ class Standing : public ::testing::Test {
   static void SetUpTestSuite() {
     rec = new Record;
     const std::string src = test::sourceDir();
-    const std::string bus = env("PRONK_TEST_BUS", "udp:239.74.163.2:43600");
+    const std::string bus = env("PRONK_TEST_BUS", "udp:239.74.163.2:23600");
     const std::string url = env("PRONK_TEST_LCM", "udpm://239.255.76.67:7681?ttl=0");
     lcm::LCM lcm(url);
     ASSERT_TRUE(lcm.good()) << url;

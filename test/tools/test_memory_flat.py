@@ -15,7 +15,7 @@ import time
 tools, src = sys.argv[1:3]
 seconds = float(sys.argv[3]) if len(sys.argv) > 3 else 600.0
 robot = f"{src}/config/robots/a30.yaml"
-BUS = "udp:239.74.163.2:44100"
+BUS = "udp:239.74.163.2:24100"
 URL = "udpm://239.255.76.67:7685?ttl=0"
 
 def die_with_this_test():

@@ -13,7 +13,7 @@ import sys
 import can
 
 node_exe = sys.argv[1]
-PORT = 43300
+PORT = 23300
 # ak80-9: p ±12.5 rad, v ±50 rad/s, kp 0..500, kd 0..5, t ±18 N·m
 P, V, KP, KD, T = (-12.5, 12.5), (-50.0, 50.0), (0.0, 500.0), (0.0, 5.0), (-18.0, 18.0)
 

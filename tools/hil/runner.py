@@ -111,7 +111,9 @@ def run_one(s, robot, args, index):
     url = args.lcm_url or f"udpm://239.255.76.67:{args.lcm_port + index}?ttl=0"
     bus = args.bus
     if bus == "udp":
-        bus = f"udp:239.74.164.{1 + index % 200}:{44000 + index}"
+        # Below the kernel's ephemeral range (32768–60999 here): a port in it can be taken at any time
+        # by some socket's ephemeral bind (LCM's senders, lcm-logger), and the bus could not bind.
+        bus = f"udp:239.74.164.{1 + index % 200}:{24000 + index % 8000}"
     tools = os.path.join(args.build, "tools")
     print(f"pronk-hil: {s['name']} on {robot}: {args.bus}, {args.clock}, LCM {url}, reports in {out_dir}", flush=True)
     rec = Recorder(url, os.path.join(out_dir, "log.lcm"))
