@@ -121,6 +121,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
   imu_slot_ = slot(robot.config.imu_bus);
   for (const auto& b : buses_) bus_fds_.push_back({b->fd(), POLLIN, 0});
   sim_validator_ = SimCommandValidator(m.joint_names, bus_index_);
+  checkWorldAgainstRobot(world, m.joint_names, bus_index_);
 
   for (const Disturbance& d : world.disturbances) {
     pushes_.push_back({d.start_s, d.start_s + d.duration_s, d.force_W, d.torque_W});

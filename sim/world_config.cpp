@@ -1,9 +1,12 @@
 #include "sim/world_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "core/common/config_reader.hpp"
+#include "core/common/error.hpp"
+#include "sim/sim_command.hpp"
 
 namespace pronk::sim {
 
@@ -124,7 +127,9 @@ WorldConfig loadWorldConfig(const std::string& path) {
   if (const YAML::Node d = root["drivers"]) {
     r.onlyKeys(d, "drivers",
                {"latency", "watchdog", "coulomb_friction", "viscous_friction", "encoder_bits", "speed_margin"});
-    w.drivers.latency_s = r.optional(d, "latency", "drivers", 0.0, nonneg);
+    w.drivers.latency_s = r.optional(d, "latency", "drivers", 0.0, [&](const YAML::Node& v, const std::string& wh) {
+      return r.inRange(v, wh, 0.0, SimLimits::kMaxExtraDelay);
+    });
     w.drivers.watchdog_s =
         r.optional(d, "watchdog", "drivers", w.drivers.watchdog_s,
                    [&](const YAML::Node& v, const std::string& wh) { return r.inRange(v, wh, 0.001, 10.0); });
@@ -152,7 +157,9 @@ WorldConfig loadWorldConfig(const std::string& path) {
     w.faults.frame_loss = r.optional(f, "frame_loss", "faults", 0.0, [&](const YAML::Node& v, const std::string& wh) {
       return r.inRange(v, wh, 0.0, 1.0);
     });
-    w.faults.extra_delay_s = r.optional(f, "extra_delay", "faults", 0.0, nonneg);
+    w.faults.extra_delay_s = r.optional(
+        f, "extra_delay", "faults", 0.0,
+        [&](const YAML::Node& v, const std::string& wh) { return r.inRange(v, wh, 0.0, SimLimits::kMaxExtraDelay); });
     if (f["silent_joints"]) w.faults.silent_joints = strings(r, f["silent_joints"], "faults.silent_joints");
     if (f["garbage_joints"]) w.faults.garbage_joints = strings(r, f["garbage_joints"], "faults.garbage_joints");
     w.faults.silent_after_s = r.optional(f, "silent_after", "faults", 0.0, nonneg);
@@ -164,7 +171,11 @@ WorldConfig loadWorldConfig(const std::string& path) {
     }
     if (const YAML::Node u = f["unplugged_buses"]) {
       if (!u.IsSequence()) r.fail("faults.unplugged_buses", "must be a list of bus indices");
-      for (const auto& b : u) w.faults.unplugged_buses.push_back(r.as<int>(b, "faults.unplugged_buses"));
+      for (const auto& b : u) {
+        const int bus = r.as<int>(b, "faults.unplugged_buses");
+        if (bus < 0 || bus > 15) r.fail("faults.unplugged_buses", "bus " + std::to_string(bus) + " is not 0..15");
+        w.faults.unplugged_buses.push_back(bus);
+      }
     }
     w.faults.unplugged_after_s = r.optional(f, "unplugged_after", "faults", 0.0, nonneg);
     w.faults.seed = static_cast<unsigned>(r.optional(f, "seed", "faults", 1.0, nonneg));
@@ -177,12 +188,38 @@ WorldConfig loadWorldConfig(const std::string& path) {
       Disturbance d;
       d.start_s = r.nonNegative(r.require(ds[i], "start", where), where + ".start");
       d.duration_s = r.positive(r.require(ds[i], "duration", where), where + ".duration");
+      if (d.duration_s > SimLimits::kMaxPushTime) r.fail(where + ".duration", "must be at most 10 s");
       d.force_W = r.optional(ds[i], "force", where, d.force_W, vec);
       d.torque_W = r.optional(ds[i], "torque", where, d.torque_W, vec);
+      // The same bounds as a push at run time (PRONK_SIM_COMMAND).
+      if (d.force_W.cwiseAbs().maxCoeff() > SimLimits::kMaxForce) r.fail(where + ".force", "beyond 5000 N on an axis");
+      if (d.torque_W.cwiseAbs().maxCoeff() > SimLimits::kMaxTorque)
+        r.fail(where + ".torque", "beyond 1000 N·m on an axis");
       w.disturbances.push_back(d);
     }
   }
   return w;
+}
+
+void checkWorldAgainstRobot(const WorldConfig& w, const std::vector<std::string>& joints,
+                            const std::vector<int>& buses) {
+  const std::string source = w.path.empty() ? std::string("world") : w.path;
+  auto known = [&](const std::vector<std::string>& names, const char* key) {
+    for (const std::string& n : names) {
+      if (std::find(joints.begin(), joints.end(), n) == joints.end()) {
+        std::string all;
+        for (const std::string& j : joints) all += (all.empty() ? "" : ", ") + j;
+        throw InputError(source,
+                         std::string("faults.") + key + ": '" + n + "' is not a joint of the robot (" + all + ")");
+      }
+    }
+  };
+  known(w.faults.silent_joints, "silent_joints");
+  known(w.faults.garbage_joints, "garbage_joints");
+  known(w.faults.rest_joints, "rest_joints");
+  for (int b : w.faults.unplugged_buses)
+    if (std::find(buses.begin(), buses.end(), b) == buses.end())
+      throw InputError(source, "faults.unplugged_buses: the robot has no bus " + std::to_string(b));
 }
 
 }  // namespace pronk::sim

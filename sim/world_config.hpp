@@ -83,6 +83,10 @@ struct WorldConfig {
 };
 
 WorldConfig loadWorldConfig(const std::string& path);
+// What a world file can only be checked against with the robot: every fault names a joint or bus
+// the robot has (a typo would turn a fault test into a no-op). An InputError names the file.
+void checkWorldAgainstRobot(const WorldConfig& world, const std::vector<std::string>& joints,
+                            const std::vector<int>& buses);
 // A flat world with defaults, for tests and when no file is given.
 WorldConfig flatWorld();
 

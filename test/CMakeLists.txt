@@ -220,6 +220,13 @@ set_tests_properties(plot_plan PROPERTIES LABELS unit)
 pronk_unit_test(test_bad_input
   SOURCES bad_input/test_lcm_commands.cpp bad_input/test_lcm_sim_commands.cpp
   LIBS pronk::runtime pronk::sim)
+# Config and world files: the emulator's check of a world against the robot opens its buses (the
+# userspace bus), so these run in a network namespace of their own.
+add_executable(test_bad_config bad_input/test_config_files.cpp)
+target_link_libraries(test_bad_config PRIVATE pronk::sim pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_bad_config)
+add_test(NAME bad_input.config_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bad_config>)
+set_tests_properties(bad_input.config_files PROPERTIES LABELS bus TIMEOUT 120 ENVIRONMENT "${PRONK_TEST_ENV}")
 add_test(NAME bad_input.lcm_processes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_lcm_processes.py $<TARGET_FILE_DIR:pronk-controller>
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

@@ -22,6 +22,7 @@ void ConfigReader::fail(const std::string& where, const std::string& what) const
 void ConfigReader::onlyKeys(const YAML::Node& node, const std::string& where,
                             std::initializer_list<const char*> keys) const {
   if (!node.IsMap()) fail(where, "must be a mapping");
+  noDuplicateKeys(node, where);
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
@@ -29,6 +30,18 @@ void ConfigReader::onlyKeys(const YAML::Node& node, const std::string& where,
       for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
       fail(where, "unknown key '" + key + "' (known: " + known + ")");
     }
+  }
+}
+
+// YAML forbids a key twice in one mapping, but yaml-cpp keeps both and node[key] quietly returns
+// the first: the second, the one its author meant, would be ignored.
+void ConfigReader::noDuplicateKeys(const YAML::Node& node, const std::string& where) const {
+  if (!node.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail(where, "key '" + key + "' appears twice");
+    seen.push_back(key);
   }
 }
 

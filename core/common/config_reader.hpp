@@ -23,6 +23,8 @@ class ConfigReader {
   [[noreturn]] void fail(const std::string& where, const std::string& what) const;
   // Refuses keys the schema does not know, so a typo is an error and not a silent default.
   void onlyKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> keys) const;
+  // A key twice in one mapping is an error (onlyKeys checks it too).
+  void noDuplicateKeys(const YAML::Node& node, const std::string& where) const;
   YAML::Node require(const YAML::Node& node, const char* key, const std::string& where) const;
 
   template <typename T>

@@ -139,8 +139,9 @@ Robot loadRobot(const std::string& config_path) {
   // Nominal stance.
   const YAML::Node stance = r.require(root, "nominal_stance", "");
   r.onlyKeys(stance, "nominal_stance", {"base_height", "joint_positions"});
+  // A quadruped stands between a few centimetres and a couple of metres tall.
   cfg.nominal_base_height =
-      r.positive(r.require(stance, "base_height", "nominal_stance"), "nominal_stance.base_height");
+      r.inRange(r.require(stance, "base_height", "nominal_stance"), "nominal_stance.base_height", 0.02, 3.0);
   const YAML::Node jp = r.require(stance, "joint_positions", "nominal_stance");
   if (!jp.IsMap()) r.fail("nominal_stance.joint_positions", "must map each leg name to its joint angles");
   cfg.nominal_joints = Eigen::VectorXd::Zero(model.nj);
@@ -187,6 +188,20 @@ Robot loadRobot(const std::string& config_path) {
       r.fail(where + ".model", "unknown actuator model '" + m.model + "' (known: " + known + ")");
     }
     if (m.direction != 1 && m.direction != -1) r.fail(where + ".direction", "must be 1 or -1");
+    // The joint's range must be representable motor side: the codec clamps positions into the
+    // actuator's range, so a zero offset that pushes it out would make the encoder read a wrong
+    // angle at the end of the range (and a wild one, 20 rad, everywhere).
+    if (const can::mit::ActuatorRanges* a = can::mit::findActuator(m.model)) {
+      const JointLimits& jl = cfg.joint_limits[static_cast<std::size_t>(k)];
+      const double lo = std::min(m.direction * jl.q_min, m.direction * jl.q_max) + m.zero_offset;
+      const double hi = std::max(m.direction * jl.q_min, m.direction * jl.q_max) + m.zero_offset;
+      if (lo < a->p.min || hi > a->p.max) {
+        std::ostringstream e;
+        e << m.zero_offset << " puts the joint's range at [" << lo << ", " << hi << "] rad motor side, outside "
+          << m.model << "'s [" << a->p.min << ", " << a->p.max << "]";
+        r.fail(where + ".zero_offset", e.str());
+      }
+    }
     if (!used.insert({m.bus, m.id}).second) {
       r.fail(where, "bus " + std::to_string(m.bus) + " id " + std::to_string(m.id) + " is used by another joint");
     }
@@ -198,6 +213,12 @@ Robot loadRobot(const std::string& config_path) {
     cfg.imu_bus = r.as<int>(r.require(imu, "bus", "imu"), "imu.bus");
     if (cfg.imu_bus < 0 || cfg.imu_bus > 15) r.fail("imu.bus", "must be 0..15");
   }
+  // Its three frames a period on a leg's bus put that bus over budget at any usual rate, and
+  // every tool must refuse the same configuration: the IMU has a bus of its own.
+  for (int k = 0; k < model.nj; ++k)
+    if (cfg.motors[static_cast<std::size_t>(k)].bus == cfg.imu_bus)
+      r.fail("imu.bus", "bus " + std::to_string(cfg.imu_bus) + " carries the motor of " + model.joint_names[k] +
+                            "; the IMU needs a bus of its own");
 
   // Gait names are checked against the gait library where it is loaded.
   if (const YAML::Node cycles = root["gait_cycles"]) {

@@ -236,7 +236,7 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
   expectError("LF: [0.0, 0.6, -1.2]", "LF: [0.0, 0.6]", {"nominal_stance.joint_positions.LF", "3 joint angles"});
   expectError("LF: [0.0, 0.6, -1.2]", "LF: [0.0, 0.6, 1.2]",
               {"nominal_stance.joint_positions.LF", "outside its joint limits"});
-  expectError("base_height: 0.484", "base_height: -0.1", {"nominal_stance.base_height", "> 0"});
+  expectError("base_height: 0.484", "base_height: -0.1", {"nominal_stance.base_height", "must be in"});
   expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 1", {"motors.LF_HFE", "used by another joint"});
   expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 200", {"motors.LF_HFE.id", "1..127"});
   expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40, direction: 1",
