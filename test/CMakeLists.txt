@@ -236,3 +236,6 @@ target_link_libraries(test_bad_can_frames PRIVATE pronk::runtime pronk_test_supp
 pronk_target_warnings(test_bad_can_frames)
 add_test(NAME bad_input.can_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bad_can_frames>)
 set_tests_properties(bad_input.can_frames PROPERTIES LABELS bus TIMEOUT 120 ENVIRONMENT "${PRONK_TEST_ENV}")
+add_test(NAME bad_input.command_lines COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_command_lines.py
+         $<TARGET_FILE_DIR:pronk-controller> ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_input.command_lines PROPERTIES LABELS unit TIMEOUT 120)

@@ -1,8 +1,8 @@
 // pronk-controller: the robot's fixed-rate control loop over CAN. Every period it reads
 // the replies and the IMU, estimates, runs the safety state machine, controls and sends every
 // command; a second thread publishes telemetry and takes operator commands over LCM.
-#include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
+#include "tools/cli.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -80,7 +80,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_flag("--allow-foreign-commands", allow_foreign,
                "count command frames from another master on the robot's buses without going to DAMPING (a bench "
                "with a second tool attached; never on a robot that stands)");
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
 
   try {
     if (clock != "realtime" && clock != "lockstep") throw InputError("--clock", "must be realtime or lockstep");

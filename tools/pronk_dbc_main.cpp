@@ -1,7 +1,7 @@
 // pronk-dbc: writes the DBC that describes every frame of a robot on its buses, from the
 // codec's own range tables and the robot's motor map, so `candump | cantools decode` and every
 // CAN tool read the traffic. The committed firmware_if/dbc/*.dbc are its output.
-#include <CLI/CLI.hpp>
+#include "tools/cli.hpp"
 
 #include <cstdio>
 #include <map>
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes the DBC describing a robot's CAN traffic (MIT-mode motors, Pronk IMU) to stdout."};
   std::string robot_path;
   app.add_option("robot", robot_path, "robot config, e.g. config/robots/a30.yaml")->required();
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
   try {
     const auto robot = pronk::model::loadRobot(robot_path);
     std::map<int, const ActuatorRanges*> by_id;  // the same ids repeat on every leg's bus

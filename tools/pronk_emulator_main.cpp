@@ -1,6 +1,6 @@
 // pronk-emulator: the robot's hardware, emulated. Virtual MIT-mode drivers and an IMU as CAN
 // nodes on the robot's buses, an ODE world behind them, ground truth on LCM.
-#include <CLI/CLI.hpp>
+#include "tools/cli.hpp"
 
 #include <atomic>
 #include <csignal>
@@ -40,7 +40,7 @@ pushes: PRONK_SIM_COMMAND (firmware_if/lcm/sim_command_t.lcm).)");
   app.add_option("--lcm", lcm_url, "LCM URL for ground truth and commands, or 'none'")->capture_default_str();
   app.add_option("--ground-truth-every", gt_every, "publish ground truth every N control periods")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
 
   try {
     if (clock != "lockstep" && clock != "realtime") throw pronk::InputError("--clock", "must be lockstep or realtime");

@@ -1,6 +1,6 @@
 // pronk-model: loads a robot config and prints its floating-base model at a state, as JSON,
 // or a human-readable summary. For checking a new URDF before it goes near a robot.
-#include <CLI/CLI.hpp>
+#include "tools/cli.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   app.add_option("--q", q_text, "configuration q (7 + nj numbers); default: nominal stance");
   app.add_option("--u", u_text, "generalized velocity u (6 + nj numbers); default: zero");
   app.add_flag("--summary", summary, "print a human-readable summary instead of JSON");
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
 
   try {
     const Robot robot = pronk::model::loadRobot(robot_path);

@@ -1,8 +1,8 @@
 // pronk-plan: runs the planner offline, re-planning every --replan seconds along its own plan
 // (a robot that tracks perfectly), and writes every plan to an LCM log as PRONK_PLAN, for
 // tools/plot-plan and lcm-logplayer. For tuning gaits and weights away from a robot.
-#include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
+#include "tools/cli.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("--replan", replan, "re-plan interval τ, s")->capture_default_str();
   app.add_option("--solver", solver, "CoM solver: sqp or slsqp")->capture_default_str();
   app.add_option("--log", log_path, "LCM log file to write")->required();
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
   try {
     if (!(replan > 0.001 && replan < 1.0)) throw InputError("--replan", "must be in (0.001, 1) s");
     if (!(duration > 0 && duration < 600)) throw InputError("--duration", "must be in (0, 600) s");

@@ -2,8 +2,8 @@
 //   pronkctl stand | walk | reset | estop
 //   pronkctl move --vx 0.3 --yaw-rate 0.2 [--gait trot] [--height 0.45] [--for 5]
 // A move streams at --rate (the controller stops a walk whose commands stop for 0.5 s).
-#include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
+#include "tools/cli.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   move->add_option("--gait", gait, "gait name from config/gaits.yaml");
   move->add_option("--for", seconds, "s to keep streaming (0: one message)");
   move->add_option("--rate", rate, "Hz while streaming")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  PRONK_CLI_PARSE(app, argc, argv);
 
   lcm::LCM lcm(url);
   if (!lcm.good()) {
