@@ -239,3 +239,6 @@ set_tests_properties(bad_input.can_frames PROPERTIES LABELS bus TIMEOUT 120 ENVI
 add_test(NAME bad_input.command_lines COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_command_lines.py
          $<TARGET_FILE_DIR:pronk-controller> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_input.command_lines PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME bad_input.scenario_files COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_scenario_files.py
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_input.scenario_files PROPERTIES LABELS unit TIMEOUT 300)

@@ -17,48 +17,14 @@ class ScenarioError(Exception):
     pass
 
 
-def criterion_names():
-    from hil.criteria import CRITERIA  # the criteria judge metrics; the model only names them
-    return CRITERIA.keys()
-
-
 def load_scenario(path):
-    name = os.path.splitext(os.path.basename(path))[0]
+    """A scenario file, validated whole before anything runs (hil.schema)."""
+    from hil.schema import validate_scenario
     try:
-        with open(path) as f:
-            s = yaml.safe_load(f)
-    except (OSError, yaml.YAMLError) as e:
-        raise ScenarioError(f"{path}: {e}")
-    if not isinstance(s, dict):
-        raise ScenarioError(f"{path}: not a mapping")
-    known = {"description", "robots", "world", "world_overrides", "duration", "commands", "random_commands",
-             "criteria", "ci"}
-    for k in s:
-        if k not in known:
-            raise ScenarioError(f"{path}: unknown key '{k}'")
-    for k in ("robots", "world", "duration", "commands", "criteria"):
-        if k not in s:
-            raise ScenarioError(f"{path}: '{k}' is required")
-    if not (isinstance(s["duration"], (int, float)) and 0 < s["duration"] <= 600):
-        raise ScenarioError(f"{path}: duration: must be in (0, 600] s")
-    last = -1.0
-    for c in s["commands"]:
-        if not isinstance(c, dict) or "at" not in c:
-            raise ScenarioError(f"{path}: commands: each needs 'at'")
-        for k in c:
-            if k not in COMMAND_KEYS:
-                raise ScenarioError(f"{path}: commands: unknown key '{k}'")
-        if c["at"] < last:
-            raise ScenarioError(f"{path}: commands: times must not decrease")
-        if "mode" in c and c["mode"] not in MODES:
-            raise ScenarioError(f"{path}: commands: mode must be one of {sorted(MODES)}")
-        last = c["at"]
-    if "ci" in s and not (isinstance(s["ci"], list) and set(s["ci"]) <= set(s["robots"])):
-        raise ScenarioError(f"{path}: ci: a list of the scenario's robots")
-    for k in s["criteria"]:
-        if k not in criterion_names():
-            raise ScenarioError(f"{path}: criteria: unknown '{k}'")
-    s["name"] = name
+        s = validate_scenario(path, ROOT)
+    except ValueError as e:
+        raise ScenarioError(str(e))
+    s["name"] = os.path.splitext(os.path.basename(path))[0]
     s["path"] = path
     return s
 
