@@ -14,11 +14,12 @@ add_library(pronk_model
   model/configuration.cpp
   model/model.cpp
   model/robot_config.cpp
-  model/urdf_loader.cpp)
+  model/urdf_loader.cpp
+  model/urdf_numbers.cpp)
 add_library(pronk::model ALIAS pronk_model)
 target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES})
+target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES} tinyxml)
 pronk_target_warnings(pronk_model)
 
 # core/wbc: whole-body control by hierarchical optimization (QPs on eiquadprog).

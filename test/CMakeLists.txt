@@ -218,8 +218,8 @@ set_tests_properties(plot_plan PROPERTIES LABELS unit)
 
 # Bad input, one file per boundary (test/bad_input/README.md): every case is a defect once found.
 pronk_unit_test(test_bad_input
-  SOURCES bad_input/test_lcm_commands.cpp bad_input/test_lcm_sim_commands.cpp
-  LIBS pronk::runtime pronk::sim)
+  SOURCES bad_input/test_lcm_commands.cpp bad_input/test_lcm_sim_commands.cpp bad_input/test_urdf_files.cpp
+  LIBS pronk::runtime pronk::sim pronk_test_support)
 # Config and world files: the emulator's check of a world against the robot opens its buses (the
 # userspace bus), so these run in a network namespace of their own.
 add_executable(test_bad_config bad_input/test_config_files.cpp)

@@ -1,4 +1,5 @@
 #include "core/model/urdf_loader.hpp"
+#include "core/model/urdf_numbers.hpp"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -286,6 +287,12 @@ Model build(const urdf::ModelInterfaceSharedPtr& urdf, const std::string& parse_
 
 Model loadUrdfString(const std::string& xml, std::string_view source_name,
                      const std::vector<std::string>& joint_order) {
+  const std::vector<std::string> faults = urdfNumberFaults(xml);
+  if (!faults.empty()) {
+    std::string all = std::to_string(faults.size()) + (faults.size() == 1 ? " bad number" : " bad numbers") + ":";
+    for (const std::string& f : faults) all += "\n  " + f;
+    throw InputError(source_name, all);
+  }
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr urdf;
