@@ -29,7 +29,7 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       est_(robot, options.noise),
       data_(robot.model),
       q_kin_(robot.nominalConfiguration()),
-      drivers_(robot),
+      drivers_(robot, 1.0 / options.rate),
       supervisor_(robot, options.safety, options.driver_watchdog),
       body_(robot, options.wbc, kp_up_, kd_up_),
       passive_(0.0, 0.0),
@@ -141,9 +141,9 @@ void Controller::estimate() {
 
 SupervisedMode Controller::supervise() {
   // cmd_ still holds what was sent last period: the replies of this one answer it.
-  driver_out_ = drivers_.update(cmd_, io_.readings());
+  driver_health_ = drivers_.update(cmd_, io_.readings());
   const SupervisedMode m = supervisor_.step(state_.time, io_.readings(), ein_.q_WB, est_.estimate().diverged,
-                                            stand_up_.done(state_.time), driver_out_, op_);
+                                            stand_up_.done(state_.time), driver_health_, op_);
   if (m.mode != Mode::kStandUp) stand_up_.leave();
   if (m.mode != Mode::kStand && m.mode != Mode::kLocomotion) locomotion_.stop();
   if (m.entered && m.mode == Mode::kStandUp) stand_up_.enter(state_);
@@ -183,7 +183,7 @@ bool Controller::rearm(const SupervisedMode& m) {
   bool due = m.loop_stalled;  // the drivers went limp while the loop was away
   due = due || (m.entered && (m.mode == Mode::kStandUp || m.mode == Mode::kDamping || m.mode == Mode::kEStop));
   due = due || (resting_mode && now >= next_rearm_s_);
-  due = due || (m.mode == Mode::kStandUp && driver_out_ >= 0 && now >= next_rearm_s_);
+  due = due || (m.mode == Mode::kStandUp && driver_health_.out_of_motor_mode >= 0 && now >= next_rearm_s_);
   if (!due) return false;
   next_rearm_s_ = now + (m.mode == Mode::kStandUp ? 0.02 : 0.5);
   drivers_.clear();  // a driver just asked back gets its periods to show torque again

@@ -111,7 +111,7 @@ class Controller {
 
   // Supervision and the operator.
   DriverMonitor drivers_;
-  int driver_out_ = -1;
+  DriverHealth driver_health_;
   double next_rearm_s_ = 0.0;
   SafetySupervisor supervisor_;
   OperatorRequests op_;

@@ -5,8 +5,12 @@
 // torque gives it away: it stays on the codec's zero step whatever it is asked. A joint whose
 // replies show no torque for `periods` in a row while the last command asked it for a clear
 // torque is reported out of motor mode. Joints moving faster than their velocity limit are not
-// judged (the torque–speed limit takes the torque away there too). Allocation-free after
-// construction.
+// judged (the torque–speed limit takes the torque away there too).
+//
+// It also judges each reading against the one before: a position that moved further than three
+// times the joint's velocity limit allows in the periods between (plus 0.05 rad for encoder
+// noise) is not a motion the actuator can make: a garbled or misrouted reply, a slipped encoder.
+// Allocation-free after construction.
 #pragma once
 
 #include <vector>
@@ -17,13 +21,18 @@
 
 namespace pronk::runtime {
 
+struct DriverHealth {
+  int out_of_motor_mode = -1;  // the first joint whose driver answers but does not act, or −1
+  int implausible = -1;        // the first joint whose reading jumped beyond what it can move, or −1
+};
+
 class DriverMonitor {
  public:
-  explicit DriverMonitor(const model::Robot& robot, int periods = 5);
+  // dt: the control period, s.
+  DriverMonitor(const model::Robot& robot, double dt, int periods = 5);
 
-  // sent: the commands of the period before (joint side); r: this period's readings. Returns the
-  // first joint judged out of motor mode, or −1.
-  int update(const std::vector<JointCommand>& sent, const JointReadings& r);
+  // sent: the commands of the period before (joint side); r: this period's readings.
+  DriverHealth update(const std::vector<JointCommand>& sent, const JointReadings& r);
   void clear();
 
  private:
@@ -32,6 +41,9 @@ class DriverMonitor {
   std::vector<double> asked_min_;  // |τ| asked above which a zero reply means rest mode, N·m
   std::vector<double> effort_, speed_;
   std::vector<int> count_;
+  double dt_;
+  std::vector<double> last_q_;  // the last reading of each joint
+  std::vector<int> since_;      // periods since it, −1 before the first
 };
 
 }  // namespace pronk::runtime

@@ -32,6 +32,9 @@ struct JointReadings {
 struct IoStats {
   std::uint64_t periods = 0, malformed_replies = 0, unknown_frames = 0, send_failures = 0;
   std::uint64_t foreign_commands = 0;  // since start
+  // More replies from a driver in one period than frames sent to it (a driver answers each
+  // frame), and of those, ones whose position disagrees with the first (two nodes on one id).
+  std::uint64_t duplicate_replies = 0, conflicting_replies = 0;
 };
 
 class HardwareInterface {

@@ -39,6 +39,9 @@ RobotIo::RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep
   r_.tau = Eigen::VectorXd::Zero(nj);
   r_.missed.assign(static_cast<std::size_t>(nj), 0);
   r_.answered.assign(static_cast<std::size_t>(nj), 0);
+  frames_to_.assign(static_cast<std::size_t>(nj), 0);
+  frames_asked_.assign(static_cast<std::size_t>(nj), 0);
+  replies_from_.assign(static_cast<std::size_t>(nj), 0);
 }
 
 void RobotIo::sendSpecial(can::mit::Special s) {
@@ -46,6 +49,7 @@ void RobotIo::sendSpecial(can::mit::Special s) {
     const auto id = static_cast<std::uint32_t>(robot_.config.motors[k].id);
     if (!buses_[motor_slot_[k]]->send(can::mit::specialFrame(s, id))) ++stats_.send_failures;
     ++sent_;
+    if (frames_to_[k] < 255) ++frames_to_[k];
   }
 }
 
@@ -66,11 +70,15 @@ void RobotIo::write(const std::vector<JointCommand>& commands) {
     }
     if (!buses_[motor_slot_[k]]->send(f)) ++stats_.send_failures;
     ++sent_;
+    if (frames_to_[k] < 255) ++frames_to_[k];
   }
   closePeriod();
 }
 
 void RobotIo::closePeriod() {
+  // What this period asked: replies are counted against it until the next period's frames go out.
+  frames_asked_.swap(frames_to_);
+  std::fill(frames_to_.begin(), frames_to_.end(), 0);
   if (lockstep_) {
     if (!buses_[imu_slot_]->send(can::sync::encode({period_, sent_}))) ++stats_.send_failures;
   }
@@ -111,7 +119,16 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
     ++stats_.malformed_replies;
     return;
   }
-  r_.q[k] = m.direction * (rep->p - m.zero_offset);
+  const double q = m.direction * (rep->p - m.zero_offset);
+  const auto kk = static_cast<std::size_t>(k);
+  if (replies_from_[kk] < 255) ++replies_from_[kk];
+  if (r_.answered[kk] && replies_from_[kk] > std::max<int>(1, frames_asked_[kk])) {
+    // More answers than questions: the first reply of the period stands.
+    ++stats_.duplicate_replies;
+    if (std::abs(q - r_.q[k]) > 0.05) ++stats_.conflicting_replies;
+    return;
+  }
+  r_.q[k] = q;
   r_.qd[k] = m.direction * rep->v;
   r_.tau[k] = m.direction * rep->t;
   r_.answered[static_cast<std::size_t>(k)] = 1;
@@ -119,6 +136,7 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
 
 bool RobotIo::read(std::int64_t deadline_ns) {
   std::fill(r_.answered.begin(), r_.answered.end(), 0);
+  std::fill(replies_from_.begin(), replies_from_.end(), 0);
   r_.imu_fresh = false;
   r_.foreign_commands = 0;
   r_.foreign_joint = -1;

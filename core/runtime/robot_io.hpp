@@ -58,6 +58,9 @@ class RobotIo final : public HardwareInterface {
   std::vector<pollfd> fds_;
   std::uint32_t period_ = 0;
   std::uint16_t sent_ = 0;
+  // Per joint: frames sent this period, frames the replies now coming in answer (the period
+  // before), replies taken this period.
+  std::vector<std::uint8_t> frames_to_, frames_asked_, replies_from_;
   JointReadings r_;
   IoStats stats_;
 };

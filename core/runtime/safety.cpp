@@ -79,6 +79,11 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "loop stalled past the drivers' watchdog");
       return mode_;
     }
+    // A reading no actuator can produce: what the joint really does is unknown.
+    if (in.implausible_joint >= 0) {
+      go(Mode::kDamping, in.time, "implausible joint reading", in.implausible_joint);
+      return mode_;
+    }
     if (in.driver_out_of_motor_mode >= 0 && (mode_ == Mode::kStand || mode_ == Mode::kLocomotion)) {
       go(Mode::kDamping, in.time, "driver out of motor mode", in.driver_out_of_motor_mode);
       return mode_;

@@ -10,9 +10,9 @@
 // limp), command frames to our motors that this controller did not send (another master on
 // the bus; a fault unless configured off); in STAND and LOCOMOTION, where the robot carries its
 // weight on its joints, a driver that has left motor mode (during a stand-up the controller
-// re-arms it instead). In LOCOMOTION, where the robot moves on the operator's word, a command
-// timeout stops the walk (back to STAND). Every transition carries its reason; the last ones are kept in a ring for
-// telemetry. Fixed-size throughout: a step allocates nothing.
+// re-arms it instead); a joint reading that jumped further than the joint can move. In LOCOMOTION, where the robot
+// moves on the operator's word, a command timeout stops the walk (back to STAND). Every transition carries its reason;
+// the last ones are kept in a ring for telemetry. Fixed-size throughout: a step allocates nothing.
 #pragma once
 
 #include <array>
@@ -50,6 +50,7 @@ struct SafetyInputs {
   bool shutdown = false;              // the controller is stopping: DAMPING, for good
   bool loop_stalled = false;          // this tick came later than the drivers' watchdog allows
   int driver_out_of_motor_mode = -1;  // a joint whose driver answers but no longer acts, or −1
+  int implausible_joint = -1;         // a joint whose reading jumped beyond what it can move, or −1
   int foreign_commands = 0;           // command frames to our motors this period that we did not send
   int foreign_joint = -1;             // the joint the last of them addressed
   bool request_stand = false;         // PASSIVE → STAND_UP, LOCOMOTION → STAND

@@ -22,7 +22,7 @@ SafetySupervisor::SafetySupervisor(const model::Robot& robot, const SafetyLimits
 }
 
 SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, const Eigen::Quaterniond& q_WB,
-                                      bool estimator_diverged, bool stand_up_done, int driver_out,
+                                      bool estimator_diverged, bool stand_up_done, const DriverHealth& drivers,
                                       OperatorRequests& op) {
   const Mode before = monitor_.mode();
   for (std::size_t k = 0; k < q_j_.size(); ++k) q_j_[k] = r.q[static_cast<Eigen::Index>(k)];
@@ -38,7 +38,8 @@ SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, cons
   in_.estop = op.estop;
   in_.shutdown = op.shutdown;
   in_.loop_stalled = last_tick_s_ >= 0 && now_s - last_tick_s_ > 0.8 * driver_watchdog_;
-  in_.driver_out_of_motor_mode = driver_out;
+  in_.driver_out_of_motor_mode = drivers.out_of_motor_mode;
+  in_.implausible_joint = drivers.implausible;
   in_.foreign_commands = r.foreign_commands;
   in_.foreign_joint = r.foreign_joint;
   last_tick_s_ = now_s;

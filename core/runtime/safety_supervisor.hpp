@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/model/robot_config.hpp"
+#include "core/runtime/driver_monitor.hpp"
 #include "core/runtime/hardware_interface.hpp"
 #include "core/runtime/safety.hpp"
 
@@ -33,9 +34,9 @@ class SafetySupervisor {
 
   // One step: now_s, the readings, the IMU orientation, whether the estimator diverged, whether
   // the stand-up is done, and the operator's requests (consumed: the flags are cleared).
-  // driver_out: a joint whose driver has left motor mode (DriverMonitor), or −1.
+  // drivers: what the DriverMonitor found this period.
   SupervisedMode step(double now_s, const JointReadings& r, const Eigen::Quaterniond& q_WB, bool estimator_diverged,
-                      bool stand_up_done, int driver_out, OperatorRequests& op);
+                      bool stand_up_done, const DriverHealth& drivers, OperatorRequests& op);
 
   const SafetyMonitor& monitor() const { return monitor_; }
 

@@ -54,5 +54,34 @@ TEST(BadCanFrames, OurOwnCommandsAreNotForeign) {
   EXPECT_EQ(io.stats().foreign_commands, 0u);
 }
 
+// Two nodes answering on one id (a wrongly set driver, a swapped node): more replies than the
+// frames sent, and their positions disagree. Counted; the first reply of the period stands.
+TEST(BadCanFrames, DuplicateAndConflictingRepliesAreCounted) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const std::string base = "udp:239.74.163.9:25500";
+  RobotIo io(robot, base, false);
+  const int j = robot.model.jointIndex("RF_HFE");
+  const model::MotorMapEntry& m = robot.config.motors[static_cast<std::size_t>(j)];
+  auto other = can::openBus(can::busSpec(base, m.bus));
+  std::vector<JointCommand> cmd(static_cast<std::size_t>(robot.model.nj));
+  io.write(cmd);  // one frame to each driver this period
+  const can::mit::ActuatorRanges& ranges = *can::mit::findActuator(m.model);
+  auto reply = [&](double p) {
+    can::CanFrame f;
+    can::mit::Reply r;
+    r.motor_id = static_cast<std::uint8_t>(m.id);
+    r.p = p;
+    can::mit::encodeReply(r, ranges, 0, f);
+    return f;
+  };
+  ASSERT_TRUE(other->send(reply(0.2)));
+  ASSERT_TRUE(other->send(reply(0.2)));  // a duplicate, agreeing
+  ASSERT_TRUE(other->send(reply(0.9)));  // a duplicate, disagreeing
+  io.read(can::monotonicNs() + 200000000);
+  EXPECT_EQ(io.stats().duplicate_replies, 2u);
+  EXPECT_EQ(io.stats().conflicting_replies, 1u);
+  EXPECT_NEAR(io.readings().q[j], m.direction * (0.2 - m.zero_offset), 1e-3);
+}
+
 }  // namespace
 }  // namespace pronk::runtime

@@ -318,5 +318,23 @@ TEST(Controller, PassiveReArmsTheDriversEveryHalfSecond) {
   EXPECT_LE(rig.hw.specials.size(), 3u);
 }
 
+// A reading that jumps further than the joint can move in a period (0.5 rad: a garbled or
+// misrouted reply, a slipped encoder) is a fault, naming the joint; normal motion is not.
+TEST(Controller, AnImplausibleJointReadingDampsTheRobot) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 300; ++k) {
+    rig.hw.r_.q[5] += 0.003;  // 3 rad/s: fast, but possible
+    rig.tick();
+  }
+  ASSERT_EQ(rig.mode(), Mode::kStand);
+  rig.hw.r_.q[7] += 0.5;
+  rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kDamping);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("implausible joint reading"));
+  EXPECT_EQ(rig.controller.safety().transition(0).detail, 7);
+}
+
 }  // namespace
 }  // namespace pronk::runtime
