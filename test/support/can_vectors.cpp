@@ -8,6 +8,7 @@
 #include "core/model/robot_config.hpp"
 #include "firmware_if/imu_protocol.hpp"
 #include "firmware_if/mit_protocol.hpp"
+#include "firmware_if/sync_protocol.hpp"
 
 using namespace pronk::can;
 
@@ -56,6 +57,12 @@ int main(int argc, char** argv) {
                   s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), s.q_WB.w(), s.omega_B.x(), s.omega_B.y(), s.omega_B.z(),
                   s.f_B.x(), s.f_B.y(), s.f_B.z(), k % 256);
     for (const CanFrame& fr : frames) print("imu", fr, v);
+    // Lockstep: SYNC and DONE of a period (the counter runs through the 32 bits).
+    const auto period = static_cast<std::uint32_t>(rng());
+    const auto sent = static_cast<std::uint16_t>(rng() & 0xffff);
+    std::snprintf(v, sizeof v, "\"period\": %u, \"frames\": %u", period, static_cast<unsigned>(sent));
+    print("sync", sync::encode({period, sent}), v);
+    print("done", sync::encodeDone(period), v);
   }
   return 0;
 }

@@ -40,6 +40,10 @@ for robot in ("a30", "m9"):
             for k in ("p_des", "v_des", "kp", "kd", "t_ff"):
                 sig = msg.get_signal_by_name(k)
                 check(abs(d[k] - v[k]) <= 0.5 * sig.scale + 1e-9, f"{robot} {msg.name}.{k}: {d[k]} vs {v[k]}")
+        elif v["kind"] in ("sync", "done"):
+            check(d["period"] == v["period"], f"{robot} {msg.name}.period: {d['period']} vs {v['period']}")
+            if v["kind"] == "sync":
+                check(d["frames"] == v["frames"], f"{robot} {msg.name}.frames")
         elif v["kind"] == "reply":
             mid = v["motor_id"]
             check(d["motor_id"] == mid, f"{robot} reply id")
