@@ -8,44 +8,21 @@ out: a reset from pronkctl is still taken. Runs inside test/support/in-netns.
 
 usage: test_lcm_processes.py <tools dir> <source dir> <build dir>
 """
-import ctypes
-import signal
+import os
 import struct
 import subprocess
 import sys
 import time
 
 tools, src, build = sys.argv[1:4]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from controller_pair import ControllerPair  # noqa: E402
+
 sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
-import lcm  # noqa: E402
-from pronk_lcm import command_t, controller_state_t, safety_event_t, sim_command_t  # noqa: E402
+from pronk_lcm import command_t, sim_command_t  # noqa: E402
 
 URL = "udpm://239.255.76.67:7684?ttl=0"
 BUS = "udp:239.74.163.2:24900"
-robot = f"{src}/config/robots/a30.yaml"
-events, states = [], []
-lc = lcm.LCM(URL)
-lc.subscribe("PRONK_SAFETY", lambda c, d: events.append(safety_event_t.decode(d)))
-lc.subscribe("PRONK_STATE", lambda c, d: states.append(controller_state_t.decode(d)))
-
-
-def die_with_this_test():
-    ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-
-
-def pump(seconds):
-    end = time.time() + seconds
-    while time.time() < end:
-        lc.handle_timeout(20)
-
-
-def wait_for(mode, seconds=30):
-    end = time.time() + seconds
-    while time.time() < end:
-        lc.handle_timeout(20)
-        if events and events[-1].to_mode == mode:
-            return events[-1]
-    raise AssertionError(f"no transition to {mode}; events: {[(e.to_mode, e.reason) for e in events]}")
 
 
 def command(**fields):
@@ -95,15 +72,11 @@ def rejected_sim_commands():
     return out
 
 
-emu = subprocess.Popen([f"{tools}/pronk-emulator", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
-                        "--idle-timeout", "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                       preexec_fn=die_with_this_test)
-assert "ready" in emu.stdout.readline()
-ctl = subprocess.Popen([f"{tools}/pronk-controller", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
-                        "--gaits", f"{src}/config/gaits.yaml", "--decimation", "50"], stdout=subprocess.PIPE,
-                       stderr=subprocess.PIPE, text=True, preexec_fn=die_with_this_test)
-assert "running" in ctl.stdout.readline()
+pair = ControllerPair(tools, src, build, URL, BUS, emulator_lcm=URL)
+lc, events, states, pump, wait_for = pair.lc, pair.events, pair.states, pair.pump, pair.wait_for
+ctl, emu = pair.ctl, pair.emu
 ctl_err = emu_err = ""
+out = ""
 try:
     pump(0.5)
     bad = bad_commands()
@@ -130,15 +103,12 @@ try:
     # was ever accepted again. pronkctl's reset (a sender of its own) brings the robot back.
     lc.publish("PRONK_COMMAND", command(estop=True, sequence=2**63 - 1))
     wait_for("E_STOP")
-    subprocess.run([f"{tools}/pronkctl", "--lcm", URL, "reset"], check=True, capture_output=True, timeout=30)
+    pair.pronkctl("reset")
     assert wait_for("PASSIVE").reason == "operator reset"
     print("ok:", [(e.to_mode, e.reason) for e in events])
 finally:
-    ctl.terminate()
-    out, ctl_err = ctl.communicate(timeout=60)
+    out, ctl_err, emu_err = pair.stop()
     print(out)
-    emu.terminate()
-    _, emu_err = emu.communicate(timeout=60)
     print(ctl_err, emu_err, file=sys.stderr)
 assert ctl.returncode == 0, ctl.returncode
 assert emu.returncode == 0, emu.returncode

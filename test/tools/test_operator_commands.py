@@ -6,58 +6,22 @@ commands are rejected and counted, out-of-range ones clamped. Runs inside test/s
 
 usage: test_operator_commands.py <tools dir> <source dir> <build dir>
 """
-import ctypes
-import signal
-import subprocess
+import os
 import sys
 import time
 
 tools, src, build = sys.argv[1:4]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from controller_pair import ControllerPair  # noqa: E402
+
 sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
-import lcm  # noqa: E402
-from pronk_lcm import command_t, controller_state_t, safety_event_t  # noqa: E402
+from pronk_lcm import command_t  # noqa: E402
 
 URL = "udpm://239.255.76.67:7683?ttl=0"
 BUS = "udp:239.74.163.2:23900"
-robot = f"{src}/config/robots/a30.yaml"
-events, states = [], []
-lc = lcm.LCM(URL)
-lc.subscribe("PRONK_SAFETY", lambda c, d: events.append(safety_event_t.decode(d)))
-lc.subscribe("PRONK_STATE", lambda c, d: states.append(controller_state_t.decode(d)))
-
-
-def die_with_this_test():
-    """In the child: SIGKILL when this script dies (a ctest timeout), so nothing is left running."""
-    ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-
-
-emu = subprocess.Popen([f"{tools}/pronk-emulator", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", "none",
-                        "--idle-timeout", "30"], stdout=subprocess.PIPE, text=True,
-                       preexec_fn=die_with_this_test)
-assert "ready" in emu.stdout.readline()
-ctl = subprocess.Popen([f"{tools}/pronk-controller", robot, "--bus", BUS, "--clock", "lockstep", "--lcm", URL,
-                        "--gaits", f"{src}/config/gaits.yaml", "--decimation", "50"], stdout=subprocess.PIPE, text=True,
-                       preexec_fn=die_with_this_test)
-assert "running" in ctl.stdout.readline()
-
-
-def pump(seconds):
-    end = time.time() + seconds
-    while time.time() < end:
-        lc.handle_timeout(20)
-
-
-def wait_for(mode, seconds=30):
-    end = time.time() + seconds
-    while time.time() < end:
-        lc.handle_timeout(20)
-        if events and events[-1].to_mode == mode:
-            return events[-1]
-    raise AssertionError(f"no transition to {mode}; events: {[(e.to_mode, e.reason) for e in events]}")
-
-
-def pronkctl(*args):
-    subprocess.run([f"{tools}/pronkctl", "--lcm", URL, *args], check=True, capture_output=True, timeout=30)
+pair = ControllerPair(tools, src, build, URL, BUS)
+lc, events, states, pump, wait_for, pronkctl = pair.lc, pair.events, pair.states, pair.pump, pair.wait_for, pair.pronkctl
+ctl = pair.ctl
 
 
 def send(**fields):
@@ -100,9 +64,5 @@ try:
     assert states[-1].commands_clamped - after.commands_clamped == 1
     print("ok:", [(e.to_mode, e.reason) for e in events])
 finally:
-    ctl.terminate()
-    out = ctl.communicate(timeout=60)[0]
-    print(out)
-    emu.terminate()
-    emu.communicate(timeout=60)
+    print(pair.stop()[0])
 assert ctl.returncode == 0, ctl.returncode
