@@ -40,7 +40,6 @@ class LcmInbox {
   void receive(const void* data, std::size_t size, OnMessage&& on_message) noexcept;
 
   const ChannelCounters& counters() const { return counters_; }
-  const std::string& channel() const { return channel_; }
 
   // Monotonic seconds between two log lines of this inbox (tests shorten it).
   double log_interval = 1.0;

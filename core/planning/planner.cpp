@@ -221,13 +221,12 @@ double Planner::groundStage(const PlannerInput& in, const Plan* previous, Plan& 
 
 // The command within what the legs reach (the velocity foothold lands half a stance ahead), and
 // the CoM height asked for, within the legs' reach and above half the nominal height.
-Planner::MotionCommand Planner::commandStage(const PlannerInput& in, Plan& out) const {
+Planner::MotionCommand Planner::commandStage(const PlannerInput& in, const FootholdProblem& fp, Plan& out) const {
   const Gait& gait = *in.gait;
   MotionCommand c;
   c.height = in.height > 0 ? std::clamp(in.height, 0.5 * nominal_height_,
                                         nominal_height_ + std::max(0.0, reach_length_ - hip_height_))
                            : nominal_height_;
-  const FootholdProblem fp = footholdProblem();
   double v_max = 0.0;
   bool any_swing = false;
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -440,8 +439,8 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.yaw0 = in.yaw;
   const Horizon horizon = contactStage(in, out);
   const double ground = groundStage(in, previous, out);
-  const MotionCommand command = commandStage(in, out);
   FootholdProblem fp = footholdProblem();
+  const MotionCommand command = commandStage(in, fp, out);
   const LegTimes times = footholdStage(in, previous, horizon, command, fp, out);
   swingStage(in, previous, times, out);
   supportStage(in, command, times, fp, out, phase_feet_);

@@ -163,7 +163,7 @@ class Planner {
   bool acceptsInput(const PlannerInput& in) const;
   Horizon contactStage(const PlannerInput& in, Plan& out) const;
   double groundStage(const PlannerInput& in, const Plan* previous, Plan& out) const;
-  MotionCommand commandStage(const PlannerInput& in, Plan& out) const;
+  MotionCommand commandStage(const PlannerInput& in, const FootholdProblem& fp, Plan& out) const;
   LegTimes footholdStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const MotionCommand& c,
                          FootholdProblem& fp, Plan& out);
   void swingStage(const PlannerInput& in, const Plan* previous, const LegTimes& lt, Plan& out) const;

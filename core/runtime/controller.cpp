@@ -19,7 +19,6 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
                        const planning::GaitLibrary* gaits, planning::PlanSource* planner)
     : robot_(robot),
       io_(io),
-      opt_(options),
       gaits_(gaits),
       dt_(1.0 / options.rate),
       kp_up_(standUpKp(robot, options)),

@@ -79,7 +79,6 @@ class Controller {
   const TickRecord& record() const { return rec_; }
   const SafetyMonitor& safety() const { return supervisor_.monitor(); }
   const estimation::StateEstimator& estimator() const { return est_; }
-  const RobotState& state() const { return state_; }
   const HardwareInterface& io() const { return io_; }
 
  private:
@@ -95,7 +94,6 @@ class Controller {
 
   const model::Robot& robot_;
   HardwareInterface& io_;
-  ControllerOptions opt_;
   const planning::GaitLibrary* gaits_;
   double dt_;
   double kp_up_, kd_up_, kd_damp_;

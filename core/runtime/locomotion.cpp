@@ -84,10 +84,10 @@ LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOption
       dt_(dt),
       planner_(gaits != nullptr ? planner : nullptr),
       body_(body),
+      p_BC_(planning::nominalComOffset(robot)),
       scheduler_(gaits),
       shaper_(options, dt),
-      tracker_(robot, planning::nominalComOffset(robot), options.load_ramp, options.plan_max_age, dt),
-      p_BC_(planning::nominalComOffset(robot)),
+      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt),
       knot_q_(Eigen::VectorXd::Zero(robot.model.nj)),
       knot_q_next_(Eigen::VectorXd::Zero(robot.model.nj)) {}
 

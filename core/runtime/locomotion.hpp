@@ -110,10 +110,10 @@ class LocomotionMode {
   double dt_;
   planning::PlanSource* planner_;
   BodyTracking& body_;
+  Eigen::Vector3d p_BC_;  // the CoM in the base frame at the nominal stance (the planner's too)
   GaitScheduler scheduler_;
   CommandShaper shaper_;
   planning::PlanTracker tracker_;
-  Eigen::Vector3d p_BC_;
   bool walking_ = false;
   double next_submit_s_ = 0.0, plan_age_ = -1.0;
   Eigen::VectorXd knot_q_, knot_q_next_;  // the plan's joint targets now and a period later

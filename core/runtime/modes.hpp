@@ -79,7 +79,6 @@ class BodyTracking {
   wbc::QpStatus track(const RobotState& s, std::vector<JointCommand>& cmd);
   wbc::WbcReference& reference() { return ref_; }
   const wbc::WbcReference& reference() const { return ref_; }
-  const wbc::WholeBodyController& wbc() const { return wbc_; }
   int lastStatus() const { return status_; }  // −1 before the first track of a tick
   void clearStatus() { status_ = -1; }
 

@@ -19,20 +19,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from controller_pair import ControllerPair  # noqa: E402
 
 sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
-from pronk_lcm import command_t, sim_command_t  # noqa: E402
+from pronk_lcm import sim_command_t  # noqa: E402
 
 URL = "udpm://239.255.76.67:7684?ttl=0"
 BUS = "udp:239.74.163.2:24900"
-
-
-def command(**fields):
-    m = command_t()
-    m.utime = int(time.time() * 1e6)
-    m.sequence = m.utime
-    m.gait = ""
-    for k, v in fields.items():
-        setattr(m, k, v)
-    return m.encode()
 
 
 def with_string_length(data, at, n):
@@ -74,7 +64,7 @@ def rejected_sim_commands():
 
 pair = ControllerPair(tools, src, build, URL, BUS, emulator_lcm=URL)
 lc, events, states, pump, wait_for = pair.lc, pair.events, pair.states, pair.pump, pair.wait_for
-ctl, emu = pair.ctl, pair.emu
+ctl, emu, command = pair.ctl, pair.emu, pair.command
 ctl_err = emu_err = ""
 out = ""
 try:

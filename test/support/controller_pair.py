@@ -17,7 +17,8 @@ class ControllerPair:
     def __init__(self, tools, src, build, url, bus, emulator_lcm=None, robot="a30"):
         sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
         import lcm
-        from pronk_lcm import controller_state_t, safety_event_t
+        from pronk_lcm import command_t, controller_state_t, safety_event_t
+        self.command_t = command_t
         self.tools, self.url = tools, url
         self.events, self.states = [], []
         self.lc = lcm.LCM(url)
@@ -49,6 +50,16 @@ class ControllerPair:
 
     def transitions(self):
         return [(e.to_mode, e.reason) for e in self.events]
+
+    def command(self, **fields):
+        """A fresh command_t (now, sequence from the clock, no gait) with `fields` set, encoded."""
+        m = self.command_t()
+        m.utime = int(time.time() * 1e6)
+        m.sequence = m.utime
+        m.gait = ""
+        for k, v in fields.items():
+            setattr(m, k, v)
+        return m.encode()
 
     def pronkctl(self, *args):
         subprocess.run([f"{self.tools}/pronkctl", "--lcm", self.url, *args], check=True, capture_output=True,

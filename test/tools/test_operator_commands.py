@@ -14,9 +14,6 @@ tools, src, build = sys.argv[1:4]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from controller_pair import ControllerPair  # noqa: E402
 
-sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
-from pronk_lcm import command_t  # noqa: E402
-
 URL = "udpm://239.255.76.67:7683?ttl=0"
 BUS = "udp:239.74.163.2:23900"
 pair = ControllerPair(tools, src, build, URL, BUS)
@@ -25,14 +22,7 @@ ctl = pair.ctl
 
 
 def send(**fields):
-    m = command_t()
-    m.utime = int(time.time() * 1e6)
-    m.sequence = m.utime
-    m.gait = ""
-    for k, v in fields.items():
-        setattr(m, k, v)
-    lc.publish("PRONK_COMMAND", m.encode())
-
+    lc.publish("PRONK_COMMAND", pair.command(**fields))
 
 try:
     pump(0.5)
