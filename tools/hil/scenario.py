@@ -9,7 +9,6 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIOS = os.path.join(ROOT, "config", "scenarios")
 MOTION_KEYS = {"vx", "vy", "yaw_rate", "height", "gait"}
-COMMAND_KEYS = {"at", "mode"} | MOTION_KEYS
 MODES = {"keep": 0, "stand": 1, "walk": 2, "reset": 3}
 
 
