@@ -24,15 +24,34 @@ struct Range {
   double max;
 };
 
-// The per-model ranges both sides must agree on.
+// The per-model ranges both sides must agree on, in the units of the joint the actuator drives.
+// A driver's firmware scales every field over its own ranges at its output shaft; an actuator
+// behind a further transmission of ratio r (driver output turns per joint turn) sees
+//   p, v: driver / r      t: driver · r      kp, kd: driver · r²
+// because the driver's τ_d = kp_d · r · Δq acts on the joint as r · τ_d. The same bits then mean
+// the same physical command on both sides of the transmission.
 struct ActuatorRanges {
   std::string_view model;
-  Range p;   // rad
-  Range v;   // rad/s
-  Range kp;  // N·m/rad
-  Range kd;  // N·m·s/rad
-  Range t;   // N·m
+  Range p;                  // rad
+  Range v;                  // rad/s
+  Range kp;                 // N·m/rad
+  Range kd;                 // N·m·s/rad
+  Range t;                  // N·m
+  std::string_view driver;  // the firmware's table these are derived from (the model itself if r = 1)
+  double ratio = 1.0;       // r: driver output turns per joint turn
 };
+
+// The joint-side ranges of `driver` behind a transmission of ratio r.
+constexpr ActuatorRanges behindTransmission(const ActuatorRanges& driver, std::string_view model, double r) {
+  return {model,
+          {driver.p.min / r, driver.p.max / r},
+          {driver.v.min / r, driver.v.max / r},
+          {driver.kp.min * r * r, driver.kp.max * r * r},
+          {driver.kd.min * r * r, driver.kd.max * r * r},
+          {driver.t.min * r, driver.t.max * r},
+          driver.model,
+          r};
+}
 
 // nullptr for an unknown model. Known: mini-cheetah, mini-cheetah-knee, ak80-9, ak70-10, pronk-d40.
 const ActuatorRanges* findActuator(std::string_view model);

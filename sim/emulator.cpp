@@ -102,7 +102,9 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
     s.joint = m.joint_names[k];
     s.bus = e.bus;
     s.id = static_cast<std::uint32_t>(e.id);
-    s.ranges = can::mit::findActuator(e.model);
+    const can::mit::ActuatorRanges* joint_side = can::mit::findActuator(e.model);
+    s.ranges = can::mit::findActuator(joint_side->driver);
+    s.ratio = joint_side->ratio;
     s.direction = e.direction;
     s.zero_offset = e.zero_offset;
     s.torque_limit = m.limits[k].effort;

@@ -7,6 +7,9 @@
 // from the motor's current, so a driver in rest mode answers with zero torque whatever it is
 // asked; enter motor mode acts only from rest; the watchdog zeroes the commands but stays in
 // motor mode, so the next command acts again.
+// The driver works at its own output shaft with its firmware's ranges; a transmission of ratio r
+// (a belt to the knee) sits between it and the joint: θ = r · joint angle, joint torque = r · τ.
+// So the emulator checks the controller's joint-side tables rather than sharing them.
 #pragma once
 
 #include <cstdint>
@@ -22,9 +25,10 @@ struct DriverSpec {
   std::string joint;
   int bus = 0;
   std::uint32_t id = 1;
-  const can::mit::ActuatorRanges* ranges = nullptr;
+  const can::mit::ActuatorRanges* ranges = nullptr;  // the firmware's, at the driver's output
+  double ratio = 1.0;                                // r: driver output turns per joint turn
   int direction = 1;
-  double zero_offset = 0.0;   // motor angle = direction · joint angle + zero_offset
+  double zero_offset = 0.0;   // actuator angle = direction · joint angle + zero_offset (joint side); θ = r · that
   double torque_limit = 0.0;  // N·m, the joint's effort limit
   double speed_limit = 0.0;   // rad/s, the joint's velocity limit: full torque up to here
 };

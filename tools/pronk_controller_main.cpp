@@ -167,7 +167,8 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     std::printf(
         "pronk-controller: %lld periods, %lld deadline misses; compute p50 %.0f p99 %.0f max %.0f µs; wake jitter p50 "
         "%.0f p99 %.0f max %.0f µs; resident %ld KiB at start, %ld KiB at exit; %llu safety transitions (last: %s, "
-        "%s); commands %llu accepted, %llu rejected, %llu clamped, %llu undecodable; telemetry dropped %llu\n",
+        "%s); commands %llu accepted, %llu rejected, %llu clamped, %llu undecodable; command frames clamped %llu; "
+        "telemetry dropped %llu\n",
         static_cast<long long>(timing.periods), static_cast<long long>(timing.deadline_misses), timing.compute.pct(0.5),
         timing.compute.pct(0.99), timing.compute.max_us, timing.jitter.pct(0.5), timing.jitter.pct(0.99),
         timing.jitter.max_us, rss_start, rss_end, static_cast<unsigned long long>(controller.safety().transitions()),
@@ -176,6 +177,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
         static_cast<unsigned long long>(telemetry.validator().rejectedTotal()),
         static_cast<unsigned long long>(telemetry.validator().clamped()),
         static_cast<unsigned long long>(telemetry.commandCounters().undecodable),
+        static_cast<unsigned long long>(io.stats().clamped_commands),
         static_cast<unsigned long long>(telemetry.dropped()));
     return 0;
   } catch (const std::exception& e) {

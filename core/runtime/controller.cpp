@@ -2,17 +2,60 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "core/model/algorithms.hpp"
 
 namespace pronk::runtime {
+
+namespace {
+
+// The largest gain (kp or kd) that every joint's actuator can take.
+double commonCeiling(const model::Robot& robot, can::mit::Range can::mit::ActuatorRanges::*gain) {
+  double c = 1e9;
+  for (const model::MotorMapEntry& m : robot.config.motors)
+    c = std::min(c, (can::mit::findActuator(m.model)->*gain).max);
+  return c;
+}
+
+// A gain the encoder would clamp is a configuration error: the controller never asks a driver for
+// more than its table can carry, so what it asks is what the joint gets.
+void requireWithin(const model::Robot& robot, int k, double kp, double kd, const char* what) {
+  const can::mit::ActuatorRanges& a = *can::mit::findActuator(robot.config.motors[static_cast<std::size_t>(k)].model);
+  if (kp >= a.kp.min && kp <= a.kp.max && kd >= a.kd.min && kd <= a.kd.max) return;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s (kp %g, kd %g) is beyond %s's actuator %s (kp %g..%g, kd %g..%g)", what, kp, kd,
+                robot.model.joint_names[static_cast<std::size_t>(k)].c_str(), std::string(a.model).c_str(), a.kp.min,
+                a.kp.max, a.kd.min, a.kd.max);
+  throw std::invalid_argument(buf);
+}
+
+}  // namespace
 
 double Controller::standUpKp(const model::Robot& robot, const ControllerOptions& o) {
   if (o.stand_up_kp > 0) return o.stand_up_kp;
   double effort = 1e9;
   for (int k = 0; k < robot.model.nj; ++k) effort = std::min(effort, robot.config.joint_limits[k].effort);
   if (!std::isfinite(effort)) effort = 30.0;
-  return effort / 3.0 / 0.1;  // a third of the weakest joint's torque per 0.1 rad
+  // A third of the weakest joint's torque per 0.1 rad, within every actuator's range.
+  return std::min(effort / 3.0 / 0.1, commonCeiling(robot, &can::mit::ActuatorRanges::kp));
+}
+
+double Controller::derivedKd(const model::Robot& robot, double wanted) {
+  return std::min(wanted, commonCeiling(robot, &can::mit::ActuatorRanges::kd));
+}
+
+void Controller::checkGains(const model::Robot& robot, const ControllerOptions& o) const {
+  for (int k = 0; k < robot.model.nj; ++k) {
+    const double effort = robot.config.joint_limits[static_cast<std::size_t>(k)].effort;
+    requireWithin(robot, k, kp_up_, kd_up_, "the stand-up and hold gains");
+    requireWithin(robot, k, 0.0, kd_damp_, "the damping gain");
+    requireWithin(robot, k, o.locomotion.swing_joint_kp * effort, o.locomotion.swing_joint_kd * effort,
+                  "the swing legs' joint gains");
+    requireWithin(robot, k, o.wbc.joint_kp, o.wbc.joint_kd, "the whole-body controller's joint gains");
+  }
 }
 
 Controller::Controller(const model::Robot& robot, HardwareInterface& io, const ControllerOptions& options,
@@ -22,8 +65,8 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       gaits_(gaits),
       dt_(1.0 / options.rate),
       kp_up_(standUpKp(robot, options)),
-      kd_up_(options.stand_up_kd > 0 ? options.stand_up_kd : kp_up_ / 40.0),
-      kd_damp_(options.damping_kd > 0 ? options.damping_kd : kp_up_ / 10.0),
+      kd_up_(options.stand_up_kd > 0 ? options.stand_up_kd : derivedKd(robot, kp_up_ / 40.0)),
+      kd_damp_(options.damping_kd > 0 ? options.damping_kd : derivedKd(robot, kp_up_ / 10.0)),
       contacts_(robot, options.contact_force),
       est_(robot, options.noise),
       data_(robot.model),
@@ -36,6 +79,7 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       stand_up_(robot, options.stand_up_time, kp_up_, kd_up_),
       stand_(robot, body_),
       locomotion_(robot, options.locomotion, dt_, gaits, planner, body_) {
+  checkGains(robot, options);
   const int nj = robot.model.nj;
   cmd_.resize(static_cast<std::size_t>(nj));
   ein_.q_j = Eigen::VectorXd::Zero(nj);

@@ -45,10 +45,14 @@ namespace pronk::runtime {
 struct ControllerOptions {
   double rate = 1000.0;        // Hz, 400..1000
   double stand_up_time = 2.0;  // s, lying to the nominal stance
-  double stand_up_kp = 0.0;    // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
-  double stand_up_kd = 0.0;    // N·m·s/rad; 0 = kp / 40
+  // Gains are asked of every joint's driver: a default is capped at what every actuator can take;
+  // an explicit gain, or one of the gains below, beyond some actuator's range is refused at
+  // construction (std::invalid_argument naming the joint).
+  double stand_up_kp = 0.0;  // N·m/rad; 0 = a third of the weakest joint's torque per 0.1 rad
+  double stand_up_kd = 0.0;  // N·m·s/rad; 0 = kp / 40
   // N·m·s/rad in DAMPING / E_STOP; 0 = kp / 10, so the robot sinks slowly: after an IMU loss
-  // mid-trot the a30's joints reach their hard stops at 1.1–1.2 rad/s (at kp / 20: 1.25–1.5).
+  // mid-trot the a30's joints reach their hard stops at 1.1–1.2 rad/s. (On both robots kp / 10
+  // is beyond the drivers' kd range, so the default is that range's top: 10 on the a30, 5 on the m9.)
   double damping_kd = 0.0;
   double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
   double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
@@ -91,6 +95,8 @@ class Controller {
   void recordTick(Mode mode);
 
   static double standUpKp(const model::Robot& robot, const ControllerOptions& o);
+  static double derivedKd(const model::Robot& robot, double wanted);
+  void checkGains(const model::Robot& robot, const ControllerOptions& o) const;
 
   const model::Robot& robot_;
   HardwareInterface& io_;

@@ -35,6 +35,11 @@ struct IoStats {
   // More replies from a driver in one period than frames sent to it (a driver answers each
   // frame), and of those, ones whose position disagrees with the first (two nodes on one id).
   std::uint64_t duplicate_replies = 0, conflicting_replies = 0;
+  // Command frames with a field outside the actuator's range, sent clamped to it (the controller
+  // keeps its gains inside every range, so these are targets, rates or torques), and the joint
+  // of the last one (−1: none yet).
+  std::uint64_t clamped_commands = 0;
+  int clamped_joint = -1;
 };
 
 class HardwareInterface {

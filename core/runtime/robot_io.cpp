@@ -61,8 +61,12 @@ void RobotIo::write(const std::vector<JointCommand>& commands) {
     const can::mit::Command mc{m.direction * c.q_des + m.zero_offset, m.direction * c.qd_des, c.kp, c.kd,
                                m.direction * c.tau_ff};
     can::CanFrame f;
-    if (can::mit::encodeCommand(mc, *range_[k], static_cast<std::uint32_t>(m.id), f) ==
-        can::mit::EncodeStatus::kRefusedNonFinite) {
+    const can::mit::EncodeStatus status = can::mit::encodeCommand(mc, *range_[k], static_cast<std::uint32_t>(m.id), f);
+    if (status == can::mit::EncodeStatus::kClamped) {
+      ++stats_.clamped_commands;
+      stats_.clamped_joint = static_cast<int>(k);
+    }
+    if (status == can::mit::EncodeStatus::kRefusedNonFinite) {
       // Never send garbage: a zero-torque, damping-only frame instead.
       can::mit::encodeCommand({0.0, 0.0, 0.0, c.kd > 0 ? c.kd : 1.0, 0.0}, *range_[k], static_cast<std::uint32_t>(m.id),
                               f);

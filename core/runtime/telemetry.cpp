@@ -116,6 +116,8 @@ void Telemetry::publish(const TelemetryItem& it) {
   s.foreign_commands = static_cast<std::int64_t>(it.io.foreign_commands);
   s.duplicate_replies = static_cast<std::int64_t>(it.io.duplicate_replies);
   s.conflicting_replies = static_cast<std::int64_t>(it.io.conflicting_replies);
+  s.frames_clamped = static_cast<std::int64_t>(it.io.clamped_commands);
+  s.frames_clamped_joint = it.io.clamped_joint;
   s.telemetry_dropped = static_cast<std::int64_t>(ring_.dropped());
   s.commands_accepted = static_cast<std::int64_t>(commands_.validator().accepted());
   s.commands_rejected = static_cast<std::int64_t>(commands_.validator().rejectedTotal());

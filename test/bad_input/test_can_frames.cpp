@@ -83,5 +83,23 @@ TEST(BadCanFrames, DuplicateAndConflictingRepliesAreCounted) {
   EXPECT_NEAR(io.readings().q[j], m.direction * (0.2 - m.zero_offset), 1e-3);
 }
 
+// A command beyond what the actuator's fields can carry goes out clamped to the range (the
+// firmware would read the top of the scale anyway) and is counted with its joint, not sent
+// silently.
+TEST(BadCanFrames, CommandsBeyondTheActuatorRangeAreCountedClamped) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  RobotIo io(robot, "udp:239.74.163.9:25700", false);
+  std::vector<JointCommand> cmd(static_cast<std::size_t>(robot.model.nj));
+  io.write(cmd);
+  EXPECT_EQ(io.stats().clamped_commands, 0u);
+  EXPECT_EQ(io.stats().clamped_joint, -1);
+  const int j = robot.model.jointIndex("RH_HFE");
+  cmd[static_cast<std::size_t>(j)].tau_ff = 75.0;  // pronk-d40 carries ±60 N·m
+  io.write(cmd);
+  io.write(cmd);
+  EXPECT_EQ(io.stats().clamped_commands, 2u);
+  EXPECT_EQ(io.stats().clamped_joint, j);
+}
+
 }  // namespace
 }  // namespace pronk::runtime

@@ -336,5 +336,57 @@ TEST(Controller, AnImplausibleJointReadingDampsTheRobot) {
   EXPECT_EQ(rig.controller.safety().transition(0).detail, 7);
 }
 
+// What the controller asks of a driver, the driver can take: every gain it writes, in every mode,
+// is inside the joint's actuator range (the encoder would clamp it silently otherwise; the
+// damping gain used to be 13.3 against the a30's 0..10 and 5.7 against the m9's 0..5), and an
+// explicit gain beyond a range is refused at construction, naming the joint.
+TEST(Controller, NeverAsksAGainItsActuatorsCannotTake) {
+  for (const char* name : {"a30", "m9"}) {
+    Rig rig(name);
+    double kd_max_seen = 0.0;
+    auto check = [&] {
+      for (std::size_t k = 0; k < rig.hw.commands.size(); ++k) {
+        const can::mit::ActuatorRanges& a = *can::mit::findActuator(rig.robot.config.motors[k].model);
+        const JointCommand& c = rig.hw.commands[k];
+        ASSERT_TRUE(c.kp >= a.kp.min && c.kp <= a.kp.max) << name << " joint " << k << " kp " << c.kp;
+        ASSERT_TRUE(c.kd >= a.kd.min && c.kd <= a.kd.max) << name << " joint " << k << " kd " << c.kd;
+        kd_max_seen = std::max(kd_max_seen, c.kd);
+      }
+    };
+    rig.tick();
+    rig.command(CommandMode::kStand);
+    for (int k = 0; k < 400; ++k) {
+      rig.tick();
+      check();
+    }
+    EXPECT_EQ(rig.mode(), Mode::kStand) << name;
+    OperatorCommand stop;
+    stop.estop = true;
+    rig.controller.command(stop, rig.now);
+    for (int k = 0; k < 20; ++k) {
+      rig.tick();
+      check();
+    }
+    EXPECT_EQ(rig.mode(), Mode::kEStop) << name;
+    // Damping at the top of the tightest range: the default's kp / 10 lies beyond it.
+    EXPECT_DOUBLE_EQ(rig.hw.commands[0].kd, std::string(name) == "a30" ? 10.0 : 5.0) << name;
+  }
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  FakeHardware hw(robot);
+  ControllerOptions o = Rig::options();
+  o.damping_kd = 20.0;
+  try {
+    Controller c(robot, hw, o);
+    ADD_FAILURE() << "a damping gain of 20 against a kd range of 0..10 was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the damping gain (kp 0, kd 20) is beyond LF_HAA's actuator pronk-d40"),
+              std::string::npos)
+        << e.what();
+  }
+  o = Rig::options();
+  o.locomotion.swing_joint_kp = 20.0;  // 800 N·m/rad on a 40 N·m joint
+  EXPECT_THROW(Controller(robot, hw, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace pronk::runtime

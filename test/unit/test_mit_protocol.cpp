@@ -178,5 +178,50 @@ TEST(MitTable, ModelsOfBothRobotsAndCommonDrivers) {
   EXPECT_DOUBLE_EQ(findActuator("ak80-9")->v.max, 50.0);
 }
 
+// The knee as the hardware runs it. Katz's firmware decodes a frame over its own ranges at the
+// driver's output (written out here from its source, not taken from our table), and the belt
+// turns that into the joint as Cheetah-Software converts it (knee_side_sign 0.6429: the driver
+// angle is the joint's / 0.6429, the joint torque the driver's / 0.6429). A joint-side command
+// through the mini-cheetah-knee table must give the joint exactly the impedance it asked for.
+TEST(MitTable, KneeJointSeesTheCommandedImpedance) {
+  const ActuatorRanges katz{"katz", {-12.5, 12.5}, {-65.0, 65.0}, {0.0, 500.0}, {0.0, 5.0}, {-18.0, 18.0}, "katz"};
+  const double side = 0.6429;
+  const ActuatorRanges& knee = *findActuator("mini-cheetah-knee");
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-2.4, -0.2), rate(-10.0, 10.0), kp(0.0, 600.0), kd(0.0, 6.0),
+      tff(-20.0, 20.0);
+  for (int n = 0; n < 200; ++n) {
+    const Command c{angle(rng), rate(rng), kp(rng), kd(rng), tff(rng)};
+    const double q = angle(rng), qd = rate(rng);
+    CanFrame f;
+    ASSERT_EQ(encodeCommand(c, knee, 3, f), EncodeStatus::kOk);
+    const Command d = *decodeCommand(f, katz);  // what the driver understood
+    const double tau_driver = d.kp * (d.p_des - q / side) + d.kd * (d.v_des - qd / side) + d.t_ff;
+    const double tau_joint = tau_driver / side;
+    const double asked = c.kp * (c.p_des - q) + c.kd * (c.v_des - qd) + c.t_ff;
+    // Quantization: half a step of each field, through the law.
+    const double tol = halfStep(knee.kp, 12) * std::abs(c.p_des - q) + halfStep(knee.kd, 12) * std::abs(c.v_des - qd) +
+                       c.kp * halfStep(knee.p, 16) + c.kd * halfStep(knee.v, 12) + halfStep(knee.t, 12) + 1e-3;
+    EXPECT_NEAR(tau_joint, asked, tol) << "kp " << c.kp << " kd " << c.kd;
+  }
+  // The table says where it comes from.
+  EXPECT_EQ(knee.driver, "mini-cheetah");
+  EXPECT_NEAR(knee.ratio, 1.0 / side, 1e-12);
+}
+
+// Every entry names a firmware table and is that table behind its transmission.
+TEST(MitTable, EveryEntryIsItsDriversBehindItsRatio) {
+  for (const ActuatorRanges& a : actuatorTable()) {
+    const ActuatorRanges* d = findActuator(a.driver);
+    ASSERT_NE(d, nullptr) << a.model;
+    EXPECT_EQ(d->ratio, 1.0) << a.model;
+    const ActuatorRanges b = behindTransmission(*d, a.model, a.ratio);
+    for (auto [x, y] : {std::pair{a.p, b.p}, {a.v, b.v}, {a.kp, b.kp}, {a.kd, b.kd}, {a.t, b.t}}) {
+      EXPECT_DOUBLE_EQ(x.min, y.min) << a.model;
+      EXPECT_DOUBLE_EQ(x.max, y.max) << a.model;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pronk::can::mit

@@ -163,5 +163,33 @@ TEST(VirtualDriver, SilentAndGarbageFaults) {
             std::vector<std::uint8_t>(b.data.begin(), b.data.end()));
 }
 
+// A driver behind a transmission (the knee's belt): the emulator decodes with the firmware's
+// table at the driver and applies the ratio itself, so a command through the controller's
+// joint-side table lands on the joint as the impedance it asked for.
+TEST(VirtualDriver, BehindABeltTheJointGetsTheJointSideImpedance) {
+  const mit::ActuatorRanges& knee = *mit::findActuator("mini-cheetah-knee");
+  DriverSpec s = spec();
+  s.ranges = mit::findActuator(knee.driver);
+  s.ratio = knee.ratio;
+  s.torque_limit = 26.0;
+  s.speed_limit = 25.8;
+  DriverModel m;
+  m.coulomb_friction = 0.0;
+  m.viscous_friction = 0.0;
+  VirtualMotorDriver d(s, m);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  CanFrame f;
+  ASSERT_EQ(mit::encodeCommand({-1.0, 0.0, 40.0, 0.8, 1.5}, knee, 5, f), mit::EncodeStatus::kOk);
+  d.onFrame(f, 0.0);
+  // 40 N·m/rad × 0.1 rad − 0.8 N·m·s/rad × 0.5 rad/s + 1.5 N·m.
+  EXPECT_NEAR(d.jointTorque(-1.1, 0.5, 0.001), 4.0 - 0.4 + 1.5, 0.05);
+  // Its reply reads back the joint's state through the same table.
+  const auto r = mit::decodeReply(d.reply(-1.1, 0.5), knee);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->p, -1.1, 1e-3);
+  EXPECT_NEAR(r->v, 0.5, 0.02);
+  EXPECT_NEAR(r->t, (4.0 - 0.4 + 1.5), 0.06);
+}
+
 }  // namespace
 }  // namespace pronk::sim

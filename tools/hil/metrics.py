@@ -168,6 +168,8 @@ def controller_metrics(x, rec, summary, clock):
     only there are both clocks the simulated time), the controller's exit summary."""
     t, v_w = x["t"], x["v_w"]
     m = {"deadline_misses": int(rec.state[-1].deadline_misses) if rec.state else None,
+         # Command frames with a target, rate or torque beyond the actuator's range, sent clamped.
+         "frames_clamped": int(rec.state[-1].frames_clamped) if rec.state else None,
          "compute_us_max": float(max((st.compute_us_max for st in rec.state), default=0.0))}
     st_t = np.array([st.utime * 1e-6 for st in rec.state]) if rec.state else np.zeros(0)
     if len(st_t) and clock == "lockstep":
