@@ -108,10 +108,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, robot.config));
       for (const planning::Gait& g : gaits->gaits) gait_names.push_back(g.name);
       planner = std::make_unique<planning::Planner>(robot);
-      // Real time: a plan later than two re-plan intervals is dropped. Lockstep: the planner runs
-      // between periods, so every plan is on time by construction.
-      planner_thread =
-          std::make_unique<planning::PlannerThread>(*planner, 0.001, lockstep ? 1e9 : 2 * opt.locomotion.replan_period);
+      planner_thread = std::make_unique<planning::PlannerThread>(*planner, 0.001);
     } else {
       std::fprintf(stderr, "pronk-controller: no gait library (--gaits): the robot will stand but not walk\n");
     }
@@ -142,7 +139,9 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     if (lockstep)
       loop_clock = std::make_unique<LockstepClock>(rate, io, lockstep_timeout, planner_thread.get());
     else
-      loop_clock = std::make_unique<RealTimeClock>(rate, planner_thread.get(), cpu, priority);
+      // A plan later than two re-plan intervals is dropped.
+      loop_clock =
+          std::make_unique<RealTimeClock>(rate, planner_thread.get(), 2 * opt.locomotion.replan_period, cpu, priority);
     telemetry.start();
     loop_clock->prepare();
     const long rss_start = residentKiB();

@@ -9,28 +9,30 @@
 namespace pronk::estimation {
 
 StateEstimator::StateEstimator(const model::Robot& robot, const EstimatorNoise& noise)
-    : robot_(robot),
-      noise_(noise),
-      data_(robot.model),
-      q_(robot.nominalConfiguration()),
-      u_(Eigen::VectorXd::Zero(robot.model.nu)),
-      J_(3, robot.model.nu) {
+    : robot_(robot), noise_(noise), data_(robot.model), q_(robot.nominalConfiguration()), J_(6, robot.model.nu) {
   if (robot.config.legs.size() != model::kLegs) throw std::invalid_argument("StateEstimator: needs 4 legs");
   q_.head<3>().setZero();
-  q_.segment<4>(3) = Eigen::Quaterniond::Identity().coeffs();
 }
 
 void StateEstimator::legKinematics(const EstimatorInput& in) {
-  // Base at the origin, level, at rest: the model's world is the base frame.
-  q_.tail(robot_.model.nj) = in.q_j;
-  u_.tail(robot_.model.nj) = in.qd_j;
-  model::forwardKinematics(robot_.model, data_, q_, u_);
+  const model::Data* d = in.kinematics;
+  if (d == nullptr) {  // no pass given: this one's own, at the base origin
+    q_.segment<4>(3) = in.q_WB.coeffs();
+    q_.tail(robot_.model.nj) = in.q_j;
+    model::forwardKinematics(robot_.model, data_, q_);
+    d = &data_;
+  }
+  // Relative to the base, base axes: positions from the placements, rates from the leg columns
+  // of the foot's Jacobian (the base held still).
+  const Eigen::Matrix3d Rt = d->R_WB[0].transpose();
+  const int nj = robot_.model.nj;
   for (int f = 0; f < model::kLegs; ++f) {
     const int frame = robot_.config.legs[f].foot_frame;
-    r_BF_[f] = data_.p_WF[frame];
-    const model::Vector6d v = model::frameVelocity(robot_.model, data_, frame);
-    rd_BF_[f] = v.head<3>();
-    w_BF_[f] = v.tail<3>();
+    r_BF_[f] = Rt * (d->p_WF[frame] - d->p_WA);
+    model::frameJacobian(robot_.model, *d, frame, model::ReferenceFrame::kLocalWorldAligned, J_);
+    const model::Vector6d v = J_.rightCols(nj) * in.qd_j;
+    rd_BF_[f] = Rt * v.head<3>();
+    w_BF_[f] = Rt * v.tail<3>();
   }
 }
 

@@ -46,6 +46,9 @@ struct EstimatorInput {
   Eigen::Vector3d f_B = Eigen::Vector3d::Zero();             // IMU specific force
   Eigen::VectorXd q_j, qd_j;                                 // joint states (model order)
   std::array<bool, model::kLegs> contact{};                  // stance per foot (legs in config order)
+  // The tick's placement pass at q_j and q_WB (any base position), if the caller has one;
+  // without it the estimator runs its own.
+  const model::Data* kinematics = nullptr;
 };
 
 struct BaseEstimate {
@@ -76,7 +79,8 @@ class StateEstimator {
   using MeasMatrix = Eigen::Matrix<double, kMeasurements, kMeasurements>;
   using ObsMatrix = Eigen::Matrix<double, kMeasurements, kStates>;
 
-  // Foot positions and velocities relative to the base, base frame, from the joints.
+  // Foot positions and velocities relative to the base, base frame, from the joints'
+  // placements (in.kinematics or the estimator's own pass).
   void legKinematics(const EstimatorInput& in);
   // Velocity of a stance foot's centre as it rolls on the ground, world frame.
   Eigen::Vector3d rollingVelocity(const Eigen::Matrix3d& R_WB, const EstimatorInput& in, int f) const;
@@ -84,8 +88,8 @@ class StateEstimator {
   const model::Robot& robot_;
   EstimatorNoise noise_;
   model::Data data_;
-  Eigen::VectorXd q_, u_;
-  Eigen::MatrixXd J_;
+  Eigen::VectorXd q_;  // the configuration of the estimator's own pass
+  Eigen::MatrixXd J_;  // 6 × nu, a foot's Jacobian
   std::array<Eigen::Vector3d, model::kLegs> r_BF_{}, rd_BF_{}, w_BF_{};  // w_BF_: foot rate relative to the base
   std::array<Eigen::Vector3d, model::kLegs> v_roll_{};                   // rollingVelocity of this update
   StateVector x_ = StateVector::Zero();

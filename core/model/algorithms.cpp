@@ -204,6 +204,14 @@ void compositeInertia(const Model& model, Data& data) {
   }
 }
 
+// h = τ at u̇ = 0: the RNEA backward pass over the velocity-product accelerations plus gravity.
+void nonlinearEffectsPass(const Model& model, Data& data) {
+  Vector6d a_g;
+  a_g << -model.gravity_W, Vector3d::Zero();
+  for (int i = 0; i < model.nbodies(); ++i) data.a_rnea[i] = data.a_A[i] + a_g;
+  rneaBackward(model, data, data.h);
+}
+
 }  // namespace
 
 Data::Data(const Model& model)
@@ -262,16 +270,26 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef
 const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const ConstVectorRef& q,
                                         const ConstVectorRef& u) {
   forwardKinematics(model, data, q, u);
-  Vector6d a_g;
-  a_g << -model.gravity_W, Vector3d::Zero();
-  for (int i = 0; i < model.nbodies(); ++i) data.a_rnea[i] = data.a_A[i] + a_g;
-  rneaBackward(model, data, data.h);
+  nonlinearEffectsPass(model, data);
   return data.h;
 }
 
 void computeAll(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u) {
-  nonlinearEffects(model, data, q, u);
+  placements(model, data, q);
+  computeAllAtPlacements(model, data, u);
+}
+
+void computeAllAtPlacements(const Model& model, Data& data, const ConstVectorRef& u) {
+  velocities(model, data, u);
+  nonlinearEffectsPass(model, data);
   compositeInertia(model, data);
+}
+
+void moveBase(const Model& model, Data& data, const Eigen::Vector3d& p_WB) {
+  const Vector3d shift = p_WB - data.p_WA;
+  data.p_WA = p_WB;
+  for (std::size_t f = 0; f < model.frames.size(); ++f) data.p_WF[f] += shift;
+  data.p_WCoM += shift;
 }
 
 void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame rf, Eigen::Ref<Eigen::MatrixXd> J) {

@@ -39,6 +39,17 @@ const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const Co
 // One pass for the control loop: kinematics with velocities, all frames, M, h, g, CoM, J_CoM, A_G.
 void computeAll(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u);
 
+// --- The same pass in two halves, for a loop that needs the placements before it knows u. ---
+
+// computeAll for the placements already in data (a forwardKinematics(q) pass): velocities, h,
+// M, g, CoM, J_CoM, A_G. forwardKinematics(q) then this equals computeAll(q, u).
+void computeAllAtPlacements(const Model& model, Data& data, const ConstVectorRef& u);
+
+// Moves the evaluation's base origin to p_WB without another pass: everything in Data but the
+// frame positions and the CoM is relative to the base origin (A), so placements computed with
+// any base position become those at p_WB. Velocities and dynamics are unchanged by it.
+void moveBase(const Model& model, Data& data, const Eigen::Vector3d& p_WB);
+
 // --- Frame queries; they read the last forwardKinematics/computeAll. ---
 
 // 6 × nu Jacobian of a frame: [v; ω] = J u.

@@ -339,7 +339,7 @@ struct ComMotionOptimizer::Impl {
     for (const Sample& s : samples) {
       const double piz = regularizer(pr, s.t).z();
       for (double sign : {1.0, -1.0}) {
-        Glin.block<1, 6>(r, kSeg * s.seg + 12) = sign * s.eta.transpose();
+        Glin.block<1, 6>(r, kSeg * s.seg + 2 * 6) = sign * s.eta.transpose();  // the z polynomial
         Glin(r, slackZ()) = -1.0;
         hlin[r++] = sign * piz;
       }

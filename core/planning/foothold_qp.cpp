@@ -21,16 +21,16 @@ FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
 FootholdOptimizer::FootholdOptimizer(int polygon_vertices, const FootholdWeights& weights)
     : np_(polygon_vertices),
       w_(weights),
-      H_(Eigen::MatrixXd::Zero(8, 8)),
-      CE_(0, 8),
-      CI_(Eigen::MatrixXd::Zero(4 * polygon_vertices, 8)),
-      g_(8),
+      H_(Eigen::MatrixXd::Zero(kVariables, kVariables)),
+      CE_(0, kVariables),
+      CI_(Eigen::MatrixXd::Zero(model::kLegs * polygon_vertices, kVariables)),
+      g_(kVariables),
       ce0_(0),
-      ci0_(4 * polygon_vertices),
-      x_(8),
+      ci0_(model::kLegs * polygon_vertices),
+      x_(kVariables),
       qp_(std::make_unique<eiquadprog::solvers::EiquadprogFast>()) {
   if (polygon_vertices < 3) throw std::invalid_argument("FootholdOptimizer: a polygon needs 3 vertices or more");
-  qp_->reset(8, 0, static_cast<std::size_t>(4 * polygon_vertices));
+  qp_->reset(kVariables, 0, static_cast<std::size_t>(model::kLegs * polygon_vertices));
 }
 
 FootholdOptimizer::~FootholdOptimizer() = default;
@@ -60,7 +60,7 @@ double FootholdOptimizer::reachMargin(const FootholdProblem& p, int leg, const E
 
 bool FootholdOptimizer::solve(const FootholdProblem& p) {
   H_.setZero();
-  for (int leg = 0; leg < 4; ++leg) {
+  for (int leg = 0; leg < model::kLegs; ++leg) {
     const FootholdReferences r = footholdReferences(p, leg);
     double w = w_.default_foothold + w_.velocity + w_.pendulum;
     Eigen::Vector2d target =
@@ -83,7 +83,7 @@ bool FootholdOptimizer::solve(const FootholdProblem& p) {
   }
   x_.setZero();
   const bool ok = qp_->solve_quadprog(H_, g_, CE_, ce0_, CI_, ci0_, x_) == eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
-  for (int leg = 0; leg < 4; ++leg) {
+  for (int leg = 0; leg < model::kLegs; ++leg) {
     if (ok) {
       footholds_[leg] = x_.segment<2>(2 * leg);
     } else {  // fall back to under the hip, which is always reachable

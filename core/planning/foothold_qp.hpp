@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 
+#include "core/model/robot_config.hpp"
+
 namespace eiquadprog::solvers {
 class EiquadprogFast;
 }
@@ -35,7 +37,7 @@ struct FootholdLeg {
 };
 
 struct FootholdProblem {
-  std::array<FootholdLeg, 4> legs;
+  std::array<FootholdLeg, model::kLegs> legs;
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   double pendulum_gain = 1.0;    // k
   double max_leg_length = 0.58;  // l_max
@@ -57,7 +59,7 @@ class FootholdOptimizer {
 
   // False if the QP failed (then the footholds are the references projected into reach).
   bool solve(const FootholdProblem& problem);
-  const std::array<Eigen::Vector2d, 4>& footholds() const { return footholds_; }
+  const std::array<Eigen::Vector2d, model::kLegs>& footholds() const { return footholds_; }
   // Reachability radius of a leg: √(l_max² − h²), at least 1 cm (a leg at full stretch).
   static double reachRadius(const FootholdProblem& p, int leg);
   // Inscribed-polygon margin of a point for a leg (positive inside).
@@ -72,7 +74,8 @@ class FootholdOptimizer {
   Eigen::MatrixXd H_, CE_, CI_;
   Eigen::VectorXd g_, ce0_, ci0_, x_;
   std::unique_ptr<eiquadprog::solvers::EiquadprogFast> qp_;
-  std::array<Eigen::Vector2d, 4> footholds_{};
+  static constexpr int kVariables = 2 * model::kLegs;  // (x, y) of every leg's foothold
+  std::array<Eigen::Vector2d, model::kLegs> footholds_{};
 };
 
 }  // namespace pronk::planning

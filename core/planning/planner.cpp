@@ -40,7 +40,7 @@ double Plan::nextLiftOff(int leg, double t) const {
 }
 
 bool Plan::jointTargets(double t, Eigen::Ref<Eigen::VectorXd> q) const {
-  if (knots.empty() || q.size() != 12) return false;
+  if (knots.empty() || q.size() != model::kJoints) return false;
   if (t <= knots.front().t) {
     q = knots.front().q;
     return true;
@@ -119,7 +119,7 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
       com_(config.solver, config.com),
       footholds_(config.reach_vertices, config.foothold_weights),
       ik_(robot) {
-  if (robot.model.nj != 12 || robot.config.legs.size() != kLegs)
+  if (robot.model.nj != model::kJoints || robot.config.legs.size() != kLegs)
     throw InputError(robot.config.config_path, "the planner needs 4 legs of 3 joints");
   // Nominal geometry from the model: hips (first joint of each leg), CoM, leg length.
   const model::Model& m = robot.model;
@@ -408,8 +408,7 @@ bool Planner::comStage(const PlannerInput& in, const Plan* previous, const Motio
 // Joint targets along the plan, each knot's IK warm-started from the one before.
 void Planner::jointTargetStage(const PlannerInput& in, Plan& out) {
   out.knots.clear();
-  Eigen::Matrix<double, 12, 1> q_prev;
-  for (int j = 0; j < 12 && j < robot_.config.nominal_joints.size(); ++j) q_prev[j] = robot_.config.nominal_joints[j];
+  Eigen::Matrix<double, model::kJoints, 1> q_prev = robot_.config.nominal_joints;  // the constructor checked the size
   const int n_knots =
       config_.knot_interval > 0 ? static_cast<int>(std::ceil(out.duration() / config_.knot_interval)) + 1 : 0;
   for (int k = 0; k < n_knots; ++k) {

@@ -12,15 +12,15 @@ std::int64_t nowNs() {
 
 }  // namespace
 
-PlannerThread::PlannerThread(Planner& planner, double period, double deadline)
-    : planner_(planner), period_(period), deadline_(deadline) {}
+PlannerThread::PlannerThread(Planner& planner, double period) : planner_(planner), period_(period) {}
 
 PlannerThread::~PlannerThread() {
   stop();
 }
 
-void PlannerThread::start() {
+void PlannerThread::start(double deadline) {
   if (thread_.joinable()) return;
+  deadline_ = deadline;
   stop_ = false;
   thread_ = std::thread([this] { run(); });
 }
@@ -42,7 +42,7 @@ const Plan* PlannerThread::latest() {
   return have_plan_ ? &plans_.read() : nullptr;
 }
 
-bool PlannerThread::step() {
+bool PlannerThread::step(double deadline) {
   if (!inputs_.update()) return false;
   const Input& input = inputs_.read();
   const Plan* previous = plans_.hasPublished() ? &plans_.lastPublished() : nullptr;
@@ -50,7 +50,7 @@ bool PlannerThread::step() {
   planner_.plan(input.in, previous, out);
   if (!out.valid) {
     failed_.fetch_add(1, std::memory_order_relaxed);
-  } else if ((nowNs() - input.submitted_ns) * 1e-9 > deadline_) {
+  } else if (deadline >= 0.0 && (nowNs() - input.submitted_ns) * 1e-9 > deadline) {
     late_.fetch_add(1, std::memory_order_relaxed);
   } else {
     plans_.publish();
@@ -64,7 +64,7 @@ void PlannerThread::run() {
   auto next = std::chrono::steady_clock::now();
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(period_ * 1e9));
   while (!stop_.load(std::memory_order_relaxed)) {
-    step();
+    step(deadline_);
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now;  // overran: start again from now rather than catch up

@@ -18,11 +18,11 @@ Eigen::Matrix3d baseOnSlope(const Eigen::Vector2d& gradient, double yaw) {
       .toRotationMatrix();
 }
 
-TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max_slope) {
+TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, model::kLegs>& points, double max_slope) {
   TerrainPlane p;
   for (const Eigen::Vector3d& q : points) {
-    p.centre += q.head<2>() / 4.0;
-    p.height += q.z() / 4.0;
+    p.centre += q.head<2>() / static_cast<double>(model::kLegs);
+    p.height += q.z() / model::kLegs;
   }
   Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
   Eigen::Vector2d b = Eigen::Vector2d::Zero();
@@ -38,7 +38,7 @@ TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max
   if (!p.gradient.allFinite()) p.gradient.setZero();
   const double s = p.gradient.norm();
   if (s > max_slope) p.gradient *= max_slope / s;
-  for (const Eigen::Vector3d& q : points) p.residual += std::pow(q.z() - p.heightAt(q.head<2>()), 2) / 4.0;
+  for (const Eigen::Vector3d& q : points) p.residual += std::pow(q.z() - p.heightAt(q.head<2>()), 2) / model::kLegs;
   p.residual = std::sqrt(p.residual);
   return p;
 }

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "core/model/robot_config.hpp"
+
 namespace pronk::planning {
 
 struct TerrainPlane {
@@ -23,6 +25,6 @@ Eigen::Matrix3d baseOnSlope(const Eigen::Vector2d& gradient, double yaw);
 
 // Least-squares plane z = h + g·(xy − c) through the points (c their xy centroid), its slope
 // capped at max_slope (rise over run). Points in a line leave the slope across it at zero.
-TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, 4>& points, double max_slope = 0.5);
+TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, model::kLegs>& points, double max_slope = 0.5);
 
 }  // namespace pronk::planning

@@ -90,6 +90,7 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
   state_.estimate = &est_.estimate();
   state_.q = robot.nominalConfiguration();
   state_.u = Eigen::VectorXd::Zero(robot.model.nu);
+  state_.kin = &data_;
 }
 
 bool Controller::bringUp(double timeout_s, std::string& why) {
@@ -140,6 +141,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   rec_.all_answered = io_.read(deadline_ns);
   estimate();
   const SupervisedMode m = supervise();
+  dynamics(m.mode);
   update(m);
   write(m);
   recordTick(m.mode);
@@ -156,11 +158,13 @@ void Controller::estimate() {
     ein_.f_B = r.imu.f_B;
   }
   state_.q_WB_imu = ein_.q_WB;
+  // The tick's placement pass, at the base origin until the estimate says where the base is.
   q_kin_.segment<4>(3) = ein_.q_WB.coeffs();
   q_kin_.tail(robot_.model.nj) = r.q;
   model::forwardKinematics(robot_.model, data_, q_kin_);
   contacts_.update(data_, r.tau, state_.legs);
   ein_.contact = state_.legs.contact;
+  ein_.kinematics = &data_;
   // Walking, a foot counts for the estimator only where the plan has it down (a swing foot's
   // torques can look like a load).
   if (locomotion_.walking()) {
@@ -178,8 +182,15 @@ void Controller::estimate() {
   }
   est_.fullState(ein_, state_.q, state_.u);
   state_.stance = ein_.contact;
-  for (int f = 0; f < model::kLegs; ++f)
-    state_.p_WF[f] = data_.p_WF[robot_.config.legs[f].foot_frame] + state_.q.head<3>();
+  model::moveBase(robot_.model, data_, state_.q.head<3>());
+  for (int f = 0; f < model::kLegs; ++f) state_.p_WF[f] = data_.p_WF[robot_.config.legs[f].foot_frame];
+}
+
+// The rest of the model pass, where a mode needs it (the whole-body controller): velocities and
+// dynamics at the estimate's u on the placements already there.
+void Controller::dynamics(Mode mode) {
+  if (mode != Mode::kStand && mode != Mode::kLocomotion) return;
+  model::computeAllAtPlacements(robot_.model, data_, state_.u);
 }
 
 SupervisedMode Controller::supervise() {

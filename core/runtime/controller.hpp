@@ -1,9 +1,12 @@
 // One control period of the robot, as a pipeline of short stages over one per-tick RobotState:
 //
 //   read       the hardware: every driver's reply and the IMU, until the reply deadline
-//   estimate   contacts from the legs' torques, the base state (IMU + leg kinematics Kalman
-//              filter), foot positions at the estimate: the RobotState, read-only from here on
+//   estimate   one placement pass of the model (at the IMU's orientation and the joints), from it
+//              contacts from the legs' torques and the base state (IMU + leg kinematics Kalman
+//              filter), the pass moved to the estimated base: the RobotState, read-only from here
 //   supervise  the safety state machine, its inputs built by the SafetySupervisor
+//   dynamics   in STAND and LOCOMOTION, the same pass completed at the estimate's u (velocities,
+//              M, h, CoM, drifts) for the whole-body controller: one kinematics pass per tick
 //   update     the mode's object (modes.hpp, locomotion.hpp) writes one command per joint
 //   write      the commands to the hardware (re-arming motor mode after a stall)
 //   record     what the tick did, for telemetry
@@ -81,6 +84,7 @@ class Controller {
   void shutdown() { op_.shutdown = true; }  // DAMPING for good (reason "controller stopping")
 
   const TickRecord& record() const { return rec_; }
+  const RobotState& state() const { return state_; }  // the last tick's
   const SafetyMonitor& safety() const { return supervisor_.monitor(); }
   const estimation::StateEstimator& estimator() const { return est_; }
   const HardwareInterface& io() const { return io_; }
@@ -89,6 +93,7 @@ class Controller {
   // The stages of a tick, in order.
   void estimate();
   SupervisedMode supervise();
+  void dynamics(Mode mode);
   void update(const SupervisedMode& m);
   void write(const SupervisedMode& m);
   bool rearm(const SupervisedMode& m);
@@ -108,7 +113,9 @@ class Controller {
   estimation::ContactDetector contacts_;
   estimation::StateEstimator est_;
   estimation::EstimatorInput ein_;
-  model::Data data_;  // kinematics at the IMU's orientation and the joints, for contacts and feet
+  // The tick's one model pass (RobotState::kin): placements at the IMU's orientation and the
+  // joints for contacts and the estimator, moved to the estimated base, completed at u for the WBC.
+  model::Data data_;
   Eigen::VectorXd q_kin_;
   bool estimator_started_ = false;
   RobotState state_;

@@ -30,7 +30,7 @@ double LatencyHistogram::pct(double p) const {
 void RealTimeClock::prepare() {
   // The planner (and the telemetry) threads start before SCHED_FIFO is asked for, so they stay
   // ordinary threads: only the loop is real time.
-  if (planner_ != nullptr) planner_->start();
+  if (planner_ != nullptr) planner_->start(plan_deadline_);
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     std::fprintf(stderr, "pronk-controller: warning: mlockall failed (%s): pages may fault in the loop\n",
                  std::strerror(errno));

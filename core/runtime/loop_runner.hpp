@@ -48,9 +48,15 @@ class LoopClock {
 
 class RealTimeClock final : public LoopClock {
  public:
-  // planner: started in prepare() (or null); cpu: the loop's CPU (−1: any); priority: SCHED_FIFO's.
-  RealTimeClock(double rate, planning::PlannerThread* planner = nullptr, int cpu = -1, int priority = 80)
-      : period_ns_(static_cast<std::int64_t>(1e9 / rate)), planner_(planner), cpu_(cpu), priority_(priority) {}
+  // planner: started in prepare() (or null), dropping a plan later than plan_deadline s after
+  // its state; cpu: the loop's CPU (−1: any); priority: SCHED_FIFO's.
+  RealTimeClock(double rate, planning::PlannerThread* planner = nullptr, double plan_deadline = 0.1, int cpu = -1,
+                int priority = 80)
+      : period_ns_(static_cast<std::int64_t>(1e9 / rate)),
+        planner_(planner),
+        plan_deadline_(plan_deadline),
+        cpu_(cpu),
+        priority_(priority) {}
   void prepare() override;
   void start() override;
   std::int64_t wait() override;
@@ -62,6 +68,7 @@ class RealTimeClock final : public LoopClock {
  private:
   std::int64_t period_ns_, t0_ = 0, next_ = 0;
   planning::PlannerThread* planner_;
+  double plan_deadline_;
   int cpu_, priority_;
 };
 

@@ -48,7 +48,7 @@ BodyTracking::BodyTracking(const model::Robot& robot, const wbc::WbcGains& gains
     : robot_(robot), wbc_(robot, gains), hold_kp_(hold_kp), hold_kd_(hold_kd) {}
 
 wbc::QpStatus BodyTracking::track(const RobotState& s, std::vector<JointCommand>& cmd) {
-  const wbc::WbcOutput& out = wbc_.update(s.q, s.u, ref_);
+  const wbc::WbcOutput& out = wbc_.update(*s.kin, s.q, s.u, ref_);
   status_ = static_cast<int>(out.status);
   if (out.status == wbc::QpStatus::kFailed) {
     // Hold the joints where they are: better than a torque from a failed solve.

@@ -36,6 +36,9 @@ struct RobotState {
   std::array<bool, model::kLegs> stance{};           // the feet the estimator took as down (walking:
                                                      // felt and planned)
   std::array<Eigen::Vector3d, model::kLegs> p_WF{};  // foot frames at the estimate, world
+  // The tick's one model pass at q: placements (estimate stage) and, in STAND and LOCOMOTION,
+  // velocities and dynamics at u (the dynamics stage). Every stage reads it; none writes.
+  const model::Data* kin = nullptr;
 };
 
 class ControlMode {

@@ -56,22 +56,27 @@ WholeBodyController::~WholeBodyController() = default;
 
 const WbcOutput& WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                                              const WbcReference& ref) {
+  model::computeAll(robot_.model, data_, q, u);
+  return update(data_, q, u, ref);
+}
+
+const WbcOutput& WholeBodyController::update(const model::Data& data, const Eigen::VectorXd& q,
+                                             const Eigen::VectorXd& u, const WbcReference& ref) {
   const model::Model& m = robot_.model;
   const int nu = m.nu, nj = m.nj;
-  model::computeAll(m, data_, q, u);
   int nc = 0;
   for (int f = 0; f < feet_; ++f) {
     stance_index_[f] = ref.stance[f] ? nc++ : -1;
     const int frame = robot_.config.legs[static_cast<std::size_t>(f)].foot_frame;
-    model::frameTranslationJacobian(m, data_, frame, J_foot_.middleRows(3 * f, 3));
-    drift_foot_.segment<3>(3 * f) = model::frameDrift(m, data_, frame).head<3>();
+    model::frameTranslationJacobian(m, data, frame, J_foot_.middleRows(3 * f, 3));
+    drift_foot_.segment<3>(3 * f) = model::frameDrift(m, data, frame).head<3>();
   }
-  model::frameJacobian(m, data_, base_frame_, model::ReferenceFrame::kLocalWorldAligned, J_base_);
+  model::frameJacobian(m, data, base_frame_, model::ReferenceFrame::kLocalWorldAligned, J_base_);
   HierarchicalQp& qp = *solvers_[nc];
   last_nc_ = nc;
   TaskInputs in;
   in.model = &m;
-  in.data = &data_;
+  in.data = &data;
   in.ref = &ref;
   in.gains = &gains_;
   in.u = &u;
@@ -84,15 +89,15 @@ const WbcOutput& WholeBodyController::update(const Eigen::VectorXd& q, const Eig
   in.drift_foot = &drift_foot_;
   in.J_base = &J_base_;
   in.v_base.noalias() = J_base_ * u;
-  in.drift_base = model::frameDrift(m, data_, base_frame_);
+  in.drift_base = model::frameDrift(m, data, base_frame_);
   in.base_frame = base_frame_;
   for (int k = 0; k < kLevelCount; ++k) levels_[k].fill(in, qp.levels()[k]);
   out_.status = qp.solve();
 
   const Eigen::VectorXd& x = qp.x();
   out_.u_dot = x.head(nu);
-  out_.tau.noalias() = data_.M.bottomRows(nj) * out_.u_dot;
-  out_.tau += data_.h.tail(nj);
+  out_.tau.noalias() = data.M.bottomRows(nj) * out_.u_dot;
+  out_.tau += data.h.tail(nj);
   for (int f = 0; f < feet_; ++f) {
     const int s = stance_index_[f];
     if (s < 0) {

@@ -84,17 +84,20 @@ class WholeBodyController {
 
   // One control tick at state (q, u). Allocates nothing.
   const WbcOutput& update(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const WbcReference& ref);
+  // The same with the model pass at (q, u) already done by the caller (computeAll, or its two
+  // halves): the control loop computes it once per tick for every stage.
+  const WbcOutput& update(const model::Data& data, const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                          const WbcReference& ref);
   const WbcOutput& output() const { return out_; }
   // The solver of the last tick (levels, slacks, statuses), for tests and telemetry.
   const HierarchicalQp& solver() const { return *solvers_[last_nc_]; }
-  const model::Data& data() const { return data_; }
   int variables(int stance_feet) const { return robot_.model.nu + 3 * stance_feet; }
   const TaskLevel& level(WbcLevel l) const { return levels_[l]; }
 
  private:
   const model::Robot& robot_;
   WbcGains gains_;
-  model::Data data_;
+  model::Data data_;  // for update(q, u, ref)
   int base_frame_;
   int feet_;
   EquationsOfMotion eom_;

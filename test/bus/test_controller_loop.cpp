@@ -89,7 +89,7 @@ TEST(ControllerLoop, TrottingTicksAllocateNothingAndTheRobotGoesWhereItIsSent) {
   for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);
   const planning::GaitLibrary gaits = planning::loadGaits(test::sourceDir() + "/config/gaits.yaml", legs);
   planning::Planner planner(robot);
-  planning::PlannerThread thread(planner, 0.001, 1e9);
+  planning::PlannerThread thread(planner, 0.001);
   sim::WorldConfig world = sim::flatWorld();
   const std::string bus = "udp:239.74.163.2:43820";
   Emulated emu(robot, world, bus);

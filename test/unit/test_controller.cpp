@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/min_jerk.hpp"
+#include "core/model/algorithms.hpp"
 #include "core/planning/gait.hpp"
 #include "core/planning/planner.hpp"
 #include "core/runtime/controller.hpp"
@@ -386,6 +387,38 @@ TEST(Controller, NeverAsksAGainItsActuatorsCannotTake) {
   o = Rig::options();
   o.locomotion.swing_joint_kp = 20.0;  // 800 N·m/rad on a 40 N·m joint
   EXPECT_THROW(Controller(robot, hw, o), std::invalid_argument);
+}
+
+// One model pass per tick, shared by every stage: the placements the contacts and the estimator
+// read, moved to the estimated base and completed at u, are what a whole pass at the tick's
+// (q, u) gives, and the feet in the state are that pass's.
+TEST(Controller, OneModelPassPerTickEqualsAWholePassAtTheEstimate) {
+  Rig rig;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 300; ++k) {
+    rig.hw.r_.q[2] += 0.0002 * std::sin(0.05 * k);  // some joint motion, so u is not zero
+    rig.hw.r_.qd[2] = 0.01 * std::cos(0.05 * k);
+    rig.tick();
+  }
+  ASSERT_EQ(rig.mode(), Mode::kStand);
+  const RobotState& s = rig.controller.state();
+  ASSERT_NE(s.kin, nullptr);
+  EXPECT_GT(s.u.tail(rig.robot.model.nj).norm(), 1e-4);
+  model::Data whole(rig.robot.model);
+  model::computeAll(rig.robot.model, whole, s.q, s.u);
+  const model::Data& d = *s.kin;
+  EXPECT_LT((d.p_WA - s.q.head<3>()).norm(), 1e-15);
+  for (int f = 0; f < model::kLegs; ++f) {
+    const int frame = rig.robot.config.legs[f].foot_frame;
+    EXPECT_LT((d.p_WF[frame] - whole.p_WF[frame]).norm(), 1e-12);
+    EXPECT_LT((s.p_WF[f] - whole.p_WF[frame]).norm(), 1e-12);
+    EXPECT_LT((model::frameDrift(rig.robot.model, d, frame) - model::frameDrift(rig.robot.model, whole, frame)).norm(),
+              1e-10);
+  }
+  EXPECT_LT((d.M - whole.M).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((d.h - whole.h).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((d.p_WCoM - whole.p_WCoM).norm(), 1e-12);
 }
 
 }  // namespace

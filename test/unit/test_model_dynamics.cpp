@@ -188,6 +188,44 @@ TEST_P(Dynamics, TorqueFreeMotionConservesEnergyAndMomentum) {
   EXPECT_GT(u.tail(m.nj).norm(), 0.1);
 }
 
+// The two halves of the loop's pass: placements at the base origin, the base moved to where it
+// is, then the rest at u, against one computeAll at the full state. Everything a consumer reads
+// must agree: frames, Jacobians, M, h, g, CoM, J_CoM, A_G and the drift.
+TEST_P(Dynamics, PlacementsMovedThenCompletedEqualOneFullPass) {
+  const Model& m = model();
+  std::mt19937 rng(9);
+  Data whole(m), halves(m);
+  Eigen::MatrixXd J1(6, m.nu), J2(6, m.nu);
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(m, rng);
+    const Eigen::VectorXd u = randomVelocity(m, rng);
+    computeAll(m, whole, q, u);
+    Eigen::VectorXd q0 = q;
+    q0.head<3>().setZero();
+    forwardKinematics(m, halves, q0);
+    moveBase(m, halves, q.head<3>());
+    computeAllAtPlacements(m, halves, u);
+    const double scale = 1.0 + q.head<3>().norm();
+    for (std::size_t f = 0; f < m.frames.size(); ++f) {
+      const int fi = static_cast<int>(f);
+      EXPECT_LT((whole.p_WF[f] - halves.p_WF[f]).norm(), 1e-12 * scale);
+      EXPECT_LT((whole.R_WF[f] - halves.R_WF[f]).norm(), 1e-12);
+      for (ReferenceFrame rf : {ReferenceFrame::kWorld, ReferenceFrame::kLocal, ReferenceFrame::kLocalWorldAligned}) {
+        frameJacobian(m, whole, fi, rf, J1);
+        frameJacobian(m, halves, fi, rf, J2);
+        EXPECT_LT((J1 - J2).cwiseAbs().maxCoeff(), 1e-10 * scale);
+      }
+      EXPECT_LT((frameDrift(m, whole, fi) - frameDrift(m, halves, fi)).norm(), 1e-9);
+    }
+    EXPECT_LT((whole.M - halves.M).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((whole.h - halves.h).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT((whole.g - halves.g).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((whole.p_WCoM - halves.p_WCoM).norm(), 1e-12 * scale);
+    EXPECT_LT((whole.J_CoM - halves.J_CoM).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((whole.A_G - halves.A_G).cwiseAbs().maxCoeff(), 1e-10);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModels, Dynamics, ::testing::Range(0, 4), test::propertyTestModelName);
 
 // A single free rigid body: h is gravity plus Euler's ω × Iω, M is blockdiag(m I, I_B).

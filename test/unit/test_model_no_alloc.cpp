@@ -33,6 +33,9 @@ TEST(ModelNoAllocation, FullUpdateAllocatesNothing) {
   test::AllocationScope scope;
   for (int k = 0; k < 3; ++k) {
     computeAll(m, data, q, u);
+    forwardKinematics(m, data, q);
+    moveBase(m, data, u.head<3>());
+    computeAllAtPlacements(m, data, u);
     rnea(m, data, q, u, u_dot);
     crba(m, data, q);
     for (std::size_t l = 0; l < robot.config.legs.size(); ++l) {

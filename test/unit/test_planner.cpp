@@ -453,7 +453,7 @@ TEST(TripleBuffer, TheReaderOnlyEverSeesWholeAndNewerValues) {
 
 TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) {
   Planner planner(robot());
-  PlannerThread thread(planner, 0.01, 1.0);
+  PlannerThread thread(planner, 0.01);
   PlannerInput in = standingInput(robot(), gait("trot"));
   EXPECT_EQ(thread.latest(), nullptr);
   EXPECT_FALSE(thread.step()) << "no input yet";
@@ -473,20 +473,22 @@ TEST(PlannerThread, PublishesGoodPlansAndKeepsTheLastOneWhenAPlanFailsOrIsLate) 
   EXPECT_EQ(thread.latest()->t0, t0);
   EXPECT_EQ(thread.stats().failed, 1u);
 
-  // A late plan (deadline 1 ns): dropped the same way.
-  PlannerThread strict(planner, 0.01, 1e-9);
+  // A late plan (the thread's deadline 1 ns): dropped the same way.
+  PlannerThread strict(planner, 0.01);
   strict.submit(in);
-  ASSERT_TRUE(strict.step());
+  strict.start(1e-9);
+  for (int i = 0; i < 500 && strict.stats().late == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  strict.stop();
   EXPECT_EQ(strict.latest(), nullptr);
   EXPECT_EQ(strict.stats().late, 1u);
 }
 
 TEST(PlannerThread, RunsBesideALoopThatNeverWaitsOrAllocates) {
   Planner planner(robot());
-  PlannerThread thread(planner, 0.02, 2.0);
+  PlannerThread thread(planner, 0.02);
   PlannerInput in = standingInput(robot(), gait("trot"));
   thread.submit(in);
-  thread.start();
+  thread.start(2.0);
   const Plan* p = nullptr;
   for (int i = 0; i < 500 && p == nullptr; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
