@@ -10,6 +10,7 @@
 
 #include "core/model/algorithms.hpp"
 #include "firmware_if/bus_factory.hpp"
+#include "firmware_if/lcm_subscribe.hpp"
 #include "firmware_if/sync_protocol.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
 #include "pronk_lcm/sim_command_t.hpp"
@@ -141,7 +142,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
                                "' (is there a multicast route? e.g. ip route add 224.0.0.0/4 dev lo)");
     }
     // The raw bytes: decoding them is the inbox's job (lcm-gen's decoders throw on bad ones).
-    lcm_->subscribe("PRONK_SIM_COMMAND", &Emulator::onSimCommand, this);
+    lcmio::subscribeRaw<&Emulator::onSimCommand>(*lcm_, "PRONK_SIM_COMMAND", this);
   }
 }
 

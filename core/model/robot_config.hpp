@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,14 @@ namespace pronk::model {
 // A quadruped: four legs of three joints. Code that means "every leg" says kLegs, never 4.
 inline constexpr int kLegs = 4;
 inline constexpr int kJoints = 3 * kLegs;
+
+// One zero vector per leg. Eigen's fixed-size vectors start uninitialized, and so does `{}` on an
+// array of them.
+inline std::array<Eigen::Vector3d, kLegs> zeroPerLeg() {
+  std::array<Eigen::Vector3d, kLegs> a;
+  a.fill(Eigen::Vector3d::Zero());
+  return a;
+}
 
 struct Leg {
   std::string name;

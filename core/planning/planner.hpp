@@ -57,9 +57,9 @@ struct PlannerInput {
   double time = 0.0;  // controller clock at which this state holds, s
   Eigen::Vector3d p_com = Eigen::Vector3d::Zero(), v_com = Eigen::Vector3d::Zero();
   double yaw = 0.0;
-  std::array<Eigen::Vector3d, kLegs> feet{};  // measured foot contact points (sphere bottoms)
+  std::array<Eigen::Vector3d, kLegs> feet = model::zeroPerLeg();  // measured foot contact points (sphere bottoms)
   // Where each foot last stood (its contact point then): the terrain plane goes through these.
-  std::array<Eigen::Vector3d, kLegs> ground_feet{};
+  std::array<Eigen::Vector3d, kLegs> ground_feet = model::zeroPerLeg();
   const Gait* gait = nullptr;
   double phase = 0.0;                               // of the gait, in [0, 1)
   const Gait* next = nullptr;                       // a requested gait change, at the next cycle boundary
@@ -77,7 +77,7 @@ struct LegPlan {
 
 struct JointKnot {
   double t = 0.0;
-  Eigen::Matrix<double, 12, 1> q;
+  Eigen::Matrix<double, model::kJoints, 1> q;
 };
 
 struct Plan {

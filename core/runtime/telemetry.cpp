@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "firmware_if/lcm_subscribe.hpp"
 #include "pronk_lcm/command_t.hpp"
 #include "pronk_lcm/controller_state_t.hpp"
 #include "pronk_lcm/safety_event_t.hpp"
@@ -29,7 +30,7 @@ Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::v
     return;
   }
   // The raw bytes: decoding them is the receiver's job (lcm-gen's decoders throw on bad ones).
-  lcm_->subscribe("PRONK_COMMAND", &Telemetry::onCommand, this);
+  lcmio::subscribeRaw<&Telemetry::onCommand>(*lcm_, "PRONK_COMMAND", this);
 }
 
 void Telemetry::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {

@@ -45,14 +45,6 @@ struct WbcGains {
   double command_lookahead = 0.001;      // s: p_des, v_des = the state integrated this far ahead
 };
 
-// Eigen's default constructor leaves coefficients uninitialized, and so does `{}` on an array of
-// them: every vector of a reference starts at zero.
-inline std::array<Eigen::Vector3d, model::kLegs> zeroFeet() {
-  std::array<Eigen::Vector3d, model::kLegs> a;
-  a.fill(Eigen::Vector3d::Zero());
-  return a;
-}
-
 struct WbcReference {
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // base origin, world
   Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
@@ -63,10 +55,11 @@ struct WbcReference {
   double yaw = 0.0;                                 // heading of the control frame
   Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
   std::array<bool, model::kLegs> stance{true, true, true, true};
-  std::array<double, model::kLegs> load{1.0, 1.0, 1.0, 1.0};      // stance feet: 0..1 of the force bounds
-  std::array<Eigen::Vector3d, model::kLegs> p_foot = zeroFeet();  // swing feet: position, velocity, acceleration
-  std::array<Eigen::Vector3d, model::kLegs> v_foot = zeroFeet();
-  std::array<Eigen::Vector3d, model::kLegs> a_foot = zeroFeet();
+  std::array<double, model::kLegs> load{1.0, 1.0, 1.0, 1.0};  // stance feet: 0..1 of the force bounds
+  std::array<Eigen::Vector3d, model::kLegs> p_foot =
+      model::zeroPerLeg();  // swing feet: position, velocity, acceleration
+  std::array<Eigen::Vector3d, model::kLegs> v_foot = model::zeroPerLeg();
+  std::array<Eigen::Vector3d, model::kLegs> a_foot = model::zeroPerLeg();
 };
 
 struct WbcOutput {

@@ -13,6 +13,7 @@
 #include "core/model/algorithms.hpp"
 #include "core/model/robot_config.hpp"
 #include "firmware_if/bus_factory.hpp"
+#include "firmware_if/lcm_subscribe.hpp"
 #include "firmware_if/mit_protocol.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
 #include "pronk_lcm/sim_command_t.hpp"
@@ -211,7 +212,7 @@ TEST(Emulator, GroundTruthOnLcm) {
     std::vector<pronk_lcm::ground_truth_t> got;
     void on(const lcm::ReceiveBuffer*, const std::string&, const pronk_lcm::ground_truth_t* m) { got.push_back(*m); }
   } sink;
-  listener.subscribe("PRONK_GROUND_TRUTH", &Sink::on, &sink);
+  lcmio::subscribeDecoded<pronk_lcm::ground_truth_t, &Sink::on>(listener, "PRONK_GROUND_TRUTH", &sink);
   Running run(robot, flatWorld(), o);
   test::LockstepClient client(robot, o.bus);
   ASSERT_TRUE(client.enterMotorMode());

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware_if/lcm_subscribe.hpp"
 #include "pronk_lcm/controller_state_t.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
 #include "pronk_lcm/safety_event_t.hpp"
@@ -77,9 +78,9 @@ class Standing : public ::testing::Test {
     const std::string url = env("PRONK_TEST_LCM", "udpm://239.255.76.67:7681?ttl=0");
     lcm::LCM lcm(url);
     ASSERT_TRUE(lcm.good()) << url;
-    lcm.subscribe("PRONK_GROUND_TRUTH", &Record::onTruth, rec);
-    lcm.subscribe("PRONK_STATE", &Record::onState, rec);
-    lcm.subscribe("PRONK_SAFETY", &Record::onEvent, rec);
+    lcmio::subscribeDecoded<pronk_lcm::ground_truth_t, &Record::onTruth>(lcm, "PRONK_GROUND_TRUTH", rec);
+    lcmio::subscribeDecoded<pronk_lcm::controller_state_t, &Record::onState>(lcm, "PRONK_STATE", rec);
+    lcmio::subscribeDecoded<pronk_lcm::safety_event_t, &Record::onEvent>(lcm, "PRONK_SAFETY", rec);
     test::ChildProcess emulator({test::helperPath("../tools/pronk-emulator"), src + "/config/robots/a30.yaml",
                                  "--world", src + "/config/worlds/hil_standing.yaml", "--bus", bus, "--clock",
                                  "lockstep", "--lcm", url, "--ground-truth-every", "5", "--idle-timeout", "60"});

@@ -8,9 +8,6 @@ namespace {
 thread_local std::size_t t_allocations = 0;
 thread_local int t_open_scopes = 0;
 
-void note() {
-  if (t_open_scopes > 0) ++t_allocations;
-}
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -20,6 +17,12 @@ bool allocationCountingAvailable() {
 }
 }  // namespace pronk::test
 #else
+namespace {
+void note() {
+  if (t_open_scopes > 0) ++t_allocations;
+}
+}  // namespace
+
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
