@@ -215,6 +215,10 @@ pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planni
 add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py
                                 $<TARGET_FILE:pronk-plan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plot_plan PROPERTIES LABELS unit)
+# tools/bench-compare on one build against itself (it runs bench_model briefly: label bench).
+add_test(NAME bench_compare COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench_compare.py
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(bench_compare PROPERTIES LABELS bench TIMEOUT 600)
 
 # Bad input, one file per boundary (test/bad_input/README.md): every case is a defect once found.
 pronk_unit_test(test_bad_input
