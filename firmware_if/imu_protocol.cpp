@@ -7,10 +7,20 @@
 namespace pronk::can::imu {
 namespace {
 
-std::int16_t quantize(double x, double scale, bool& saturated) {
-  const double n = std::round(x / scale);
-  if (n > 32767.0 || n < -32767.0) saturated = true;
-  return static_cast<std::int16_t>(std::clamp(n, -32767.0, 32767.0));
+// Round half away from zero, inline: std::round is a call into libm on x86-64's baseline, and
+// it was a third of the codec's time. It differs from std::round only within an ulp below a half
+// (which rounds up here), far below a quantization step. |x| is at most 32767.5 here.
+std::int32_t roundToInt(double x) {
+  return static_cast<std::int32_t>(x + std::copysign(0.5, x));
+}
+
+std::int16_t quantize(double x, double per_step, bool& saturated) {
+  const double n = x * per_step;
+  if (!(n > -32767.5 && n < 32767.5)) {
+    saturated = true;
+    return n > 0 ? 32767 : -32767;
+  }
+  return static_cast<std::int16_t>(roundToInt(n));
 }
 
 void put(CanFrame& f, int slot, std::int16_t v) {
@@ -28,7 +38,8 @@ std::uint64_t packQuaternion(Eigen::Vector4d q) {
   int shift = 2;
   for (int i = 0; i < 4; ++i) {
     if (i == big) continue;
-    const auto n = static_cast<std::int32_t>(std::clamp(std::round(q[i] / kQuatScale), -16383.0, 16383.0));
+    // |q[i]| ≤ 1/√2 for all but the largest: within ±16383.5 steps, and clamped against rounding.
+    const std::int32_t n = std::clamp(roundToInt(q[i] * (1.0 / kQuatScale)), -16383, 16383);
     bits |= (static_cast<std::uint64_t>(n) & 0x7FFF) << shift;
     shift += 15;
   }
@@ -50,8 +61,11 @@ bool unpackQuaternion(std::uint64_t bits, Eigen::Quaterniond& out) {
     shift += 15;
   }
   if (sum > 1.0 + 1e-3) return false;
+  // The largest component completes a unit quaternion; only three small ones just past 1 (the
+  // quantization's slack) need the norm divided out.
   q[big] = std::sqrt(std::max(0.0, 1.0 - sum));
-  out = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+  if (sum > 1.0) q /= std::sqrt(sum);
+  out = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
   return true;
 }
 
@@ -81,8 +95,8 @@ std::array<CanFrame, 3> encode(const Sample& s, std::uint32_t base_id) {
   for (int i = 0; i < 6; ++i) frames[0].data[i] = static_cast<std::uint8_t>(packed >> (8 * i));
   bool sat_w = false, sat_a = false;
   for (int i = 0; i < 3; ++i) {
-    put(frames[1], i, quantize(values[i], kRateScale, sat_w));
-    put(frames[2], i, quantize(values[3 + i], kAccelScale, sat_a));
+    put(frames[1], i, quantize(values[i], 1.0 / kRateScale, sat_w));
+    put(frames[2], i, quantize(values[3 + i], 1.0 / kAccelScale, sat_a));
   }
   if (sat_w) status |= kRateSaturated;
   if (sat_a) status |= kAccelSaturated;

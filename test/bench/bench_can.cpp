@@ -65,6 +65,9 @@ void BM_ImuEncodeAssemble(benchmark::State& state) {
     benchmark::DoNotOptimize(out);
     ++s.sequence;
   }
+  // A sample is three frames: the time per frame, against the goal.
+  state.counters["per_frame"] = benchmark::Counter(
+      3.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_ImuEncodeAssemble);
 
