@@ -13,13 +13,27 @@
 namespace pronk::runtime {
 namespace {
 
+// The a30's hardware interface on its own buses, and a second node on the bus of one joint.
+struct BusWithAnotherNode {
+  BusWithAnotherNode(const std::string& base, const char* joint)
+      : robot(model::loadRobot(test::robotConfigPath("a30"))),
+        io(robot, base, false),
+        j(robot.model.jointIndex(joint)),
+        m(robot.config.motors[static_cast<std::size_t>(j)]),
+        other(can::openBus(can::busSpec(base, m.bus))) {}
+  model::Robot robot;
+  RobotIo io;
+  int j;
+  model::MotorMapEntry m;
+  std::unique_ptr<can::CanBus> other;
+};
+
 TEST(BadCanFrames, AnotherMastersCommandsAreForeign) {
-  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  const std::string base = "udp:239.74.163.9:25100";
-  RobotIo io(robot, base, false);
-  const int j = robot.model.jointIndex("LF_KFE");
-  const model::MotorMapEntry& m = robot.config.motors[static_cast<std::size_t>(j)];
-  auto other = can::openBus(can::busSpec(base, m.bus));
+  BusWithAnotherNode b("udp:239.74.163.9:25100", "LF_KFE");
+  RobotIo& io = b.io;
+  const int j = b.j;
+  const model::MotorMapEntry& m = b.m;
+  auto& other = b.other;
   const auto id = static_cast<std::uint32_t>(m.id);
   ASSERT_TRUE(other->send(can::mit::specialFrame(can::mit::Special::kEnterMotorMode, id)));
   can::CanFrame cmd;
@@ -57,12 +71,12 @@ TEST(BadCanFrames, OurOwnCommandsAreNotForeign) {
 // Two nodes answering on one id (a wrongly set driver, a swapped node): more replies than the
 // frames sent, and their positions disagree. Counted; the first reply of the period stands.
 TEST(BadCanFrames, DuplicateAndConflictingRepliesAreCounted) {
-  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  const std::string base = "udp:239.74.163.9:25500";
-  RobotIo io(robot, base, false);
-  const int j = robot.model.jointIndex("RF_HFE");
-  const model::MotorMapEntry& m = robot.config.motors[static_cast<std::size_t>(j)];
-  auto other = can::openBus(can::busSpec(base, m.bus));
+  BusWithAnotherNode b("udp:239.74.163.9:25500", "RF_HFE");
+  const model::Robot& robot = b.robot;
+  RobotIo& io = b.io;
+  const int j = b.j;
+  const model::MotorMapEntry& m = b.m;
+  auto& other = b.other;
   std::vector<JointCommand> cmd(static_cast<std::size_t>(robot.model.nj));
   io.write(cmd);  // one frame to each driver this period
   const can::mit::ActuatorRanges& ranges = *can::mit::findActuator(m.model);
