@@ -12,74 +12,106 @@ namespace pronk::wbc {
 using eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
 using eiquadprog::solvers::EiquadprogFast;
 
-// The workspace of one level, for both of its QPs: variables z (the null-space coordinates) with
-// its own inequalities hard, and [z; v] with them softened by slacks v.
+// One level's QPs in nz variables, for one value of nz (the null-space coordinates left): z with
+// the level's own inequalities hard, and [z; v] with them softened by slacks v.
+struct HierarchicalQp::SizedQp {
+  Eigen::MatrixXd H, CI, CE;
+  Eigen::VectorXd g, ci0, ce0, z;
+  Eigen::VectorXd margin;  // f + v* − D x of the inequalities above
+  Eigen::MatrixXd Hs, CIs;
+  Eigen::VectorXd gs, zs;
+  EiquadprogFast hard, soft;
+
+  SizedQp(int nz, int rows, int in)
+      : H(nz, nz),
+        CI(rows, nz),
+        CE(0, nz),
+        g(nz),
+        ci0(rows),
+        ce0(0),
+        z(nz),
+        margin(rows),
+        Hs(nz + in, nz + in),
+        CIs(rows, nz + in),
+        gs(nz + in),
+        zs(nz + in) {
+    hard.reset(static_cast<std::size_t>(nz), 0, static_cast<std::size_t>(rows));
+    if (in > 0) soft.reset(static_cast<std::size_t>(nz + in), 0, static_cast<std::size_t>(rows));
+  }
+};
+
+// The workspace of one level. Its QPs are solved in the null-space coordinates that remain, whose
+// number depends on the ranks of the levels above; a QP of each possible size is made at
+// construction (from n minus the equality rows above, up to n), so that no rank allocates.
 struct HierarchicalQp::Work {
-  int m_eq, m_in;
+  int m_eq, m_in, rows;  // rows: the inequalities of the levels above and of this one
+  int nz_min;
   Eigen::MatrixXd M;  // A Z
   Eigen::VectorXd r;  // b − A x
   Eigen::MatrixXd B;  // (A Z)ᵀ over the null-space columns, reduced in place by Householder QR
   Eigen::MatrixXd E;  // essential parts of the Householder vectors
-  Eigen::VectorXd tau, work;
-  Eigen::MatrixXd H, CI, CE;
-  Eigen::VectorXd g, ci0, ce0, z;
-  Eigen::LLT<Eigen::MatrixXd> llt;  // for levels without any inequality: plain least squares
-  Eigen::VectorXd step, Mz;
-  Eigen::MatrixXd Hs, CIs;
-  Eigen::VectorXd gs, ci0s, zs;
-  EiquadprogFast hard, soft;
+  Eigen::VectorXd tau;
+  Eigen::VectorXi perm;  // the QR's column pivoting
+  Eigen::VectorXd y, c;  // least squares without inequalities, in the QR's coordinates
+  Eigen::MatrixXd R, N;  // a rank-deficient level's R₁ and R₁ R₁ᵀ
+  std::vector<std::unique_ptr<SizedQp>> qp;  // by nz − nz_min; none when rows == 0
 
-  Work(int n, int eq, int in, int prev)
+  Work(int n, int eq, int in, int prev_in, int prev_eq)
       : m_eq(eq),
         m_in(in),
+        rows(prev_in + in),
+        nz_min(std::max(0, n - prev_eq)),
         M(eq, n),
         r(eq),
         B(n, eq),
         E(n, eq),
         tau(eq),
-        work(n),
-        H(n, n),
-        CI(prev + in, n),
-        CE(0, n),
-        g(n),
-        ci0(prev + in),
-        ce0(0),
-        z(n),
-        llt(n),
-        step(n),
-        Mz(eq),
-        Hs(n + in, n + in),
-        CIs(prev + in, n + in),
-        gs(n + in),
-        ci0s(prev + in),
-        zs(n + in) {
-    hard.reset(static_cast<std::size_t>(n), 0, static_cast<std::size_t>(prev + in));
-    soft.reset(static_cast<std::size_t>(n + in), 0, static_cast<std::size_t>(prev + in));
+        perm(eq),
+        y(eq),
+        c(eq),
+        R(eq, eq),
+        N(eq, eq) {
+    if (rows == 0) return;
+    for (int nz = nz_min; nz <= n; ++nz) qp.push_back(nz > 0 ? std::make_unique<SizedQp>(nz, rows, in) : nullptr);
   }
 };
 
 HierarchicalQp::HierarchicalQp(int n, const std::vector<LevelShape>& shapes)
     : n_(n), nz_(n), x_(Eigen::VectorXd::Zero(n)), Z_(Eigen::MatrixXd::Identity(n, n)) {
-  int prev = 0;
+  int prev_in = 0, prev_eq = 0, widest = n;
+  for (const LevelShape& s : shapes) {
+    prev_in += s.inequalities;
+    widest = std::max(widest, s.equalities);
+  }
+  DZ_.setZero(prev_in, n);
+  work_.setZero(std::max(widest, prev_in));
+  prev_in = 0;
   for (const LevelShape& s : shapes) {
     if (s.equalities < 0 || s.inequalities < 0) throw std::invalid_argument("HierarchicalQp: negative row count");
     levels_.push_back(Level{Eigen::MatrixXd::Zero(s.equalities, n), Eigen::VectorXd::Zero(s.equalities),
                             Eigen::MatrixXd::Zero(s.inequalities, n), Eigen::VectorXd::Zero(s.inequalities)});
-    work_.push_back(std::make_unique<Work>(n, s.equalities, s.inequalities, prev));
+    levels_work_.push_back(std::make_unique<Work>(n, s.equalities, s.inequalities, prev_in, prev_eq));
     slack_.push_back(Eigen::VectorXd::Zero(s.inequalities));
     status_.push_back(QpStatus::kOk);
-    prev += s.inequalities;
+    prev_in += s.inequalities;
+    prev_eq += s.equalities;
   }
 }
 
 HierarchicalQp::~HierarchicalQp() = default;
 
-// Z ← Z·Q[:, r:] with Q R = (A Z)ᵀ a rank-revealing Householder QR (column pivoting): the
+// Z ← Z·Q[:, r:] with (A Z)ᵀ P = Q R a rank-revealing Householder QR (column pivoting P): the
 // columns of Z stay orthonormal, packed to the left (nz_ of them), the rest exactly zero.
-void HierarchicalQp::shrinkNullSpace(Work& w) {
+//
+// With `solve`, x first moves to the least-norm least-squares solution of A (x + Z z) = b, from
+// the same factorization: with z = Q₁ y, the equalities read R₁ᵀ y = Pᵀ r, which is solved by
+// substitution when R₁ is square (the level's rows are independent, the usual case) and by the
+// rank × rank normal equations otherwise.
+void HierarchicalQp::shrinkNullSpace(Work& w, bool solve) {
   const int nz = nz_, m = w.m_eq;
   auto B = w.B.topLeftCorner(nz, m);
   B = w.M.leftCols(nz).transpose();
+  for (int c = 0; c < m; ++c) w.perm[c] = c;
   double scale = 1.0;
   for (int c = 0; c < m; ++c) scale = std::max(scale, B.col(c).norm());
   const double tol = rank_tolerance * scale;
@@ -96,120 +128,155 @@ void HierarchicalQp::shrinkNullSpace(Work& w) {
     }
     if (best_norm <= tol) break;
     B.col(j).swap(B.col(best));
+    std::swap(w.perm[j], w.perm[best]);
     double beta;
     auto essential = w.E.col(j).head(nz - j - 1);
     B.col(j).tail(nz - j).makeHouseholder(essential, w.tau[j], beta);
-    if (j + 1 < m) B.block(j, j + 1, nz - j, m - j - 1).applyHouseholderOnTheLeft(essential, w.tau[j], w.work.data());
-    Z_.block(0, j, n_, nz - j).applyHouseholderOnTheRight(essential, w.tau[j], w.work.data());
+    B(j, j) = beta;  // B's upper triangle becomes R
+    if (j + 1 < m) B.block(j, j + 1, nz - j, m - j - 1).applyHouseholderOnTheLeft(essential, w.tau[j], work_.data());
+    Z_.block(0, j, n_, nz - j).applyHouseholderOnTheRight(essential, w.tau[j], work_.data());
+    if (dz_rows_ > 0) DZ_.block(0, j, dz_rows_, nz - j).applyHouseholderOnTheRight(essential, w.tau[j], work_.data());
     rank = j + 1;
   }
+  if (solve && rank > 0) {
+    auto y = w.y.head(rank);
+    if (rank == m) {
+      for (int i = 0; i < m; ++i) y[i] = w.r[w.perm[i]];
+      B.topLeftCorner(m, m).triangularView<Eigen::Upper>().transpose().solveInPlace(y);
+    } else {
+      auto R = w.R.topLeftCorner(rank, m);
+      R = B.topRows(rank);
+      for (int i = 1; i < rank; ++i) R.row(i).head(i).setZero();
+      for (int i = 0; i < m; ++i) w.c[i] = w.r[w.perm[i]];
+      Eigen::Ref<Eigen::MatrixXd> N = w.N.topLeftCorner(rank, rank);
+      N.noalias() = R * R.transpose();
+      y.noalias() = R * w.c.head(m);
+      const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(N);  // in place: allocates nothing
+      llt.solveInPlace(y);
+    }
+    // The first `rank` columns of Z·Q are Z Q₁.
+    x_.noalias() += Z_.leftCols(rank) * y;
+  }
   // Columns rank..nz−1 of Z·Q span the new null space: move them to the front.
-  for (int c = 0; c < nz - rank; ++c) Z_.col(c) = Z_.col(c + rank);
+  for (int c = 0; c < nz - rank; ++c) {
+    Z_.col(c) = Z_.col(c + rank);
+    DZ_.col(c).head(dz_rows_) = DZ_.col(c + rank).head(dz_rows_);
+  }
   Z_.middleCols(nz - rank, rank).setZero();
   nz_ = nz - rank;
 }
 
-bool HierarchicalQp::solveLevel(int k) {
-  Work& w = *work_[k];
-  const Level& L = levels_[k];
-  const int n = n_;
-  // Least squares on this level's equalities, in the null space of those above. Only the first
-  // nz columns of Z are live; products skip the zero ones.
+// The level's equalities in the null space left, M z ≈ r with M = A Z, r = b − A x. While no
+// level has removed a direction, Z is the identity.
+void HierarchicalQp::projectEqualities(Work& w, const Level& L) {
   const int nz = nz_;
-  if (w.m_eq > 0) {
+  if (nz == n_) {
+    w.M = L.A;
+  } else {
     w.M.leftCols(nz).noalias() = L.A * Z_.leftCols(nz);
-    w.M.rightCols(n - nz).setZero();
-    w.r = L.b;
-    w.r.noalias() -= L.A * x_;
-    w.H.setZero();
-    w.H.topLeftCorner(nz, nz).noalias() = w.M.leftCols(nz).transpose() * w.M.leftCols(nz);
-    w.H.diagonal().array() += regularization;
-    w.g.setZero();
-    w.g.head(nz).noalias() = -w.M.leftCols(nz).transpose() * w.r;
+    w.M.rightCols(n_ - nz).setZero();
+  }
+  w.r = L.b;
+  w.r.noalias() -= L.A * x_;
+}
+
+bool HierarchicalQp::solveLevel(int k, bool last) {
+  Work& w = *levels_work_[k];
+  const Level& L = levels_[k];
+  const int nz = nz_;
+  if (w.m_eq > 0) projectEqualities(w, L);
+  if (w.rows == 0) {
+    // No inequality here or above: least squares.
+    slack_[k].setZero();
+    status_[k] = QpStatus::kOk;
+    if (w.m_eq > 0) shrinkNullSpace(w, true);
+    return true;
+  }
+  if (nz == 0) {
+    // Nothing is free any more: this level's inequalities hold or not as they are.
+    if (w.m_in > 0) slack_[k] = (L.D * x_ - L.f).cwiseMax(0.0);
+    status_[k] = (w.m_in > 0 && slack_[k].maxCoeff() > 0.0) ? QpStatus::kSlackUsed : QpStatus::kOk;
+    return true;
+  }
+  SizedQp& s = *w.qp[static_cast<std::size_t>(nz - w.nz_min)];
+  if (w.m_eq > 0) {
+    auto M = w.M.leftCols(nz);
+    s.H.noalias() = M.transpose() * M;
+    s.H.diagonal().array() += regularization;
+    s.g.noalias() = -M.transpose() * w.r;
   } else {
     // Inequalities alone: the least change that meets them (a well-conditioned Hessian).
-    w.H.setIdentity();
-    w.g.setZero();
+    s.H.setIdentity();
+    s.g.setZero();
   }
-  // Coordinates outside the null space (zero columns of Z) move nothing: keep them well scaled.
-  for (int j = nz; j < n; ++j) w.H(j, j) = 1.0;
   // Inequalities above (their slacks frozen), then this level's: −D Z z + (f + v* − D x) ≥ 0.
+  // One above that x misses by a hair (roundoff, or the retry's margin below) may get no worse.
+  // D Z of the levels above is kept up to date as Z shrinks; only this level's is multiplied.
+  if (w.m_in > 0) {
+    auto DZ = DZ_.middleRows(w.rows - w.m_in, w.m_in).leftCols(nz);
+    if (nz == n_) {
+      DZ = L.D;
+    } else {
+      DZ.noalias() = L.D * Z_.leftCols(nz);
+    }
+  }
+  dz_rows_ = w.rows;
+  s.CI = -DZ_.topLeftCorner(w.rows, nz);
   int row = 0;
   for (int j = 0; j <= k; ++j) {
     const Level& P = levels_[j];
     const int m = P.D.rows();
     if (m == 0) continue;
-    w.CI.block(row, 0, m, nz).noalias() = -P.D * Z_.leftCols(nz);
-    w.CI.block(row, nz, m, n - nz).setZero();
-    w.ci0.segment(row, m) = P.f;
-    w.ci0.segment(row, m).noalias() -= P.D * x_;
-    if (j < k) w.ci0.segment(row, m).array() += slack_[j].array() + feasibility_tolerance;
+    s.ci0.segment(row, m) = P.f;
+    s.ci0.segment(row, m).noalias() -= P.D * x_;
+    if (j < k) {
+      s.margin.segment(row, m) = s.ci0.segment(row, m) + slack_[j];
+      s.ci0.segment(row, m) = s.margin.segment(row, m).array().cwiseMax(0.0) + feasibility_tolerance;
+    }
     row += m;
   }
-  w.z.setZero();
-  if (row == 0) {
-    // No inequality anywhere above or here: least squares, refined so that the regularization
-    // leaves no bias (each refinement shrinks it by ε/σ²).
-    w.llt.compute(w.H);
-    w.z = -w.g;
-    w.llt.solveInPlace(w.z);
-    for (int it = 0; it < 3 && w.m_eq > 0; ++it) {
-      w.Mz.noalias() = w.M * w.z;
-      w.step = -w.g;
-      w.step.noalias() -= w.M.transpose() * w.Mz;
-      w.llt.solveInPlace(w.step);
-      w.z += w.step;
-    }
-    slack_[k].setZero();
-    status_[k] = QpStatus::kOk;
-    x_.noalias() += Z_.leftCols(nz) * w.z.head(nz);
-    if (w.m_eq > 0) shrinkNullSpace(w);
-    return true;
-  }
-  bool solved = w.hard.solve_quadprog(w.H, w.g, w.CE, w.ce0, w.CI, w.ci0, w.z) == EIQUADPROG_FAST_OPTIMAL;
+  s.z.setZero();
+  bool solved = s.hard.solve_quadprog(s.H, s.g, s.CE, s.ce0, s.CI, s.ci0, s.z) == EIQUADPROG_FAST_OPTIMAL;
   if (!solved && row > w.m_in) {
     // Many inherited constraints active at once (a degenerate vertex) can stall the dual active
-    // set; loosening them by a hair breaks the tie.
-    w.ci0.head(row - w.m_in).array() += 100 * feasibility_tolerance;
-    w.z.setZero();
-    solved = w.hard.solve_quadprog(w.H, w.g, w.CE, w.ce0, w.CI, w.ci0, w.z) == EIQUADPROG_FAST_OPTIMAL;
+    // set; loosening them by a hair (to that much past their bounds, never further) breaks the tie.
+    s.ci0.head(row - w.m_in) =
+        (s.margin.head(row - w.m_in).array() + 100 * feasibility_tolerance).cwiseMax(0.0) + feasibility_tolerance;
+    s.z.setZero();
+    solved = s.hard.solve_quadprog(s.H, s.g, s.CE, s.ce0, s.CI, s.ci0, s.z) == EIQUADPROG_FAST_OPTIMAL;
   }
   if (solved) {
     slack_[k].setZero();
     status_[k] = QpStatus::kOk;
   } else {
     // This level's inequalities cannot all hold: soften them, slack cost ½‖v‖².
-    w.Hs.setZero();
-    w.Hs.topLeftCorner(n, n) = w.H;
-    w.Hs.bottomRightCorner(w.m_in, w.m_in).setIdentity();
-    w.gs.setZero();
-    w.gs.head(n) = w.g;
-    w.CIs.setZero();
-    w.CIs.leftCols(n) = w.CI;
-    w.CIs.bottomRightCorner(w.m_in, w.m_in).setIdentity();
-    w.ci0s = w.ci0;
-    w.zs.setZero();
-    if (w.m_in > 0 && w.soft.solve_quadprog(w.Hs, w.gs, w.CE, w.ce0, w.CIs, w.ci0s, w.zs) == EIQUADPROG_FAST_OPTIMAL) {
-      w.z = w.zs.head(n);
-      slack_[k] = w.zs.tail(w.m_in);
+    s.Hs.setZero();
+    s.Hs.topLeftCorner(nz, nz) = s.H;
+    s.Hs.bottomRightCorner(w.m_in, w.m_in).setIdentity();
+    s.gs.setZero();
+    s.gs.head(nz) = s.g;
+    s.CIs.setZero();
+    s.CIs.leftCols(nz) = s.CI;
+    s.CIs.bottomRightCorner(w.m_in, w.m_in).setIdentity();
+    s.zs.setZero();
+    if (w.m_in > 0 && s.soft.solve_quadprog(s.Hs, s.gs, s.CE, s.ce0, s.CIs, s.ci0, s.zs) == EIQUADPROG_FAST_OPTIMAL) {
+      s.z = s.zs.head(nz);
+      slack_[k] = s.zs.tail(w.m_in);
       status_[k] = QpStatus::kSlackUsed;
     } else {
       // The QP failed (a degenerate vertex of the inherited constraints): this level changes
       // nothing, so every level above keeps what it achieved, and its own inequalities are
       // reported as slack.
-      w.z.setZero();
-      if (w.m_in > 0) {
-        slack_[k] = (L.D * x_ - L.f).cwiseMax(0.0);
-      }
+      if (w.m_in > 0) slack_[k] = (L.D * x_ - L.f).cwiseMax(0.0);
       status_[k] = QpStatus::kFailed;
       ++failures_;
-      if (w.m_eq > 0) shrinkNullSpace(w);
+      if (w.m_eq > 0 && !last) shrinkNullSpace(w, false);
       return false;
     }
   }
-  x_.noalias() += Z_.leftCols(nz) * w.z.head(nz);
-  // Shrink the null space by this level's equalities.
-  if (w.m_eq > 0) shrinkNullSpace(w);
+  x_.noalias() += Z_.leftCols(nz) * s.z;
+  // Shrink the null space by this level's equalities, for the levels below.
+  if (w.m_eq > 0 && !last) shrinkNullSpace(w, false);
   return true;
 }
 
@@ -219,9 +286,10 @@ QpStatus HierarchicalQp::solve(int count) {
   x_.setZero();
   Z_.setIdentity();
   nz_ = n_;
+  dz_rows_ = 0;
   bool slack = false, failed = false;
   for (int k = 0; k < levels; ++k) {
-    failed = !solveLevel(k) || failed;
+    failed = !solveLevel(k, k + 1 == levels) || failed;
     slack = slack || status_[k] == QpStatus::kSlackUsed;
   }
   return failed ? QpStatus::kFailed : (slack ? QpStatus::kSlackUsed : QpStatus::kOk);

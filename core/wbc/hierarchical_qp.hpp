@@ -2,11 +2,13 @@
 // a task (A, b, D, f): A x = b in the least-squares sense and D x ≤ f. Level k is solved in the
 // null space of every equality above it and subject to every inequality above it (their slacks
 // frozen); its own inequalities get slacks only if they cannot be met. Each level is one convex
-// QP on eiquadprog.
+// QP on eiquadprog, in the coordinates of the null space that remains: with 4 stance feet the
+// whole-body controller's levels shrink from 30 variables to 24, 12 and 6.
 //
 // Every buffer is sized at construction for the shape given (variables, rows per level), so a
 // solve allocates nothing: the null-space basis is an n × n matrix whose first nz columns are
-// orthonormal and the rest exactly zero, so no size depends on a rank.
+// orthonormal and the rest exactly zero, and each level holds a QP of every size its null space
+// can have, so no rank reaches the heap.
 #pragma once
 
 #include <Eigen/Core>
@@ -65,19 +67,24 @@ class HierarchicalQp {
   double feasibility_tolerance = 1e-9;
 
  private:
+  struct SizedQp;
   struct Work;
-  bool solveLevel(int k);
-  void shrinkNullSpace(Work& w);
+  bool solveLevel(int k, bool last);
+  void projectEqualities(Work& w, const Level& L);
+  void shrinkNullSpace(Work& w, bool solve);
 
   int n_;
   std::vector<Level> levels_;
-  std::vector<std::unique_ptr<Work>> work_;
+  std::vector<std::unique_ptr<Work>> levels_work_;
   std::vector<Eigen::VectorXd> slack_;
   std::vector<QpStatus> status_;
   std::uint64_t failures_ = 0;
   int nz_;  // columns of Z_ spanning the null space so far; the rest are zero
   Eigen::VectorXd x_;
   Eigen::MatrixXd Z_;
+  Eigen::MatrixXd DZ_;  // D Z of the inequalities of the levels solved so far (dz_rows_ of them)
+  int dz_rows_ = 0;
+  Eigen::VectorXd work_;  // Householder workspace
 };
 
 }  // namespace pronk::wbc

@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include <eiquadprog/eiquadprog-fast.hpp>
+
 #include "core/wbc/hierarchical_qp.hpp"
 #include "test/support/alloc_counter.hpp"
 
@@ -105,7 +107,7 @@ TEST(HierarchicalQp, InfeasibleInequalitiesAreSoftenedNotFatal) {
   qp.levels()[2].b << 5;
   EXPECT_EQ(qp.solve(), QpStatus::kSlackUsed);
   EXPECT_EQ(qp.levelStatus(1), QpStatus::kSlackUsed);
-  EXPECT_NEAR(qp.x()[0], 1.0, 1e-8);  // the regularization's bias: 1e-9 relative
+  EXPECT_NEAR(qp.x()[0], 1.0, 1e-8);  // what the level above achieved
   EXPECT_NEAR(qp.x()[1], 0.0, 1e-6);  // the middle between the two bounds
   EXPECT_NEAR(qp.slack(1).sum(), 2.0, 1e-6);
 }
@@ -139,7 +141,62 @@ TEST(HierarchicalQp, SolveAllocatesNothing) {
   qp.solve();
   test::AllocationScope scope;
   for (int k = 0; k < 5; ++k) qp.solve();
+  // Rank-deficient levels leave other null-space sizes below them: those QPs exist already.
+  qp.levels()[1].A.topRows(5).setZero();
+  qp.solve();
+  qp.levels()[0].A.setZero();
+  qp.levels()[3].A.row(2) = qp.levels()[3].A.row(0);
+  qp.solve();
   EXPECT_EQ(scope.count(), 0u);
+}
+
+// Every null-space size a level can meet: each rank of the levels above, down to no freedom left
+// (where a level's inequalities can only be reported), gives the weighted-QP solution of the
+// levels it is made of, solved independently.
+TEST(HierarchicalQp, EveryRankOfTheLevelsAbove) {
+  std::mt19937 rng(4);
+  const int n = 8;
+  for (int rank = 0; rank <= n; ++rank) {
+    HierarchicalQp qp(n, {{n, 0}, {0, 3}, {n, 0}});
+    Level& L0 = qp.levels()[0];
+    L0.A.setZero();
+    L0.A.topRows(rank) = random(rank, n, rng);
+    L0.b = random(n, 1, rng);
+    L0.b.tail(n - rank).setZero();
+    Level& L1 = qp.levels()[1];
+    L1.D = random(3, n, rng);
+    L1.f = random(3, 1, rng).cwiseAbs();
+    Level& L2 = qp.levels()[2];
+    L2.A = Eigen::MatrixXd::Identity(n, n);
+    L2.b = 3.0 * random(n, 1, rng);
+    const QpStatus status = qp.solve();
+    ASSERT_NE(status, QpStatus::kFailed) << "rank " << rank;
+    const Eigen::VectorXd& x = qp.x();
+    // Level 0 holds exactly (its rows are independent), level 1's inequalities hold or are
+    // reported as slack.
+    EXPECT_LT((L0.A * x - L0.b).norm(), 1e-7) << "rank " << rank;
+    EXPECT_LE((L1.D * x - L1.f - qp.slack(1)).maxCoeff(), 1e-8) << "rank " << rank;
+    if (rank == n) {
+      EXPECT_LT((x - L0.A.colPivHouseholderQr().solve(L0.b)).norm(), 1e-7);
+      continue;
+    }
+    // Otherwise x is the point of the affine set {L0 x = b0} nearest to b2 subject to level 1:
+    // with x = x0 + N y, a small QP in y that eiquadprog solves directly in n − rank variables.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(L0.A, Eigen::ComputeFullV);
+    const Eigen::MatrixXd N = svd.matrixV().rightCols(n - rank);
+    const Eigen::VectorXd x0 = pinv(L0.A) * L0.b;
+    // min ½‖x0 + N y − b2‖², −D N y + f − D x0 ≥ 0 (on the slack-shifted bounds).
+    eiquadprog::solvers::EiquadprogFast solver;
+    Eigen::MatrixXd H = N.transpose() * N;
+    Eigen::VectorXd g = N.transpose() * (x0 - L2.b);
+    Eigen::MatrixXd CE(0, n - rank);
+    Eigen::VectorXd ce0(0);
+    Eigen::MatrixXd CI = -L1.D * N;
+    Eigen::VectorXd ci0 = L1.f + qp.slack(1) - L1.D * x0;
+    Eigen::VectorXd y(n - rank);
+    ASSERT_EQ(solver.solve_quadprog(H, g, CE, ce0, CI, ci0, y), eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL);
+    EXPECT_LT((x - (x0 + N * y)).norm(), 1e-6) << "rank " << rank;
+  }
 }
 
 }  // namespace
