@@ -31,9 +31,8 @@ target_link_libraries(pronk_wbc PUBLIC pronk::model Eigen3::Eigen PRIVATE eiquad
 pronk_target_warnings(pronk_wbc)
 
 # core/planning: gaits, contact schedules, support polygons, CoM motion (SQP on eiquadprog, SLSQP on
-# NLopt), footholds, swing and inverse kinematics (Ceres), the planner thread.
+# NLopt), footholds, swing and leg inverse kinematics, the planner thread.
 find_package(NLopt CONFIG REQUIRED)
-find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
 add_library(pronk_planning
   planning/com_motion.cpp
@@ -50,7 +49,7 @@ add_library(pronk_planning
   planning/terrain.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pronk_planning PUBLIC pronk::model pronk::wbc pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Ceres::ceres Threads::Threads)
+target_link_libraries(pronk_planning PUBLIC pronk::model pronk::wbc pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Threads::Threads)
 pronk_target_warnings(pronk_planning)
 
 # core/estimation: the base state estimator (IMU + leg kinematics Kalman filter).

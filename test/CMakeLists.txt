@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(eiquadprog CONFIG REQUIRED)  # the weighted-QP comparison in test_wbc
+find_package(Ceres REQUIRED)  # the reference leg IK in test_planning
 include(GoogleTest)
 
 # Fixtures shared by tests and benchmarks: bundled robots, random trees, random states.
@@ -204,7 +205,7 @@ pronk_unit_test(test_wbc
 pronk_unit_test(test_planning
   SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
           unit/test_planner.cpp unit/test_terrain.cpp support/alloc_counter.cpp
-  LIBS pronk::planning pronk_test_support)
+  LIBS pronk::planning pronk_test_support Ceres::ceres)
 pronk_unit_test(test_estimation
   SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
   LIBS pronk::estimation pronk::planning pronk_test_support)

@@ -1,7 +1,10 @@
 #include "core/model/algorithms.hpp"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cassert>
+#include <stdexcept>
+#include <string>
 
 namespace pronk::model {
 namespace {
@@ -64,6 +67,17 @@ Matrix3d baseRotation(const ConstVectorRef& q) {
   return Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
 }
 
+// Body i in its parent's frame at joint coordinate qi.
+void jointPlacement(const Model& model, int i, double qi, Matrix3d& R_PB, Vector3d& p_PB) {
+  R_PB = model.R_PJ[i];
+  p_PB = model.p_PJ[i];
+  if (model.joint_type[i] == JointType::kRevolute) {
+    R_PB = R_PB * axisRotation(model.axis_J[i], qi);
+  } else {
+    p_PB += R_PB * (model.axis_J[i] * qi);
+  }
+}
+
 int uIndex(const Model& model, int body) {
   return 6 + model.joint_index[body];
 }
@@ -95,15 +109,10 @@ void placements(const Model& model, Data& data, const ConstVectorRef& q) {
   data.p_AB[0].setZero();
   for (int i = 1; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
-    const double qi = q[7 + model.joint_index[i]];
     const Vector3d& a = model.axis_J[i];
-    Matrix3d R_PB = model.R_PJ[i];
-    Vector3d p_PB = model.p_PJ[i];
-    if (model.joint_type[i] == JointType::kRevolute) {
-      R_PB = R_PB * axisRotation(a, qi);
-    } else {
-      p_PB += R_PB * (a * qi);
-    }
+    Matrix3d R_PB;
+    Vector3d p_PB;
+    jointPlacement(model, i, q[7 + model.joint_index[i]], R_PB, p_PB);
     data.R_WB[i] = data.R_WB[p] * R_PB;
     data.p_AB[i] = data.p_AB[p] + data.R_WB[p] * p_PB;
     const Vector3d a_W = data.R_WB[i] * a;
@@ -364,6 +373,63 @@ double kineticEnergy(const Model& model, const Data& data) {
     T += 0.5 * data.V_A[i].dot(apply(data.Y_A[i], data.V_A[i]));
   }
   return T;
+}
+
+FrameChain frameChain(const Model& model, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size())) throw std::invalid_argument("frameChain: no such frame");
+  FrameChain chain;
+  chain.frame = frame;
+  const std::vector<int>& up = model.support[model.frames[frame].body];
+  if (static_cast<int>(up.size()) > FrameChain::kMaxBodies)
+    throw std::invalid_argument("frameChain: frame '" + model.frames[frame].name + "' is more than " +
+                                std::to_string(FrameChain::kMaxBodies) + " joints from the base");
+  chain.bodies.assign(up.rbegin(), up.rend());
+  return chain;
+}
+
+namespace {
+
+Vector3d chainPosition(const Model& model, const FrameChain& chain, const ConstVectorRef& q_j,
+                       Eigen::Ref<Eigen::Matrix3Xd>* J, Eigen::Ref<Eigen::Matrix3Xd>* axes) {
+  assert(q_j.size() == model.nj);
+  const int n = static_cast<int>(chain.bodies.size());
+  std::array<Vector3d, FrameChain::kMaxBodies> p_BJ, a_B;  // joint origins and axes in B
+  Matrix3d R_BI = Matrix3d::Identity();
+  Vector3d p_BI = Vector3d::Zero();
+  for (int c = 0; c < n; ++c) {
+    const int i = chain.bodies[static_cast<std::size_t>(c)];
+    Matrix3d R_PI;
+    Vector3d p_PI;
+    jointPlacement(model, i, q_j[model.joint_index[i]], R_PI, p_PI);
+    p_BI += R_BI * p_PI;
+    R_BI = R_BI * R_PI;
+    p_BJ[static_cast<std::size_t>(c)] = p_BI;
+    a_B[static_cast<std::size_t>(c)] = R_BI * model.axis_J[i];
+  }
+  const Frame& f = model.frames[static_cast<std::size_t>(chain.frame)];
+  const Vector3d p_BF = p_BI + R_BI * f.p_BF;
+  if (J != nullptr) {
+    assert(J->cols() == n);
+    for (int c = 0; c < n; ++c) {
+      const std::size_t k = static_cast<std::size_t>(c);
+      const int i = chain.bodies[k];
+      J->col(c) = model.joint_type[i] == JointType::kRevolute ? Vector3d(a_B[k].cross(p_BF - p_BJ[k])) : a_B[k];
+      axes->col(c) = a_B[k];
+    }
+  }
+  return p_BF;
+}
+
+}  // namespace
+
+Eigen::Vector3d chainFramePosition(const Model& model, const FrameChain& chain, const ConstVectorRef& q_j) {
+  return chainPosition(model, chain, q_j, nullptr, nullptr);
+}
+
+Eigen::Vector3d chainFramePosition(const Model& model, const FrameChain& chain, const ConstVectorRef& q_j,
+                                   Eigen::Ref<Eigen::Matrix3Xd> J, Eigen::Ref<Eigen::Matrix3Xd> axes) {
+  assert(axes.cols() == J.cols());
+  return chainPosition(model, chain, q_j, &J, &axes);
 }
 
 }  // namespace pronk::model

@@ -68,4 +68,23 @@ Eigen::Vector3d centerOfMass(const Model& model, Data& data, const ConstVectorRe
 // Kinetic energy ½ uᵀ M u computed body by body from the last velocity pass.
 double kineticEnergy(const Model& model, const Data& data);
 
+// --- One frame's chain alone: a leg's few joints instead of the whole tree. ---
+
+// The bodies from the base out to a frame's body (a foot: its leg's joints), built once.
+struct FrameChain {
+  static constexpr int kMaxBodies = 8;
+  int frame = -1;
+  std::vector<int> bodies;  // base outward; at most kMaxBodies
+};
+FrameChain frameChain(const Model& model, int frame);
+
+// The frame's position in the base frame B for the joint angles q_j (all nj; only the chain's
+// are read): the same placements as forwardKinematics, for the chain's bodies only.
+Eigen::Vector3d chainFramePosition(const Model& model, const FrameChain& chain, const ConstVectorRef& q_j);
+// The same, with J (3 × chain length) = ∂p_BF/∂q of the chain's joints, in chain order, and
+// the joint axes in B (3 × chain length). With them the second derivatives are closed-form: for
+// revolute joints i ≤ j in chain order, ∂²p_BF/∂q_i∂q_j = a_i × J_j.
+Eigen::Vector3d chainFramePosition(const Model& model, const FrameChain& chain, const ConstVectorRef& q_j,
+                                   Eigen::Ref<Eigen::Matrix3Xd> J, Eigen::Ref<Eigen::Matrix3Xd> axes);
+
 }  // namespace pronk::model

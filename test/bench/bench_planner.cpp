@@ -1,6 +1,6 @@
 // bench_planner: one re-plan (schedule and polygons, foothold QP, CoM SQP) on the a30, for a
 // trot horizon of one gait cycle and for a flying trot, with each CoM solver; and the same
-// with the joint-target knots (Ceres IK) on top. The re-plans run as in the planner thread:
+// with the joint-target knots (leg IK) on top. The re-plans run as in the planner thread:
 // every 50 ms of plan time from the last plan's own prediction, warm-started from it, so the
 // phases of the gait cycle are all sampled. Goal: median ≤ 2 ms, p99 ≤ 5 ms.
 #include <benchmark/benchmark.h>
@@ -54,8 +54,48 @@ void BM_Replan(benchmark::State& state) {
   state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
                  (state.range(2) == 0 ? "" : " +joint targets"));
 }
-BENCHMARK(BM_Replan)->Args({0, 0, 0})->Args({1, 0, 0})->Args({0, 1, 0})->Args({1, 1, 0})->Args({0, 0, 1})->Unit(
+BENCHMARK(BM_Replan)->Args({0, 0, 0})->Args({1, 0, 0})->Args({0, 1, 0})->Args({1, 1, 0})->Args({0, 0, 1})->Args({1, 0, 1})->Unit(
     benchmark::kMillisecond);
+
+// The trot re-plan (SQP, no joint targets) against the horizon: Arg = half gait cycles (0.5 to 4
+// cycles), with the CoM segments it makes; the cost should grow linearly in them.
+void BM_ReplanHorizon(benchmark::State& state) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  std::vector<std::string> names;
+  for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
+  const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
+  PlannerConfig cfg;
+  cfg.horizon_cycles = 0.5 * static_cast<double>(state.range(0));
+  cfg.knot_interval = 0.0;
+  Planner planner(robot, cfg);
+  PlannerInput in = standingInput(robot, *lib.find("trot"));
+  in.v_ref = Eigen::Vector2d(0.5, 0.0);
+  in.v_com = Eigen::Vector3d(0.5, 0.0, 0.0);
+  Plan plans[2];
+  int cur = 0;
+  planner.plan(in, nullptr, plans[cur]);
+  int failures = 0;
+  double segments = 0.0;
+  int replans = 0;
+  pronk::bench::timePerCall(state, [&] {
+    const Plan& prev = plans[cur];
+    const PlannerInput next = advanceAlongPlan(prev, in, 0.05);
+    Plan& out = plans[1 - cur];
+    planner.plan(next, &prev, out);
+    if (out.valid) {
+      cur = 1 - cur;
+      in = next;
+      segments += static_cast<double>(out.com.segments.size());
+    } else {
+      ++failures;
+    }
+    ++replans;
+  });
+  state.counters["failures"] = failures;
+  state.counters["com_segments"] = replans > failures ? segments / (replans - failures) : 0.0;
+  state.SetLabel("trot sqp, " + std::to_string(cfg.horizon_cycles).substr(0, 3) + " cycles");
+}
+BENCHMARK(BM_ReplanHorizon)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -96,6 +96,57 @@ TEST_P(Kinematics, JacobianColumnsMatchFiniteDifferences) {
   }
 }
 
+// One frame's chain alone gives the whole tree's answer: the frame in the base frame, and its
+// Jacobian, against the full pass and against finite differences of the chain itself.
+TEST_P(Kinematics, FrameChainMatchesTheWholeTree) {
+  const Model& m = model();
+  std::mt19937 rng(15);
+  Data data(m);
+  Eigen::MatrixXd J(3, m.nu);
+  int checked = 0;
+  for (int s = 0; s < 4; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(m, rng);
+    const Eigen::VectorXd q_j = q.tail(m.nj);
+    forwardKinematics(m, data, q);
+    const Eigen::Matrix3d R_WB = data.R_WB[0];
+    for (int f = 0; f < static_cast<int>(m.frames.size()); ++f) {
+      if (static_cast<int>(m.support[m.frames[f].body].size()) > FrameChain::kMaxBodies) {
+        EXPECT_THROW(frameChain(m, f), std::invalid_argument);
+        continue;
+      }
+      const FrameChain chain = frameChain(m, f);
+      const Eigen::Index n = static_cast<Eigen::Index>(chain.bodies.size());
+      Eigen::Matrix3Xd Jc(3, n), axes(3, n), Jp(3, n), Jm(3, n);
+      const Eigen::Vector3d p_BF = chainFramePosition(m, chain, q_j, Jc, axes);
+      EXPECT_LT((p_BF - R_WB.transpose() * (data.p_WF[f] - q.head<3>())).norm(), 1e-12) << m.frames[f].name;
+      EXPECT_EQ(chainFramePosition(m, chain, q_j), p_BF);
+      frameTranslationJacobian(m, data, f, J);
+      for (int c = 0; c < Jc.cols(); ++c) {
+        const int k = m.joint_index[chain.bodies[c]];
+        EXPECT_LT((Jc.col(c) - R_WB.transpose() * J.col(6 + k)).norm(), 1e-12) << m.frames[f].name;
+        Eigen::VectorXd qp = q_j, qm = q_j;
+        qp[k] += kDt;
+        qm[k] -= kDt;
+        const Eigen::Vector3d fd = (chainFramePosition(m, chain, qp) - chainFramePosition(m, chain, qm)) / (2 * kDt);
+        EXPECT_LT((Jc.col(c) - fd).norm(), 1e-7) << m.frames[f].name << " joint " << k;
+        // The second derivatives a_i × J_j (i ≤ j) against differences of the Jacobian.
+        chainFramePosition(m, chain, qp, Jp, axes);
+        chainFramePosition(m, chain, qm, Jm, axes);
+        chainFramePosition(m, chain, q_j, Jc, axes);
+        for (int j = 0; j < n; ++j) {
+          if (m.joint_type[chain.bodies[c]] != JointType::kRevolute || m.joint_type[chain.bodies[j]] != JointType::kRevolute)
+            continue;
+          const Eigen::Vector3d d2 = c <= j ? Eigen::Vector3d(axes.col(c).cross(Jc.col(j)))
+                                            : Eigen::Vector3d(axes.col(j).cross(Jc.col(c)));
+          EXPECT_LT((d2 - (Jp.col(j) - Jm.col(j)) / (2 * kDt)).norm(), 1e-6) << m.frames[f].name << " " << c << "," << j;
+        }
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
 // J̇u two ways: the derivative of J(q(t)) u, and the second difference of the position.
 TEST_P(Kinematics, DriftMatchesFiniteDifferences) {
   const Model& m = model();

@@ -1,7 +1,9 @@
 // The whole re-plan on the bundled robot, swing trajectories, leg IK against the model's forward
 // kinematics, and the planner thread's hand-off.
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -97,6 +99,139 @@ TEST(LegIk, RecoversReachableFeetWithinTheJointLimits) {
     if (err < 1e-6) ++solved;
   }
   EXPECT_GE(solved, 36);
+}
+
+// The former IK, kept as the reference: bounded nonlinear least squares on Ceres, the foot from
+// the whole tree's forward kinematics.
+class WholeTreeCeresIk {
+ public:
+  explicit WholeTreeCeresIk(const model::Robot& r) : robot_(r), data_(r.model), q_(r.nominalConfiguration()), J_(3, r.model.nu) {
+    q_.head<3>().setZero();
+    options_.linear_solver_type = ceres::DENSE_QR;
+    options_.max_num_iterations = 100;
+    options_.function_tolerance = 1e-16;
+    options_.gradient_tolerance = 1e-16;
+    options_.parameter_tolerance = 1e-14;
+    options_.logging_type = ceres::SILENT;
+  }
+  Eigen::Vector3d foot(const model::Leg& l, const double* x, double* jac) {
+    for (int k = 0; k < 3; ++k) q_[7 + l.joints[k]] = x[k];
+    model::forwardKinematics(robot_.model, data_, q_);
+    if (jac != nullptr) {
+      model::frameTranslationJacobian(robot_.model, data_, l.foot_frame, J_);
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) jac[3 * r + k] = J_(r, 6 + l.joints[k]);
+    }
+    return data_.p_WF[l.foot_frame];
+  }
+  double solve(int leg, const Eigen::Vector3d& target, Eigen::Vector3d& q) {
+    const model::Leg& l = robot_.config.legs[leg];
+    struct Residual final : ceres::SizedCostFunction<3, 3> {
+      WholeTreeCeresIk* ik;
+      const model::Leg* l;
+      Eigen::Vector3d target;
+      bool Evaluate(double const* const* p, double* r, double** j) const override {
+        Eigen::Map<Eigen::Vector3d> residual(r);
+        residual = ik->foot(*l, p[0], j != nullptr ? j[0] : nullptr) - target;
+        return true;
+      }
+    };
+    auto* res = new Residual;
+    res->ik = this;
+    res->l = &l;
+    res->target = target;
+    ceres::Problem problem;
+    problem.AddResidualBlock(res, nullptr, q.data());
+    for (int k = 0; k < 3; ++k) {
+      const model::JointLimits& lim = robot_.config.joint_limits[l.joints[k]];
+      q[k] = std::clamp(q[k], lim.q_min, lim.q_max);
+      problem.SetParameterLowerBound(q.data(), k, lim.q_min);
+      problem.SetParameterUpperBound(q.data(), k, lim.q_max);
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(options_, &problem, &summary);
+    return (foot(l, q.data(), nullptr) - target).norm();
+  }
+
+ private:
+  const model::Robot& robot_;
+  model::Data data_;
+  Eigen::VectorXd q_;
+  Eigen::MatrixXd J_;
+  ceres::Solver::Options options_;
+};
+
+// Against the former solutions, both robots: the same joint angles from the same guess for
+// reachable feet (the planner's case: the previous knot is the guess), and every foot position
+// equal to the whole tree's. Out of reach, the former solver often stopped short; there the
+// solution must be a constrained minimum (the first-order conditions, with the gradient from
+// central differences of the whole tree's foot), and no worse than the former one but rarely.
+TEST(LegIk, MatchesTheWholeTreeSolutions) {
+  for (const char* name : {"a30", "m9"}) {
+    const model::Robot r = model::loadRobot(test::robotConfigPath(name));
+    LegIk ik(r);
+    WholeTreeCeresIk reference(r);
+    std::mt19937 rng(7);
+    int reachable = 0, worse = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const int leg = trial % 4;
+      const model::Leg& l = r.config.legs[leg];
+      Eigen::Vector3d q_true;
+      for (int k = 0; k < 3; ++k) {
+        const model::JointLimits& lim = r.config.joint_limits[l.joints[k]];
+        q_true[k] = std::uniform_real_distribution<double>(lim.q_min, lim.q_max)(rng);
+      }
+      Eigen::Vector3d target = ik.footPosition(leg, q_true);
+      EXPECT_LT((target - reference.foot(l, q_true.data(), nullptr)).norm(), 1e-12);
+      const bool out_of_reach = trial % 3 == 0;
+      if (out_of_reach) target += 0.5 * Eigen::Vector3d::Random();
+      const Eigen::Vector3d guess = q_true + 0.2 * Eigen::Vector3d::Random();
+      Eigen::Vector3d q = guess, q_ref = guess;
+      const double err = ik.solve(leg, target, q);
+      const double err_ref = reference.solve(leg, target, q_ref);
+      EXPECT_NEAR(err, (reference.foot(l, q.data(), nullptr) - target).norm(), 1e-12);
+      if (!out_of_reach) {
+        ++reachable;
+        EXPECT_LT(err, 1e-9) << name << " trial " << trial;
+        EXPECT_LT((q - q_ref).norm(), 1e-6) << name << " trial " << trial;
+        continue;
+      }
+      if (err > err_ref + 1e-9) ++worse;
+      if (err < 1e-9) continue;
+      for (int k = 0; k < 3; ++k) {
+        // ∂(½‖p − target‖²)/∂q_k, and which way the bounds let q_k move.
+        const double h = 1e-6;
+        Eigen::Vector3d qp = q, qm = q;
+        qp[k] += h;
+        qm[k] -= h;
+        const double grad = (0.5 * (reference.foot(l, qp.data(), nullptr) - target).squaredNorm() -
+                             0.5 * (reference.foot(l, qm.data(), nullptr) - target).squaredNorm()) /
+                            (2 * h);
+        const model::JointLimits& lim = r.config.joint_limits[l.joints[k]];
+        const double tol = 1e-7;
+        if (q[k] <= lim.q_min) {
+          EXPECT_GT(grad, -tol) << name << " trial " << trial << " joint " << k;
+        } else if (q[k] >= lim.q_max) {
+          EXPECT_LT(grad, tol) << name << " trial " << trial << " joint " << k;
+        } else {
+          EXPECT_LT(std::abs(grad), tol) << name << " trial " << trial << " joint " << k;
+        }
+      }
+    }
+    EXPECT_EQ(reachable, 133);
+    EXPECT_LE(worse, 4) << name << ": worse than the former solution, of 67 out of reach";
+  }
+}
+
+TEST(LegIk, SolveAllocatesNothing) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  LegIk ik(robot());
+  Eigen::Vector3d q = robot().config.nominal_joints.segment<3>(3);
+  const Eigen::Vector3d target = ik.footPosition(1, q) + Eigen::Vector3d(0.03, -0.02, 0.05);
+  test::AllocationScope scope;
+  for (int k = 0; k < 10; ++k) ik.solve(1, target + Eigen::Vector3d(0.0, 0.0, 0.01 * k), q);
+  ik.solve(1, Eigen::Vector3d(5.0, 0.0, 0.0), q);
+  EXPECT_EQ(scope.count(), 0u);
 }
 
 TEST(LegIk, AnUnreachableFootGivesTheNearestPointNotNonsense) {
