@@ -131,6 +131,13 @@ add_test(NAME lcm_jar COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/
                               ${PROJECT_BINARY_DIR})
 set_tests_properties(lcm_jar PROPERTIES LABELS unit)
 
+# lcm-spy as a person sees it: in Xvfb on a live run, every channel listed and decoded (read back
+# from a screenshot), and a decoded view opened.
+add_test(NAME lcm_spy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_lcm_spy.py $<TARGET_FILE_DIR:pronk-controller>
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
+set_tests_properties(lcm_spy PROPERTIES LABELS bus TIMEOUT 300)
+
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
 add_test(NAME operator_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_operator_commands.py $<TARGET_FILE_DIR:pronk-controller>
