@@ -1,6 +1,8 @@
 // bench_sim: the emulator's real-time factor, one control period at a time on one core: the
 // period's 12 commands decoded by the drivers, physics, 12 replies and the IMU sample encoded and
-// sent on the userspace bus. Goal ≥ 20× real time with 1 kHz physics.
+// sent on the userspace bus. Both robots, on flat ground (config/worlds/flat.yaml) and on the
+// rough ground of config/worlds/rough.yaml, at 1 kHz physics and at the 2 kHz the bundled worlds
+// use. Args: robot (0 a30, 1 m9), world (0 flat, 1 rough), physics rate (Hz).
 //   test/support/in-netns build/release/test/bench_sim
 #include <benchmark/benchmark.h>
 
@@ -14,10 +16,13 @@ namespace {
 using namespace pronk;
 
 void BM_EmulatorPeriod(benchmark::State& state) {
-  const double physics_dt = 1.0 / static_cast<double>(state.range(0));
-  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  sim::WorldConfig w = sim::flatWorld();
+  const char* robot_name = state.range(0) == 0 ? "a30" : "m9";
+  const bool rough = state.range(1) == 1;
+  const double physics_dt = 1.0 / static_cast<double>(state.range(2));
+  const model::Robot robot = model::loadRobot(test::robotConfigPath(robot_name));
+  sim::WorldConfig w = rough ? sim::loadWorldConfig(test::sourceDir() + "/config/worlds/rough.yaml") : sim::flatWorld();
   w.physics_dt = physics_dt;
+  w.start_position = Eigen::Vector3d(0.0, 0.0, -1.0);  // standing at the robot's nominal height
   sim::EmulatorOptions o;
   o.bus = "udp:239.74.163.2:23500";
   o.lcm_url = "";
@@ -40,8 +45,12 @@ void BM_EmulatorPeriod(benchmark::State& state) {
   }
   state.counters["real_time_factor"] =
       benchmark::Counter((e.time() - t0), benchmark::Counter::kIsRate);  // simulated s per wall s
+  state.SetLabel(std::string(robot_name) + (rough ? " rough" : " flat"));
 }
-BENCHMARK(BM_EmulatorPeriod)->Arg(1000)->Arg(2000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_EmulatorPeriod)
+    ->ArgsProduct({{0, 1}, {0, 1}, {1000, 2000}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 }  // namespace
 
