@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "firmware_if/lcm_subscribe.hpp"
 #include "firmware_if/sync_protocol.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
+#include "pronk_lcm/sim_answer_t.hpp"
 #include "pronk_lcm/sim_command_t.hpp"
 
 namespace pronk::sim {
@@ -286,9 +288,20 @@ bool Emulator::command(const pronk_lcm::sim_command_t& c) {
 
 void Emulator::receiveSimCommand(const void* data, std::size_t size) {
   sim_inbox_.receive<pronk_lcm::sim_command_t>(data, size, [this](const pronk_lcm::sim_command_t& c) {
-    if (!command(c)) {
+    const bool accepted = command(c);
+    if (!accepted) {
       std::fprintf(stderr, "pronk-emulator: PRONK_SIM_COMMAND '%.40s' rejected: %s\n", c.action.c_str(),
                    simRejectionName(sim_validator_.lastRejection()));
+    }
+    // Every decodable command gets an answer, so the one who sent it knows what happened.
+    if (lcm_) {
+      pronk_lcm::sim_answer_t a;
+      a.utime = static_cast<std::int64_t>(std::llround(world_.time() * 1e6));
+      a.command_utime = c.utime;
+      a.action = c.action.substr(0, 40);
+      a.accepted = accepted;
+      a.reason = accepted ? "" : simRejectionName(sim_validator_.lastRejection());
+      lcm_->publish("PRONK_SIM_ANSWER", &a);
     }
   });
 }

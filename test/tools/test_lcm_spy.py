@@ -26,6 +26,7 @@ CHANNELS = {  # channel: the type lcm-spy shows for it
     "PRONK_GROUND_TRUTH": "ground_truth_t",
     "PRONK_PLAN": "plan_t",
     "PRONK_SAFETY": "safety_event_t",
+    "PRONK_SIM_ANSWER": "sim_answer_t",
     "PRONK_SIM_COMMAND": "sim_command_t",
     "PRONK_STATE": "controller_state_t",
 }
