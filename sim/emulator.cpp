@@ -406,6 +406,14 @@ void Emulator::runLockstep(const std::atomic<bool>& stop) {
         }
         ++frames_this_period_;
         onFrame(s, f);
+        // Commands but never a SYNC: the controller paces itself, a lockstep emulator waits for
+        // it forever, and the controller sees no answer. Say so once.
+        if (!clock_hint_given_ && stats_.syncs == 0 && can::monotonicNs() - last_sync > 2'000'000'000) {
+          clock_hint_given_ = true;
+          std::fprintf(stderr,
+                       "pronk-emulator: command frames arrive but no SYNC: this emulator runs --clock lockstep; "
+                       "start the controller with --clock lockstep too (or both with realtime)\n");
+        }
       }
     }
   }

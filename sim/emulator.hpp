@@ -124,6 +124,7 @@ class Emulator {
   double frame_loss_;
   double extra_delay_;
   bool imu_dropped_ = false;
+  bool clock_hint_given_ = false;
   std::vector<int> unplugged_;
   bool scheduled_silence_done_ = false, scheduled_imu_done_ = false, scheduled_unplug_done_ = false;
   bool scheduled_rest_done_ = false;

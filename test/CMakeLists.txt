@@ -138,6 +138,12 @@ add_test(NAME lcm_spy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRO
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
 set_tests_properties(lcm_spy PROPERTIES LABELS bus TIMEOUT 300)
 
+# Both processes on their default clocks work together; mismatched clocks are named.
+add_test(NAME default_clocks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_clocks.py $<TARGET_FILE_DIR:pronk-controller>
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(default_clocks PROPERTIES LABELS bus TIMEOUT 300)
+
 # Sim commands from the command line: pronkctl sim, the emulator's validation and answer.
 add_test(NAME pronkctl_sim COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronkctl_sim.py $<TARGET_FILE_DIR:pronk-controller>

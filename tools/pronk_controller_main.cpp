@@ -132,7 +132,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     std::signal(SIGTERM, onSignal);
     std::string why;
     if (!controller.bringUp(bring_up_timeout, why)) {
-      std::fprintf(stderr, "pronk-controller: bring-up failed: %s\n", why.c_str());
+      std::fprintf(stderr,
+                   "pronk-controller: bring-up failed: %s (are the drivers powered and on these buses? With "
+                   "pronk-emulator: the same --bus, and the same --clock on both, realtime by default)\n",
+                   why.c_str());
       return 1;
     }
     std::unique_ptr<LoopClock> loop_clock;

@@ -24,10 +24,11 @@ int main(int argc, char** argv) {
 Buses: the robot config's motor map puts joint drivers on logical buses 0..3 and the IMU on its
 own (4). --bus names the first: vcan0 -> vcan0..vcan4 (SocketCAN; sudo tools/vcan-up 5),
 can0 -> can0.., udp -> the userspace bus on ports 43113.. (no root, no kernel CAN needed).
-Clock: lockstep advances one control period per SYNC frame from the controller; realtime runs
-physics on the wall clock. Ground truth: LCM channel PRONK_GROUND_TRUTH; run-time faults and
+Clock: realtime (the default, as the controller's) runs physics on the wall clock; lockstep
+advances one control period per SYNC frame from a controller started with --clock lockstep. Ground truth: LCM channel PRONK_GROUND_TRUTH; run-time faults and
 pushes: PRONK_SIM_COMMAND (firmware_if/lcm/sim_command_t.lcm).)");
-  std::string robot_path, world_path, bus = "udp", clock = "lockstep", lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  // The controller's default clock too: started with defaults, the two work together.
+  std::string robot_path, world_path, bus = "udp", clock = "realtime", lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   double rate = 1000.0, duration = 0.0, idle_timeout = 0.0;
   int gt_every = 10;
   app.add_option("robot", robot_path, "robot config, e.g. config/robots/a30.yaml")->required();

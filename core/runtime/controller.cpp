@@ -171,13 +171,16 @@ void Controller::estimate() {
     const std::array<bool, model::kLegs> planned = locomotion_.plannedStance();
     for (int f = 0; f < model::kLegs; ++f) ein_.contact[f] = ein_.contact[f] && planned[f];
   }
-  if (!estimator_started_) {
-    // The base above the feet: the lowest foot on the ground (height 0), x and y at the origin.
+  if (!estimator_started_ || restart_estimate_) {
+    // The base above the feet: the lowest foot on the ground (height 0); x and y at the origin
+    // at start, where the estimate was held at a restart.
     double lowest = 0.0;
     for (int f = 0; f < model::kLegs; ++f) lowest = std::min(lowest, data_.p_WF[robot_.config.legs[f].foot_frame].z());
-    est_.reset(ein_, Eigen::Vector3d(0, 0, -lowest + robot_.config.foot_radius));
+    const Eigen::Vector3d held = estimator_started_ ? est_.estimate().p_WB : Eigen::Vector3d::Zero();
+    est_.reset(ein_, Eigen::Vector3d(held.x(), held.y(), -lowest + robot_.config.foot_radius));
     estimator_started_ = true;
-  } else {
+    restart_estimate_ = false;
+  } else if (!estimate_held_) {
     est_.update(ein_, dt_);
   }
   est_.fullState(ein_, state_.q, state_.u);
@@ -201,6 +204,9 @@ SupervisedMode Controller::supervise() {
   if (m.mode != Mode::kStandUp) stand_up_.leave();
   if (m.mode != Mode::kStand && m.mode != Mode::kLocomotion) locomotion_.stop();
   if (m.entered && m.mode == Mode::kStandUp) stand_up_.enter(state_);
+  // The estimate: held while in PASSIVE, started again from the legs as the stand-up begins.
+  estimate_held_ = m.mode == Mode::kPassive;
+  if (m.entered && m.mode == Mode::kStandUp) restart_estimate_ = true;
   // Entering STAND from below (not from a walk, which lands its swings first): hold the base.
   if (m.entered && m.mode == Mode::kStand && m.from != Mode::kLocomotion) stand_.enter(state_);
   return m;

@@ -118,6 +118,10 @@ class Controller {
   model::Data data_;
   Eigen::VectorXd q_kin_;
   bool estimator_started_ = false;
+  // In PASSIVE the motors are limp and the robot lies or is carried: the IMU alone would only
+  // drift the estimate, so it is held, and started again from the legs when the stand-up begins.
+  bool estimate_held_ = true;
+  bool restart_estimate_ = false;
   RobotState state_;
 
   // Supervision and the operator.

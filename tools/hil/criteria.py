@@ -44,6 +44,9 @@ CRITERIA = {
     "estimator_velocity_rms": lambda lim, m, r: (m.get("estimator_velocity_rms") is not None
                                                  and m["estimator_velocity_rms"] <= lim,
                                                  f"{m.get('estimator_velocity_rms')} m/s"),
+    "estimator_height_error": lambda lim, m, r: (m.get("estimator_height_error") is not None
+                                                 and m["estimator_height_error"] <= lim,
+                                                 f"{m.get('estimator_height_error')} m at most"),
     "max_deadline_misses": lambda lim, m, r: ((m["deadline_misses"] or 0) <= lim, f"{m['deadline_misses']}"),
     "final_mode": lambda want, m, r: (r["mode_at_end"] == want, f"{r['mode_at_end']}"),
     "mode_reached": _mode_reached,

@@ -115,7 +115,9 @@ def fall_metrics(x, rec, facts):
     feet = [np.array(g.foot_position) for g in rec.truth]
     ground = np.array([np.sort(f[:, 2])[:2].mean() if len(f) else 0.0 for f in feet])
     height = p[:, 2] - ground
-    up = (t > 3.0) & x["running"]
+    # The end of the stand-up: the first "stand-up done", or 3 s where the log has none.
+    stood = [e.utime * 1e-6 for e in rec.events if e.to_mode == "STAND" and e.reason == "stand-up done"]
+    up = (t > (stood[0] if stood else 3.0)) & x["running"]
     tipped = (np.abs(rp[:, 0]) > 1.0) | (np.abs(rp[:, 1]) > 1.0)
     low = up & (height < 0.5 * facts["base_height"])
     sunk = np.zeros(len(t), dtype=bool)
@@ -181,6 +183,10 @@ def controller_metrics(x, rec, summary, clock):
         err = est_v[ok] - v_w[idx][ok]
         in_use = np.array([st.mode in ("STAND", "LOCOMOTION") for st in rec.state])[ok]
         m["estimator_velocity_rms"] = rms(np.linalg.norm(err[in_use], axis=1)) if np.any(in_use) else None
+        # The base height: where a drift would show (the feet fix it only while they are down).
+        est_z = np.array([st.position[2] for st in rec.state])
+        z_err = np.abs(est_z[ok] - x["p"][idx][ok][:, 2])
+        m["estimator_height_error"] = float(np.max(z_err[in_use])) if np.any(in_use) else None
     m["controller_summary"] = summary.strip().splitlines()[-1] if summary.strip() else ""
     return m
 

@@ -68,6 +68,7 @@ class Criteria(_Strict):
     joint_limit_violation: Optional[float] = Field(default=None, ge=0)
     hard_stop_speed: Optional[float] = Field(default=None, gt=0)
     estimator_velocity_rms: Optional[float] = Field(default=None, gt=0)
+    estimator_height_error: Optional[float] = Field(default=None, gt=0)
     max_deadline_misses: Optional[int] = Field(default=None, ge=0)
     final_mode: Optional[CONTROLLER_MODE] = None
     mode_reached: Optional[ModeReached] = None

@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""The two processes started with their default clocks work together (both real time): bring-up,
+stand-up, STAND. And with the clocks mismatched (a lockstep emulator, a real-time controller) each
+says what is wrong: the controller's bring-up failure names the clock, the emulator says it gets
+commands but no SYNC. Runs inside test/support/in-netns.
+
+usage: test_default_clocks.py <tools dir> <source dir> <build dir>
+"""
+import os
+import subprocess
+import sys
+import time
+
+tools, src, build = sys.argv[1:4]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+sys.path.insert(0, f"{build}/firmware_if/lcm_gen/python")
+import lcm  # noqa: E402
+from controller_pair import die_with_this_test  # noqa: E402
+from pronk_lcm import safety_event_t  # noqa: E402
+
+ROBOT = f"{src}/config/robots/a30.yaml"
+URL = "udpm://239.255.76.67:7696?ttl=0"
+BUS = "udp:239.74.163.2:24100"
+
+
+def start(argv):
+    return subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=die_with_this_test)
+
+
+def stop(p):
+    p.terminate()
+    try:
+        return p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        return p.communicate()
+
+
+# Defaults: only the bus and the LCM URL given, so that nothing else on this machine is touched.
+emu = start([f"{tools}/pronk-emulator", ROBOT, "--bus", BUS, "--lcm", "none"])
+assert "realtime" in emu.stdout.readline()
+ctl = start([f"{tools}/pronk-controller", ROBOT, "--bus", BUS, "--lcm", URL, "--gaits", f"{src}/config/gaits.yaml"])
+events = []
+lc = lcm.LCM(URL)
+lc.subscribe("PRONK_SAFETY", lambda c, d: events.append(safety_event_t.decode(d)))
+try:
+    line = ctl.stdout.readline()
+    assert "running" in line, (line, stop(ctl)[1])
+    subprocess.run([f"{tools}/pronkctl", "--lcm", URL, "stand"], check=True, capture_output=True, timeout=30)
+    end = time.time() + 20
+    while time.time() < end and not (events and events[-1].to_mode == "STAND"):
+        lc.handle_timeout(50)
+    assert events and events[-1].to_mode == "STAND", [(e.to_mode, e.reason) for e in events]
+finally:
+    out, err = stop(ctl)
+    stop(emu)
+assert ctl.returncode == 0, (ctl.returncode, err)
+
+# Mismatched: a lockstep emulator and a real-time controller.
+emu = start([f"{tools}/pronk-emulator", ROBOT, "--bus", BUS, "--lcm", "none", "--clock", "lockstep"])
+assert "lockstep" in emu.stdout.readline()
+ctl = start([f"{tools}/pronk-controller", ROBOT, "--bus", BUS, "--lcm", URL, "--bring-up-timeout", "3"])
+_, ctl_err = ctl.communicate(timeout=60)
+_, emu_err = stop(emu)
+assert ctl.returncode == 1, (ctl.returncode, ctl_err)
+assert "bring-up failed: no answer from" in ctl_err and "--clock" in ctl_err, ctl_err
+assert "no SYNC" in emu_err and "--clock lockstep" in emu_err, emu_err
+print("ok:", [(e.to_mode, e.reason) for e in events], "|", ctl_err.strip().splitlines()[-1])
