@@ -131,30 +131,24 @@ add_test(NAME lcm_jar COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/
                               ${PROJECT_BINARY_DIR})
 set_tests_properties(lcm_jar PROPERTIES LABELS unit)
 
+# A Python test of the processes (pronk-emulator, pronk-controller, pronkctl) in a network
+# namespace of its own: test/tools/test_NAME.py <tools dir> <source dir> <build dir> [args], label bus.
+function(pronk_process_test name)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+           ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_${name}.py $<TARGET_FILE_DIR:pronk-controller>
+           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS bus TIMEOUT 300)
+endfunction()
+
 # lcm-spy as a person sees it: in Xvfb on a live run, every channel listed and decoded (read back
 # from a screenshot), and a decoded view opened.
-add_test(NAME lcm_spy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
-         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_lcm_spy.py $<TARGET_FILE_DIR:pronk-controller>
-         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
-set_tests_properties(lcm_spy PROPERTIES LABELS bus TIMEOUT 300)
-
+pronk_process_test(lcm_spy ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
 # Both processes on their default clocks work together; mismatched clocks are named.
-add_test(NAME default_clocks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
-         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_default_clocks.py $<TARGET_FILE_DIR:pronk-controller>
-         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(default_clocks PROPERTIES LABELS bus TIMEOUT 300)
-
+pronk_process_test(default_clocks)
 # Sim commands from the command line: pronkctl sim, the emulator's validation and answer.
-add_test(NAME pronkctl_sim COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
-         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronkctl_sim.py $<TARGET_FILE_DIR:pronk-controller>
-         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(pronkctl_sim PROPERTIES LABELS bus TIMEOUT 300)
-
+pronk_process_test(pronkctl_sim)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
-add_test(NAME operator_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
-         ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_operator_commands.py $<TARGET_FILE_DIR:pronk-controller>
-         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(operator_commands PROPERTIES LABELS bus TIMEOUT 300)
+pronk_process_test(operator_commands)
 
 # Ten minutes of real time: the controller's resident size stays flat (label slow).
 add_test(NAME memory_flat COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
