@@ -79,6 +79,13 @@ void Telemetry::publish(const TelemetryItem& it) {
     e.reason = it.transition.reason;
     e.detail = it.transition.detail;
     lcm_->publish("PRONK_SAFETY", &e);
+    // And to the controller's terminal, as it happens: here, never in the loop, which must not
+    // wait on a pipe.
+    std::printf("pronk-controller: %.3f s: %s -> %s: %s", it.rec.time, e.from_mode.c_str(), e.to_mode.c_str(),
+                e.reason.c_str());
+    if (e.detail >= 0) std::printf(" (#%d)", e.detail);
+    std::printf("\n");
+    std::fflush(stdout);
   }
   compute_max_ = std::max(compute_max_, it.compute_us);
   jitter_max_ = std::max(jitter_max_, it.wake_jitter_us);

@@ -54,5 +54,10 @@ try:
     assert states[-1].commands_clamped - after.commands_clamped == 1
     print("ok:", [(e.to_mode, e.reason) for e in events])
 finally:
-    print(pair.stop()[0])
+    out = pair.stop()[0]
+    print(out)
 assert ctl.returncode == 0, ctl.returncode
+# Each transition is printed on the controller's terminal as it happens, with its reason.
+for line in ["PASSIVE -> STAND_UP: operator: stand", "STAND_UP -> STAND: stand-up done", "STAND -> E_STOP: operator e-stop",
+             "E_STOP -> PASSIVE: operator reset"]:
+    assert line in out, (line, out)
