@@ -51,12 +51,14 @@ int sendSimCommand(lcm::LCM& lcm, pronk_lcm::sim_command_t& m, double timeout, c
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   while (!wait.answered && std::chrono::steady_clock::now() < end) lcm.handleTimeout(20);
   if (!wait.answered) {
-    std::fprintf(stderr, "pronkctl: sim %s: no answer from an emulator on %s within %.1f s (is it running, with --lcm?)\n",
+    std::fprintf(stderr,
+                 "pronkctl: sim %s: no answer from an emulator on %s within %.1f s (is it running, with --lcm?)\n",
                  m.action.c_str(), url.c_str(), timeout);
     return 3;
   }
   if (!wait.answer.accepted) {
-    std::fprintf(stderr, "pronkctl: sim %s: rejected by the emulator: %s\n", m.action.c_str(), wait.answer.reason.c_str());
+    std::fprintf(stderr, "pronkctl: sim %s: rejected by the emulator: %s\n", m.action.c_str(),
+                 wait.answer.reason.c_str());
     return 1;
   }
   std::printf("pronkctl: sim %s: accepted\n", m.action.c_str());

@@ -376,7 +376,8 @@ double kineticEnergy(const Model& model, const Data& data) {
 }
 
 FrameChain frameChain(const Model& model, int frame) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames.size())) throw std::invalid_argument("frameChain: no such frame");
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw std::invalid_argument("frameChain: no such frame");
   FrameChain chain;
   chain.frame = frame;
   const std::vector<int>& up = model.support[model.frames[frame].body];

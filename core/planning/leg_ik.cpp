@@ -87,7 +87,8 @@ double LegIk::solve(int leg, const Eigen::Vector3d& p_BF, Eigen::Ref<Eigen::Vect
   bool exact = false;
   for (int it = 0; it < max_iterations && cost > 1e-30; ++it) {
     Eigen::Vector3d g = J.transpose() * r;
-    Eigen::Matrix3d Hf = exact ? H : Eigen::Matrix3d(J.transpose() * J);
+    const Eigen::Matrix3d JtJ = J.transpose() * J;
+    Eigen::Matrix3d Hf = exact ? H : JtJ;
     int free = 0;
     for (int k = 0; k < 3; ++k) {
       if ((x[k] <= l.q_min[k] && g[k] > 0.0) || (x[k] >= l.q_max[k] && g[k] < 0.0)) {
@@ -100,9 +101,8 @@ double LegIk::solve(int leg, const Eigen::Vector3d& p_BF, Eigen::Ref<Eigen::Vect
       }
     }
     if (free == 0 || g.norm() < 1e-15) break;
-    const double scale = std::max((J.transpose() * J).diagonal().maxCoeff(), 1e-12);
-    bool accepted = false;
-    const double cost_before = cost;
+    const double scale = std::max(JtJ.diagonal().maxCoeff(), 1e-12);
+    bool accepted = false, converged = false;
     for (int trial = 0; trial < 30 && !accepted; ++trial) {
       Eigen::Matrix3d A = Hf;
       A.diagonal().array() += mu * scale;
@@ -119,20 +119,19 @@ double LegIk::solve(int leg, const Eigen::Vector3d& p_BF, Eigen::Ref<Eigen::Vect
       const double cost_new = 0.5 * r_new.squaredNorm();
       if (cost_new < cost) {
         accepted = true;
-        const double moved = (x_new - x).norm();
+        converged = (x_new - x).norm() < 1e-14;
+        exact = exact || cost_new > 0.25 * cost;
         x = x_new;
         r = r_new;
         J = J_new;
         H = H_new;
         cost = cost_new;
         mu = std::max(mu / 10.0, 1e-12);
-        if (cost_new > 0.25 * cost_before) exact = true;
-        if (moved < 1e-14) it = max_iterations;  // converged
       } else {
         mu = std::max(10.0 * mu, 1e-9);
       }
     }
-    if (!accepted) break;
+    if (!accepted || converged) break;
   }
   q_leg = x;
   return r.norm();

@@ -51,9 +51,9 @@ struct HierarchicalQp::Work {
   Eigen::MatrixXd B;  // (A Z)ᵀ over the null-space columns, reduced in place by Householder QR
   Eigen::MatrixXd E;  // essential parts of the Householder vectors
   Eigen::VectorXd tau;
-  Eigen::VectorXi perm;  // the QR's column pivoting
-  Eigen::VectorXd y, c;  // least squares without inequalities, in the QR's coordinates
-  Eigen::MatrixXd R, N;  // a rank-deficient level's R₁ and R₁ R₁ᵀ
+  Eigen::VectorXi perm;                      // the QR's column pivoting
+  Eigen::VectorXd y, c;                      // least squares without inequalities, in the QR's coordinates
+  Eigen::MatrixXd R, N;                      // a rank-deficient level's R₁ and R₁ R₁ᵀ
   std::vector<std::unique_ptr<SizedQp>> qp;  // by nz − nz_min; none when rows == 0
 
   Work(int n, int eq, int in, int prev_in, int prev_eq)

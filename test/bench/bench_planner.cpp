@@ -16,67 +16,28 @@ namespace {
 using namespace pronk;
 using namespace pronk::planning;
 
-void BM_Replan(benchmark::State& state) {
-  const char* gait_name = state.range(0) == 0 ? "trot" : "flying_trot";
+// What a run of re-plans did: counted over the plans that were valid.
+struct ReplanCounts {
+  int replans = 0, failures = 0, iterations = 0;
+  double segments = 0.0;
+  int valid() const { return replans - failures; }
+};
+
+// Re-plans as the planner thread makes them, on the a30 walking at 0.5 m/s: every 50 ms of plan
+// time from the last plan's own prediction, warm-started from it.
+ReplanCounts timeReplans(benchmark::State& state, const PlannerConfig& cfg, const char* gait_name) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   std::vector<std::string> names;
   for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
   const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
-  PlannerConfig cfg;
-  cfg.solver = state.range(1) == 0 ? ComSolverKind::kSqpEiquadprog : ComSolverKind::kSlsqpNlopt;
-  if (state.range(2) == 0) cfg.knot_interval = 0.0;
   Planner planner(robot, cfg);
-
   PlannerInput in = standingInput(robot, *lib.find(gait_name));
   in.v_ref = Eigen::Vector2d(0.5, 0.0);
   in.v_com = Eigen::Vector3d(0.5, 0.0, 0.0);
   Plan plans[2];
   int cur = 0;
   planner.plan(in, nullptr, plans[cur]);
-  const double tau = 0.05;
-  int failures = 0, iterations = 0, replans = 0;
-  pronk::bench::timePerCall(state, [&] {
-    const Plan& prev = plans[cur];
-    const PlannerInput next = advanceAlongPlan(prev, in, tau);
-    Plan& out = plans[1 - cur];
-    planner.plan(next, &prev, out);
-    if (out.valid) {
-      cur = 1 - cur;
-      in = next;
-      iterations += out.info.iterations;
-    } else {
-      ++failures;
-    }
-    ++replans;
-  });
-  state.counters["failures"] = failures;
-  state.counters["solver_iterations"] = replans > 0 ? static_cast<double>(iterations) / replans : 0.0;
-  state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
-                 (state.range(2) == 0 ? "" : " +joint targets"));
-}
-BENCHMARK(BM_Replan)->Args({0, 0, 0})->Args({1, 0, 0})->Args({0, 1, 0})->Args({1, 1, 0})->Args({0, 0, 1})->Args({1, 0, 1})->Unit(
-    benchmark::kMillisecond);
-
-// The trot re-plan (SQP, no joint targets) against the horizon: Arg = half gait cycles (0.5 to 4
-// cycles), with the CoM segments it makes; the cost should grow linearly in them.
-void BM_ReplanHorizon(benchmark::State& state) {
-  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  std::vector<std::string> names;
-  for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
-  const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
-  PlannerConfig cfg;
-  cfg.horizon_cycles = 0.5 * static_cast<double>(state.range(0));
-  cfg.knot_interval = 0.0;
-  Planner planner(robot, cfg);
-  PlannerInput in = standingInput(robot, *lib.find("trot"));
-  in.v_ref = Eigen::Vector2d(0.5, 0.0);
-  in.v_com = Eigen::Vector3d(0.5, 0.0, 0.0);
-  Plan plans[2];
-  int cur = 0;
-  planner.plan(in, nullptr, plans[cur]);
-  int failures = 0;
-  double segments = 0.0;
-  int replans = 0;
+  ReplanCounts n;
   pronk::bench::timePerCall(state, [&] {
     const Plan& prev = plans[cur];
     const PlannerInput next = advanceAlongPlan(prev, in, 0.05);
@@ -85,14 +46,44 @@ void BM_ReplanHorizon(benchmark::State& state) {
     if (out.valid) {
       cur = 1 - cur;
       in = next;
-      segments += static_cast<double>(out.com.segments.size());
+      n.iterations += out.info.iterations;
+      n.segments += static_cast<double>(out.com.segments.size());
     } else {
-      ++failures;
+      ++n.failures;
     }
-    ++replans;
+    ++n.replans;
   });
-  state.counters["failures"] = failures;
-  state.counters["com_segments"] = replans > failures ? segments / (replans - failures) : 0.0;
+  state.counters["failures"] = n.failures;
+  return n;
+}
+
+void BM_Replan(benchmark::State& state) {
+  const char* gait_name = state.range(0) == 0 ? "trot" : "flying_trot";
+  PlannerConfig cfg;
+  cfg.solver = state.range(1) == 0 ? ComSolverKind::kSqpEiquadprog : ComSolverKind::kSlsqpNlopt;
+  if (state.range(2) == 0) cfg.knot_interval = 0.0;
+  const ReplanCounts n = timeReplans(state, cfg, gait_name);
+  state.counters["solver_iterations"] = n.replans > 0 ? static_cast<double>(n.iterations) / n.replans : 0.0;
+  state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
+                 (state.range(2) == 0 ? "" : " +joint targets"));
+}
+BENCHMARK(BM_Replan)
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// The trot re-plan (SQP, no joint targets) against the horizon: Arg = half gait cycles (0.5 to 4
+// cycles), with the CoM segments it makes; the cost should grow linearly in them.
+void BM_ReplanHorizon(benchmark::State& state) {
+  PlannerConfig cfg;
+  cfg.horizon_cycles = 0.5 * static_cast<double>(state.range(0));
+  cfg.knot_interval = 0.0;
+  const ReplanCounts n = timeReplans(state, cfg, "trot");
+  state.counters["com_segments"] = n.valid() > 0 ? n.segments / n.valid() : 0.0;
   state.SetLabel("trot sqp, " + std::to_string(cfg.horizon_cycles).substr(0, 3) + " cycles");
 }
 BENCHMARK(BM_ReplanHorizon)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);

@@ -47,10 +47,7 @@ void BM_EmulatorPeriod(benchmark::State& state) {
       benchmark::Counter((e.time() - t0), benchmark::Counter::kIsRate);  // simulated s per wall s
   state.SetLabel(std::string(robot_name) + (rough ? " rough" : " flat"));
 }
-BENCHMARK(BM_EmulatorPeriod)
-    ->ArgsProduct({{0, 1}, {0, 1}, {1000, 2000}})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+BENCHMARK(BM_EmulatorPeriod)->ArgsProduct({{0, 1}, {0, 1}, {1000, 2000}})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 

@@ -134,11 +134,13 @@ TEST_P(Kinematics, FrameChainMatchesTheWholeTree) {
         chainFramePosition(m, chain, qm, Jm, axes);
         chainFramePosition(m, chain, q_j, Jc, axes);
         for (int j = 0; j < n; ++j) {
-          if (m.joint_type[chain.bodies[c]] != JointType::kRevolute || m.joint_type[chain.bodies[j]] != JointType::kRevolute)
+          if (m.joint_type[chain.bodies[c]] != JointType::kRevolute ||
+              m.joint_type[chain.bodies[j]] != JointType::kRevolute)
             continue;
-          const Eigen::Vector3d d2 = c <= j ? Eigen::Vector3d(axes.col(c).cross(Jc.col(j)))
-                                            : Eigen::Vector3d(axes.col(j).cross(Jc.col(c)));
-          EXPECT_LT((d2 - (Jp.col(j) - Jm.col(j)) / (2 * kDt)).norm(), 1e-6) << m.frames[f].name << " " << c << "," << j;
+          const Eigen::Vector3d d2 =
+              c <= j ? Eigen::Vector3d(axes.col(c).cross(Jc.col(j))) : Eigen::Vector3d(axes.col(j).cross(Jc.col(c)));
+          EXPECT_LT((d2 - (Jp.col(j) - Jm.col(j)) / (2 * kDt)).norm(), 1e-6)
+              << m.frames[f].name << " " << c << "," << j;
         }
       }
       ++checked;

@@ -105,7 +105,8 @@ TEST(LegIk, RecoversReachableFeetWithinTheJointLimits) {
 // the whole tree's forward kinematics.
 class WholeTreeCeresIk {
  public:
-  explicit WholeTreeCeresIk(const model::Robot& r) : robot_(r), data_(r.model), q_(r.nominalConfiguration()), J_(3, r.model.nu) {
+  explicit WholeTreeCeresIk(const model::Robot& r)
+      : robot_(r), data_(r.model), q_(r.nominalConfiguration()), J_(3, r.model.nu) {
     q_.head<3>().setZero();
     options_.linear_solver_type = ceres::DENSE_QR;
     options_.max_num_iterations = 100;
