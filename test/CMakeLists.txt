@@ -52,6 +52,9 @@ foreach(robot a30 m9)
   set_tests_properties(check_urdf.${robot} PROPERTIES LABELS unit)
 endforeach()
 
+# pronkctl joy's gamepad logic (the device itself: gamepad_uinput).
+pronk_unit_test(test_gamepad SOURCES unit/test_gamepad.cpp LIBS pronk_gamepad)
+
 # pronk-model's JSON checked by an independent reader.
 add_test(NAME pronk_model_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_pronk_model_cli.py
                                       $<TARGET_FILE:pronk-model> ${PROJECT_SOURCE_DIR}/config/robots)
@@ -147,6 +150,17 @@ pronk_process_test(lcm_spy ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
 pronk_process_test(default_clocks)
 # Sim commands from the command line: pronkctl sim, the emulator's validation and answer.
 pronk_process_test(pronkctl_sim)
+# A gamepad as the kernel sees one (uinput, in the VM where this kernel has none): pronkctl joy's
+# commands for both layouts.
+add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-with uinput
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_gamepad_uinput.py
+                                     $<TARGET_FILE_DIR:pronkctl> ${PROJECT_BINARY_DIR})
+set_tests_properties(gamepad_uinput PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
+# The 3-D view in headless Chromium (log and live) and the MCAP export read back.
+pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
+# The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario.
+pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
 pronk_process_test(operator_commands)
 

@@ -20,6 +20,14 @@ add_executable(pronk-controller pronk_controller_main.cpp)
 target_link_libraries(pronk-controller PRIVATE pronk::runtime pronk::planning CLI11::CLI11)
 pronk_target_warnings(pronk-controller)
 
+# The gamepad through libevdev (it resynchronises after the kernel drops events, and reads each
+# axis's range and dead zone from the device).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBEVDEV REQUIRED IMPORTED_TARGET libevdev)
+add_library(pronk_gamepad STATIC gamepad.cpp)
+target_include_directories(pronk_gamepad PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_gamepad PUBLIC PkgConfig::LIBEVDEV)
+pronk_target_warnings(pronk_gamepad)
 add_executable(pronkctl pronkctl_main.cpp)
-target_link_libraries(pronkctl PRIVATE pronk::runtime CLI11::CLI11)
+target_link_libraries(pronkctl PRIVATE pronk::runtime pronk_gamepad CLI11::CLI11)
 pronk_target_warnings(pronkctl)

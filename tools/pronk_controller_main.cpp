@@ -72,10 +72,14 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_option("--lockstep-timeout", lockstep_timeout, "lockstep: wall s to wait for a period's replies")
       ->capture_default_str();
   app.add_option("--command-timeout", command_timeout,
-                 "s without an operator command before a walk stops (lockstep test harnesses whose commands come on "
-                 "the wall clock may need more)")
+                 "s without an operator command before a walk's velocity falls to zero (it walks on the spot until "
+                 "'stand'; lockstep test harnesses whose commands come on the wall clock may need more)")
       ->capture_default_str();
-  app.add_flag("--stand", stand, "stand up at start (as if the operator asked)");
+  std::string default_gait = "trot";
+  app.add_option("--gait", default_gait, "the gait a walk runs until the operator names one")->capture_default_str();
+  app.add_flag("--stand", stand,
+               "stand up from the first period, whether or not the joints are at rest (a harness's start; an "
+               "operator's stand waits for them)");
   bool allow_foreign = false;
   app.add_flag("--allow-foreign-commands", allow_foreign,
                "count command frames from another master on the robot's buses without going to DAMPING (a bench "
@@ -102,7 +106,8 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
       throw InputError("--command-timeout", "must be 0.05..10 s");
     ControllerOptions opt;
     opt.rate = rate;
-    opt.safety.command_timeout = command_timeout;
+    opt.command_timeout = command_timeout;
+    opt.default_gait = gaits_path.empty() ? "" : default_gait;
     opt.safety.foreign_commands_fault = !allow_foreign;
     if (!gaits_path.empty()) {
       gaits = std::make_unique<planning::GaitLibrary>(planning::loadGaits(gaits_path, robot.config));
@@ -152,11 +157,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
                 bus.c_str(), clock.c_str(), rate, robot.model.nj);
     std::fflush(stdout);
 
-    if (stand) {
-      OperatorCommand c;
-      c.mode = CommandMode::kStand;
-      controller.command(c, 0.0);
-    }
+    if (stand) controller.standAtStart();
     LoopRunner runner(controller, telemetry, *loop_clock, rate, duration);
     runner.run(g_stop);
     const LoopTiming& timing = runner.timing();

@@ -4,6 +4,10 @@
 
 namespace pronk::planning {
 
+namespace {
+constexpr int kSwingSamples = 10;  // plan_t.swing_path's second dimension
+}  // namespace
+
 pronk_lcm::plan_t planMessage(const Plan& plan, const PlannerInput& from, double dt) {
   pronk_lcm::plan_t m{};
   m.utime = static_cast<int64_t>(std::llround(plan.t0 * 1e6));
@@ -56,6 +60,13 @@ pronk_lcm::plan_t planMessage(const Plan& plan, const PlannerInput& from, double
     const Eigen::Vector3d f = plan.legs[leg].swings ? plan.legs[leg].foothold : from.feet[leg];
     for (int i = 0; i < 3; ++i) m.foothold[leg][i] = f[i];
     m.touch_down[leg] = plan.legs[leg].swings ? plan.legs[leg].swing.t_touch : 0.0;
+    // The swing's path, lift-off to touch-down (a leg that stays down: its foot, repeated).
+    const SwingSpec& sw = plan.legs[leg].swing;
+    for (int k = 0; k < kSwingSamples; ++k) {
+      const double t = sw.t_lift + (sw.t_touch - sw.t_lift) * k / (kSwingSamples - 1);
+      const Eigen::Vector3d p = plan.legs[leg].swings ? swingState(sw, t).p : from.feet[leg];
+      for (int i = 0; i < 3; ++i) m.swing_path[leg][k][i] = p[i];
+    }
   }
   return m;
 }

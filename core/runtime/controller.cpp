@@ -67,6 +67,7 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       kp_up_(standUpKp(robot, options)),
       kd_up_(options.stand_up_kd > 0 ? options.stand_up_kd : derivedKd(robot, kp_up_ / 40.0)),
       kd_damp_(options.damping_kd > 0 ? options.damping_kd : derivedKd(robot, kp_up_ / 10.0)),
+      command_timeout_(options.command_timeout),
       contacts_(robot, options.contact_force),
       est_(robot, options.noise),
       data_(robot.model),
@@ -80,6 +81,16 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       stand_(robot, body_),
       locomotion_(robot, options.locomotion, dt_, gaits, planner, body_) {
   checkGains(robot, options);
+  if (gaits != nullptr && !options.default_gait.empty()) {
+    std::string known;
+    for (std::size_t g = 0; g < gaits->gaits.size(); ++g) {
+      if (gaits->gaits[g].name == options.default_gait) motion_.gait = static_cast<int>(g);
+      known += (known.empty() ? "" : ", ") + gaits->gaits[g].name;
+    }
+    if (motion_.gait < 0)
+      throw std::invalid_argument("default gait '" + options.default_gait + "' is not in the gait library (" + known +
+                                  ")");
+  }
   const int nj = robot.model.nj;
   cmd_.resize(static_cast<std::size_t>(nj));
   ein_.q_j = Eigen::VectorXd::Zero(nj);
@@ -142,6 +153,7 @@ void Controller::tick(double now_s, std::int64_t deadline_ns) {
   estimate();
   const SupervisedMode m = supervise();
   dynamics(m.mode);
+  motionDeadMan(m.mode);
   update(m);
   write(m);
   recordTick(m.mode);
@@ -210,6 +222,12 @@ SupervisedMode Controller::supervise() {
   // Entering STAND from below (not from a walk, which lands its swings first): hold the base.
   if (m.entered && m.mode == Mode::kStand && m.from != Mode::kLocomotion) stand_.enter(state_);
   return m;
+}
+
+void Controller::motionDeadMan(Mode mode) {
+  rec_.motion_timed_out = mode == Mode::kLocomotion && state_.time - op_.last_command_s > command_timeout_;
+  if (!rec_.motion_timed_out) return;
+  motion_.v_x = motion_.v_y = motion_.yaw_rate = 0.0;
 }
 
 void Controller::update(const SupervisedMode& m) {
@@ -283,6 +301,7 @@ void Controller::recordTick(Mode mode) {
   }
   rec_.command = {motion_.v_x, motion_.v_y, motion_.yaw_rate};
   rec_.gait = locomotion_.gait();
+  rec_.operator_gait = motion_.gait;
   rec_.estimator_innovation = e.innovation;
 }
 

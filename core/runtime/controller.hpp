@@ -7,6 +7,7 @@
 //   supervise  the safety state machine, its inputs built by the SafetySupervisor
 //   dynamics   in STAND and LOCOMOTION, the same pass completed at the estimate's u (velocities,
 //              M, h, CoM, drifts) for the whole-body controller: one kinematics pass per tick
+//   dead man   in LOCOMOTION, the operator's motion zeroed when their commands have stopped
 //   update     the mode's object (modes.hpp, locomotion.hpp) writes one command per joint
 //   write      the commands to the hardware (re-arming motor mode after a stall)
 //   record     what the tick did, for telemetry
@@ -59,6 +60,13 @@ struct ControllerOptions {
   double damping_kd = 0.0;
   double contact_force = 30.0;   // N of estimated normal force above which a foot is in contact
   double driver_watchdog = 0.1;  // s: the drivers go limp without a command for this long
+  // A walk lasts until the operator says stand (or a fault); its motion is a dead man's stream:
+  // without a valid command for this long the velocity and yaw rate fall to zero and the robot
+  // walks on the spot, so a sender that dies never leaves the robot moving.
+  double command_timeout = 0.5;  // s
+  // The gait a walk runs until the operator names one (a name in the gait library; "" none: the
+  // walk keeps every foot down until a gait is asked for).
+  std::string default_gait = "trot";
   LocomotionOptions locomotion;
   SafetyLimits safety;
   wbc::WbcGains wbc;
@@ -81,11 +89,19 @@ class Controller {
   // The operator's side (set from the loop's thread, from what the command thread handed over).
   void command(const OperatorCommand& c, double received_s);
   void estop() { op_.estop = true; }
+  // A stand at start-up (pronk-controller --stand, a test harness's first period): taken at once,
+  // even while the joints still move (a simulator drops the robot at its start pose), where an
+  // operator's stand waits for them to come to rest.
+  void standAtStart() {
+    op_.stand = true;
+    op_.stand_at_once = true;
+  }
   void shutdown() { op_.shutdown = true; }  // DAMPING for good (reason "controller stopping")
 
   const TickRecord& record() const { return rec_; }
   const RobotState& state() const { return state_; }  // the last tick's
   const SafetyMonitor& safety() const { return supervisor_.monitor(); }
+  const OperatorMotion& motion() const { return motion_; }  // the operator's, as in force
   const estimation::StateEstimator& estimator() const { return est_; }
   const HardwareInterface& io() const { return io_; }
 
@@ -94,6 +110,7 @@ class Controller {
   void estimate();
   SupervisedMode supervise();
   void dynamics(Mode mode);
+  void motionDeadMan(Mode mode);
   void update(const SupervisedMode& m);
   void write(const SupervisedMode& m);
   bool rearm(const SupervisedMode& m);
@@ -108,6 +125,7 @@ class Controller {
   const planning::GaitLibrary* gaits_;
   double dt_;
   double kp_up_, kd_up_, kd_damp_;
+  double command_timeout_;
 
   // Estimation.
   estimation::ContactDetector contacts_;

@@ -6,9 +6,9 @@
 //   PlanTracker    (core/planning) the newest plan read at the controller's time: the WBC's
 //                  reference and the swing legs' joint targets
 // Every re-plan interval the walk hands the tick's state and the shaped command to the planner
-// (a PlanSource, never waited for). A walk that ends (operator "stand" or a command timeout:
-// the supervisor goes back to STAND) keeps running with the all-feet-down gait and zero
-// velocity, so the swings under way land before the robot stands.
+// (a PlanSource, never waited for). A walk that ends (operator "stand": the supervisor goes back
+// to STAND) keeps running with the all-feet-down gait and zero velocity, so the swings under way
+// land before the robot stands.
 #pragma once
 
 #include <Eigen/Core>
@@ -75,7 +75,8 @@ class CommandShaper {
   CommandShaper(const LocomotionOptions& options, double dt) : opt_(options), dt_(dt) {}
   void reset();
   // v_h: measured heading-frame v_x, v_y and yaw rate; asked: the operator's (zero when not
-  // moving); moving: a moving gait runs steadily and the operator asks for motion.
+  // moving); moving: a moving gait runs steadily (with a zero command too: the integral then
+  // holds the robot on the spot, which a bound on the m9 needs).
   void update(const Eigen::Vector3d& v_h, const Eigen::Vector3d& asked, bool moving);
   Eigen::Vector3d reference() const { return v_ramped_ + v_integral_; }
 

@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -91,15 +92,29 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
   std::int64_t stop_at = -1;
   std::uint64_t transitions = controller_.safety().transitions();
   ReceivedCommand rc;
+  // The commands taken this period, answered once it has run (the queue holds fewer than this).
+  std::array<CommandAck, 32> acks;
+  std::uint64_t refused = 0;
   clock_.start();
   for (std::int64_t k = 0;; ++k) {
     const std::int64_t wake = clock_.wait();
     const double jitter_us = clock_.jitterUs(wake);
     timing_.jitter.add(jitter_us);
     const double now_s = clock_.now(wake);
+    std::size_t n_acks = 0;
     while (telemetry_.takeCommand(rc)) {
       if (rc.accepted) controller_.command(rc.command, now_s);
       if (rc.estop) controller_.estop();
+      if (n_acks == acks.size()) continue;
+      CommandAck& a = acks[n_acks++];
+      a = CommandAck{};
+      a.sender = rc.sender;
+      a.sequence = rc.sequence;
+      a.accepted = rc.accepted;
+      a.rejection = rc.rejection;
+      a.clamped = rc.clamped;
+      a.taken = rc.command;
+      a.asked_motion = rc.accepted && (rc.command.v_x != 0 || rc.command.v_y != 0 || rc.command.yaw_rate != 0);
     }
     // Stop: damping for a while, then the loop ends (the caller takes the drivers out of motor mode).
     if ((stop || (duration_ > 0 && now_s >= duration_)) && stop_at < 0) {
@@ -108,6 +123,17 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
     }
     if (stop_at >= 0 && k >= stop_at) break;
     controller_.tick(now_s, clock_.replyDeadline(wake));
+    for (std::size_t i = 0; i < n_acks; ++i) {
+      CommandAck& a = acks[i];
+      a.time = now_s;
+      a.mode = controller_.record().mode;
+      a.gait = controller_.motion().gait;
+      // The period's refusal answers the commands that asked for a mode change (or a reset).
+      if (a.accepted && a.taken.mode != CommandMode::kKeep) a.refusal = controller_.safety().refusal();
+      a.walk_pending = a.accepted && a.taken.mode == CommandMode::kWalk && controller_.safety().walkPending();
+      refused += a.refusal.reason != nullptr ? 1 : 0;
+      telemetry_.acknowledge(a);
+    }
     const std::int64_t done = can::monotonicNs();
     const double compute_us = static_cast<double>(done - wake) * 1e-3;
     if (clock_.finish(done)) ++timing_.deadline_misses;
@@ -121,6 +147,7 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
     item.deadline_misses = timing_.deadline_misses;
     item.periods = timing_.periods;
     item.io = controller_.io().stats();
+    item.commands_refused = refused;
     if (controller_.safety().transitions() != transitions) {
       transitions = controller_.safety().transitions();
       item.has_transition = true;

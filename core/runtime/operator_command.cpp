@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace pronk::runtime {
 
@@ -19,6 +20,8 @@ const char* rejectionName(Rejection r) {
       return "from the future";
     case Rejection::kReordered:
       return "older than the last";
+    case Rejection::kQueueFull:
+      return "the controller's command queue is full";
     case Rejection::kCount:
       break;
   }
@@ -36,7 +39,56 @@ std::uint64_t CommandValidator::rejectedTotal() const {
 
 bool CommandValidator::reject(Rejection r) {
   ++rejected_[static_cast<int>(r)];
+  last_rejection_ = r;
   return false;
+}
+
+std::string CommandValidator::explainRejection(const pronk_lcm::command_t& m, std::int64_t receipt_us) const {
+  char buf[160];
+  const double age = (static_cast<double>(receipt_us) - static_cast<double>(m.utime)) * 1e-6;
+  switch (last_rejection_) {
+    case Rejection::kMode:
+      std::snprintf(buf, sizeof buf, "unknown mode %d (0 keep, 1 stand, 2 walk, 3 reset)", m.mode);
+      return buf;
+    case Rejection::kGait: {
+      std::string known;
+      for (const std::string& g : gaits_) known += (known.empty() ? "" : ", ") + g;
+      return "unknown gait '" + m.gait.substr(0, 40) + "' (known: " + (known.empty() ? "none" : known) + ")";
+    }
+    case Rejection::kStale:
+      std::snprintf(buf, sizeof buf,
+                    "stale: received %.3g s after it was sent (limit %.3g s; are the sender's and the controller's "
+                    "clocks in step?)",
+                    age, limits_.max_age);
+      return buf;
+    case Rejection::kFuture:
+      std::snprintf(buf, sizeof buf, "from the future: sent %.3g s after its receipt (limit %.3g s)", -age,
+                    limits_.max_future);
+      return buf;
+    case Rejection::kReordered:
+      return "older than the last from its sender (sequence not increasing)";
+    default:
+      return rejectionName(last_rejection_);
+  }
+}
+
+std::string CommandValidator::explainClamp(std::uint8_t clamped) const {
+  std::string out;
+  char buf[80];
+  auto add = [&](std::uint8_t bit, const char* text) {
+    if (!(clamped & bit)) return;
+    out += out.empty() ? "clamped: " : ", ";
+    out += text;
+  };
+  std::snprintf(buf, sizeof buf, "v_x to ±%g m/s", limits_.v_x);
+  add(kClampedVx, buf);
+  std::snprintf(buf, sizeof buf, "v_y to ±%g m/s", limits_.v_y);
+  add(kClampedVy, buf);
+  std::snprintf(buf, sizeof buf, "yaw rate to ±%g rad/s", limits_.yaw_rate);
+  add(kClampedYawRate, buf);
+  std::snprintf(buf, sizeof buf, "height to %g..%g m", limits_.height_min, limits_.height_max);
+  add(kClampedHeight, buf);
+  return out;
 }
 
 CommandValidator::Sender* CommandValidator::findSender(std::int64_t id, std::int64_t receipt_us) {
@@ -67,6 +119,8 @@ void CommandValidator::remember(Sender* known, std::int64_t id, std::int64_t seq
 bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t receipt_us, OperatorCommand& out,
                                 bool& estop_seen) {
   estop_seen = m.estop;
+  last_rejection_ = Rejection::kCount;
+  last_clamped_ = 0;
   if (!std::isfinite(m.v_x) || !std::isfinite(m.v_y) || !std::isfinite(m.yaw_rate) || !std::isfinite(m.body_height))
     return reject(Rejection::kNonFinite);
   if (m.mode < 0 || m.mode > 3) return reject(Rejection::kMode);
@@ -83,20 +137,20 @@ bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t rece
     gait = static_cast<int>(it - gaits_.begin());
   }
   remember(sender, m.sender, m.sequence, receipt_us);
-  bool clamped = false;
-  auto clamp = [&](double v, double lo, double hi) {
+  auto clamp = [&](double v, double lo, double hi, std::uint8_t bit) {
     const double c = std::clamp(v, lo, hi);
-    clamped |= c != v;
+    if (c != v) last_clamped_ |= bit;
     return c;
   };
   out.mode = static_cast<CommandMode>(m.mode);
   out.estop = m.estop;
-  out.v_x = clamp(m.v_x, -limits_.v_x, limits_.v_x);
-  out.v_y = clamp(m.v_y, -limits_.v_y, limits_.v_y);
-  out.yaw_rate = clamp(m.yaw_rate, -limits_.yaw_rate, limits_.yaw_rate);
-  out.body_height = m.body_height == 0.0 ? 0.0 : clamp(m.body_height, limits_.height_min, limits_.height_max);
+  out.v_x = clamp(m.v_x, -limits_.v_x, limits_.v_x, kClampedVx);
+  out.v_y = clamp(m.v_y, -limits_.v_y, limits_.v_y, kClampedVy);
+  out.yaw_rate = clamp(m.yaw_rate, -limits_.yaw_rate, limits_.yaw_rate, kClampedYawRate);
+  out.body_height =
+      m.body_height == 0.0 ? 0.0 : clamp(m.body_height, limits_.height_min, limits_.height_max, kClampedHeight);
   out.gait = gait;
-  clamped_ += clamped ? 1 : 0;
+  clamped_ += last_clamped_ != 0 ? 1 : 0;
   ++accepted_;
   return true;
 }
@@ -104,19 +158,30 @@ bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t rece
 CommandReceiver::CommandReceiver(const CommandLimits& limits, std::vector<std::string> gait_names)
     : validator_(limits, std::move(gait_names)) {}
 
-void CommandReceiver::receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept {
+CommandReceipt CommandReceiver::receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept {
+  CommandReceipt receipt;
   inbox_.receive<pronk_lcm::command_t>(data, size, [&](const pronk_lcm::command_t& m) {
+    receipt.decoded = true;
+    receipt.message = m;
     OperatorCommand c;
     bool estop = false;
     const bool ok = validator_.validate(m, receipt_us, c, estop);
+    receipt.rejection = validator_.lastRejection();
     if (!ok && !estop) return;
     ReceivedCommand rc;
     rc.command = ok ? c : OperatorCommand{};
     rc.accepted = ok;
     rc.estop = estop;
     rc.serial = ++serial_;
-    queue_.push(rc);  // full (the loop stopped taking them): dropped and counted by the ring
+    rc.sender = m.sender;
+    rc.sequence = m.sequence;
+    rc.rejection = validator_.lastRejection();
+    rc.clamped = validator_.lastClamped();
+    // Full (the loop stopped taking them): dropped and counted by the ring, and answered here.
+    receipt.queued = queue_.push(rc);
+    if (!receipt.queued) receipt.rejection = Rejection::kQueueFull;
   });
+  return receipt;
 }
 
 }  // namespace pronk::runtime

@@ -38,8 +38,11 @@ struct OperatorCommand {
   int gait = -1;  // index into the gait names; −1 = keep
 };
 
-enum class Rejection : std::uint8_t { kNonFinite, kMode, kGait, kStale, kFuture, kReordered, kCount };
+enum class Rejection : std::uint8_t { kNonFinite, kMode, kGait, kStale, kFuture, kReordered, kQueueFull, kCount };
 const char* rejectionName(Rejection r);
+
+// The motion fields a validation clamped, as bits.
+enum ClampedField : std::uint8_t { kClampedVx = 1, kClampedVy = 2, kClampedYawRate = 4, kClampedHeight = 8 };
 
 class CommandValidator {
  public:
@@ -49,6 +52,14 @@ class CommandValidator {
   // rejected; `out` is written only when accepted. estop_seen is set for any message asking
   // for an e-stop, accepted or not.
   bool validate(const pronk_lcm::command_t& msg, std::int64_t receipt_us, OperatorCommand& out, bool& estop_seen);
+  // Of the last validate: why it was rejected, and which fields were clamped (ClampedField bits).
+  Rejection lastRejection() const { return last_rejection_; }
+  std::uint8_t lastClamped() const { return last_clamped_; }
+  // The operator's explanation of the last validate's rejection (msg: the message it judged) or
+  // of a clamp mask. Not for the loop: they build strings.
+  std::string explainRejection(const pronk_lcm::command_t& msg, std::int64_t receipt_us) const;
+  std::string explainClamp(std::uint8_t clamped) const;
+  const CommandLimits& limits() const { return limits_; }
 
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t clamped() const { return clamped_; }
@@ -72,6 +83,8 @@ class CommandValidator {
   std::array<Sender, kSenders> senders_{};
   std::uint64_t accepted_ = 0, clamped_ = 0;
   std::array<std::uint64_t, static_cast<int>(Rejection::kCount)> rejected_{};
+  Rejection last_rejection_ = Rejection::kCount;
+  std::uint8_t last_clamped_ = 0;
 };
 
 struct ReceivedCommand {
@@ -79,6 +92,18 @@ struct ReceivedCommand {
   bool accepted = false;  // false: only an e-stop seen in a rejected message
   bool estop = false;
   std::uint64_t serial = 0;
+  // Which message it was, for the acknowledgement, and what the validator found.
+  std::int64_t sender = 0, sequence = 0;
+  Rejection rejection = Rejection::kCount;  // when not accepted
+  std::uint8_t clamped = 0;                 // ClampedField bits
+};
+
+// What became of one datagram on the receiving side.
+struct CommandReceipt {
+  bool decoded = false;                     // one whole command_t
+  bool queued = false;                      // handed to the loop (accepted, or an e-stop), which acknowledges it
+  pronk_lcm::command_t message;             // as decoded
+  Rejection rejection = Rejection::kCount;  // not queued: why
 };
 
 // The controller's end of PRONK_COMMAND: each datagram decoded (an LcmInbox: undecodable ones
@@ -88,8 +113,9 @@ class CommandReceiver {
  public:
   CommandReceiver(const CommandLimits& limits, std::vector<std::string> gait_names);
 
-  // One datagram as it came off the wire; never throws.
-  void receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept;
+  // One datagram as it came off the wire; never throws. The receipt says whether the loop will
+  // acknowledge it (queued) or the caller should (a rejection).
+  CommandReceipt receive(const void* data, std::size_t size, std::int64_t receipt_us) noexcept;
   // The oldest command not yet taken, if any (call until false: every one, in order).
   bool take(ReceivedCommand& out) { return queue_.pop(out); }
 

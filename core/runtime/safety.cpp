@@ -34,20 +34,34 @@ void SafetyMonitor::go(Mode to, double time, const char* reason, int detail) {
   ring_[count_ % kHistory] = Transition{time, mode_, to, reason, detail};
   ++count_;
   mode_ = to;
+  entered_s_ = time;
+  walk_pending_ = false;
+}
+
+void SafetyMonitor::refuse(const char* reason, int detail) {
+  refusal_ = Refusal{reason, detail};
+  ++refused_;
 }
 
 Mode SafetyMonitor::step(const SafetyInputs& in) {
+  refusal_ = Refusal{};
+  const bool asked = in.request_stand || in.request_walk || in.reset;
   // The operator's e-stop wins over everything, and latches.
   if (in.estop && mode_ != Mode::kEStop) {
     go(Mode::kEStop, in.time, "operator e-stop");
+    if (asked) refuse("e-stop: the request was not taken");
     return mode_;
   }
   if (in.shutdown) {
     if (mode_ != Mode::kDamping && mode_ != Mode::kEStop) go(Mode::kDamping, in.time, "controller stopping");
+    if (asked) refuse("the controller is stopping");
     return mode_;
   }
   if (mode_ == Mode::kEStop || mode_ == Mode::kDamping) {
-    if (in.reset && !in.estop) go(Mode::kPassive, in.time, "operator reset");
+    if (in.reset && !in.estop)
+      go(Mode::kPassive, in.time, "operator reset");
+    else if (in.request_stand || in.request_walk)
+      refuse(mode_ == Mode::kEStop ? "the e-stop is latched: reset first" : "in DAMPING after a fault: reset first");
     return mode_;
   }
 
@@ -98,26 +112,41 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
       go(Mode::kDamping, in.time, "state estimator diverged");
       return mode_;
     }
-    // A lost operator is not a fault of the robot: it stops walking and stands (the controller
-    // lands the swings under way first), rather than collapsing in DAMPING mid-stride.
-    if (mode_ == Mode::kLocomotion && in.time - in.last_command_time > limits_.command_timeout) {
-      go(Mode::kStand, in.time, "command timeout");
-      return mode_;
-    }
   }
+  if (mode_ == Mode::kStandUp && in.stand_up_done) go(Mode::kStand, in.time, "stand-up done");
+  requests(in);
+  return mode_;
+}
 
-  // Requests.
+// The operator's requests, in a mode without a fault this step.
+void SafetyMonitor::requests(const SafetyInputs& in) {
+  if (in.reset) refuse("nothing to reset: not in DAMPING or E_STOP");
   switch (mode_) {
     case Mode::kPassive:
-      if (in.request_stand) go(Mode::kStandUp, in.time, "operator: stand");
-      if (in.request_walk) ++refused_;
+      if (in.request_walk) {
+        refuse("walk starts from STAND: stand first");
+      } else if (in.request_stand) {
+        int fastest = -1;
+        double speed = limits_.stand_up_joint_speed;
+        for (int k = 0; in.qd_j != nullptr && !in.stand_at_once && k < in.joints; ++k) {
+          if (!(std::abs(in.qd_j[k]) <= speed)) {
+            fastest = k;
+            speed = std::isfinite(in.qd_j[k]) ? std::abs(in.qd_j[k]) : 1e300;
+          }
+        }
+        if (fastest >= 0)
+          refuse(kRefusalStillMoving, fastest);
+        else
+          go(Mode::kStandUp, in.time, "operator: stand");
+      }
       break;
     case Mode::kStandUp:
-      if (in.stand_up_done) go(Mode::kStand, in.time, "stand-up done");
-      if (in.request_walk) ++refused_;
+      if (in.request_walk) refuse("the stand-up is under way: walk once in STAND");
       break;
     case Mode::kStand:
-      if (in.request_walk) go(Mode::kLocomotion, in.time, "operator: walk");
+      walk_pending_ = (walk_pending_ || in.request_walk) && !in.request_stand;
+      if (walk_pending_ && in.time - entered_s_ >= limits_.stand_settle)
+        go(Mode::kLocomotion, in.time, "operator: walk");
       break;
     case Mode::kLocomotion:
       if (in.request_stand) go(Mode::kStand, in.time, "operator: stand");
@@ -125,7 +154,6 @@ Mode SafetyMonitor::step(const SafetyInputs& in) {
     default:
       break;
   }
-  return mode_;
 }
 
 }  // namespace pronk::runtime

@@ -11,6 +11,7 @@ SafetySupervisor::SafetySupervisor(const model::Robot& robot, const SafetyLimits
   q_min_.resize(nj);
   q_max_.resize(nj);
   q_j_.assign(nj, 0.0);
+  qd_j_.assign(nj, 0.0);
   for (std::size_t k = 0; k < nj; ++k) {
     q_min_[k] = robot.config.joint_limits[k].q_min;
     q_max_[k] = robot.config.joint_limits[k].q_max;
@@ -19,13 +20,17 @@ SafetySupervisor::SafetySupervisor(const model::Robot& robot, const SafetyLimits
   in_.q_min = q_min_.data();
   in_.q_max = q_max_.data();
   in_.q_j = q_j_.data();
+  in_.qd_j = qd_j_.data();
 }
 
 SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, const Eigen::Quaterniond& q_WB,
                                       bool estimator_diverged, bool stand_up_done, const DriverHealth& drivers,
                                       OperatorRequests& op) {
   const Mode before = monitor_.mode();
-  for (std::size_t k = 0; k < q_j_.size(); ++k) q_j_[k] = r.q[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < q_j_.size(); ++k) {
+    q_j_[k] = r.q[static_cast<Eigen::Index>(k)];
+    qd_j_[k] = r.qd[static_cast<Eigen::Index>(k)];
+  }
   // Roll and pitch from the gravity direction in the base frame (no Euler wrap-around).
   const Eigen::Vector3d z_B = q_WB.conjugate() * Eigen::Vector3d::UnitZ();
   in_.time = now_s;
@@ -34,7 +39,6 @@ SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, cons
   in_.roll = std::atan2(z_B.y(), z_B.z());
   in_.pitch = -std::asin(std::clamp(z_B.x(), -1.0, 1.0));
   in_.estimator_diverged = estimator_diverged && before != Mode::kPassive;
-  in_.last_command_time = op.last_command_s;
   in_.estop = op.estop;
   in_.shutdown = op.shutdown;
   in_.loop_stalled = last_tick_s_ >= 0 && now_s - last_tick_s_ > 0.8 * driver_watchdog_;
@@ -45,10 +49,11 @@ SupervisedMode SafetySupervisor::step(double now_s, const JointReadings& r, cons
   last_tick_s_ = now_s;
   in_.reset = op.reset;
   in_.request_stand = op.stand;
+  in_.stand_at_once = op.stand_at_once;
   in_.request_walk = op.walk;
   in_.stand_up_done = stand_up_done;
   const Mode mode = monitor_.step(in_);
-  op.reset = op.stand = op.walk = false;
+  op.reset = op.stand = op.walk = op.stand_at_once = false;
   if (mode == Mode::kEStop) op.estop = false;  // latched there now
 
   // The joint limits of the next checks: the config's, except that a stand-up may start from a

@@ -18,6 +18,7 @@ namespace pronk::runtime {
 // The operator's requests since the last tick (each taken once) and the e-stop latch request.
 struct OperatorRequests {
   bool stand = false, walk = false, reset = false, estop = false, shutdown = false;
+  bool stand_at_once = false;    // the stand does not wait for the joints to come to rest
   double last_command_s = -1e9;  // controller time of the last valid command
 };
 
@@ -45,7 +46,7 @@ class SafetySupervisor {
   double driver_watchdog_;
   SafetyMonitor monitor_;
   SafetyInputs in_;
-  std::vector<double> q_min_, q_max_, q_j_;
+  std::vector<double> q_min_, q_max_, q_j_, qd_j_;
   double last_tick_s_ = -1.0;
 };
 

@@ -7,6 +7,7 @@
 #include <ctime>
 
 #include "firmware_if/lcm_subscribe.hpp"
+#include "pronk_lcm/command_ack_t.hpp"
 #include "pronk_lcm/command_t.hpp"
 #include "pronk_lcm/controller_state_t.hpp"
 #include "pronk_lcm/safety_event_t.hpp"
@@ -21,7 +22,7 @@ std::int64_t wallMicros() {
 
 Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::vector<std::string> gaits,
                      int decimation)
-    : commands_(limits, std::move(gaits)), decimation_(std::max(1, decimation)) {
+    : commands_(limits, gaits), decimation_(std::max(1, decimation)), gait_names_(std::move(gaits)) {
   if (url.empty() || url == "none") return;
   lcm_ = std::make_unique<lcm::LCM>(url);
   if (!lcm_->good()) {
@@ -34,7 +35,57 @@ Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::v
 }
 
 void Telemetry::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-  commands_.receive(rbuf->data, rbuf->data_size, wallMicros());
+  const std::int64_t now = wallMicros();
+  const CommandReceipt r = commands_.receive(rbuf->data, rbuf->data_size, now);
+  // Queued ones are answered once the loop has run them; an undecodable one names no sender.
+  if (r.decoded && !r.queued) publishRejection(r, now);
+}
+
+std::string Telemetry::gaitName(int gait) const {
+  return gait >= 0 && gait < static_cast<int>(gait_names_.size()) ? gait_names_[static_cast<std::size_t>(gait)] : "";
+}
+
+void Telemetry::publishRejection(const CommandReceipt& r, std::int64_t receipt_us) {
+  pronk_lcm::command_ack_t a{};
+  a.sender = r.message.sender;
+  a.sequence = r.message.sequence;
+  a.outcome = 2;
+  a.reason = r.rejection == Rejection::kQueueFull ? rejectionName(r.rejection)
+                                                  : commands_.validator().explainRejection(r.message, receipt_us);
+  a.mode = modeName(mode_);
+  lcm_->publish("PRONK_COMMAND_ACK", &a);
+}
+
+void Telemetry::publishAck(const CommandAck& k) {
+  pronk_lcm::command_ack_t a{};
+  a.utime = static_cast<std::int64_t>(k.time * 1e6);
+  a.sender = k.sender;
+  a.sequence = k.sequence;
+  a.mode = modeName(k.mode);
+  a.gait = gaitName(k.gait);
+  if (!k.accepted) {  // an e-stop from a message otherwise rejected
+    a.outcome = 2;
+    a.reason = rejectionName(k.rejection);
+    a.note = "its e-stop was taken";
+  } else {
+    a.v_x = k.taken.v_x;
+    a.v_y = k.taken.v_y;
+    a.yaw_rate = k.taken.yaw_rate;
+    a.body_height = k.taken.body_height;
+    if (k.refusal.reason != nullptr) {
+      a.outcome = 3;
+      a.reason = k.refusal.reason;
+      if (k.refusal.detail >= 0) a.reason += " (#" + std::to_string(k.refusal.detail) + ")";
+    } else if (k.clamped != 0) {
+      a.outcome = 1;
+      a.reason = commands_.validator().explainClamp(k.clamped);
+    }
+    if (k.walk_pending)
+      a.note = "the walk starts once the stand has settled";
+    else if (k.asked_motion && k.mode != Mode::kLocomotion)
+      a.note = std::string("not walking (") + modeName(k.mode) + "): the motion applies once walking";
+  }
+  lcm_->publish("PRONK_COMMAND_ACK", &a);
 }
 
 Telemetry::~Telemetry() {
@@ -54,6 +105,8 @@ void Telemetry::stop() {
   if (lcm_ != nullptr) {
     TelemetryItem item;
     while (ring_.pop(item)) publish(item);
+    CommandAck ack;
+    while (acks_.pop(ack)) publishAck(ack);
   }
 }
 
@@ -63,6 +116,11 @@ void Telemetry::run() {
     bool any = false;
     while (ring_.pop(item)) {
       publish(item);
+      any = true;
+    }
+    CommandAck ack;
+    while (acks_.pop(ack)) {
+      publishAck(ack);
       any = true;
     }
     lcm_->handleTimeout(any ? 0 : 2);
@@ -86,6 +144,17 @@ void Telemetry::publish(const TelemetryItem& it) {
     if (e.detail >= 0) std::printf(" (#%d)", e.detail);
     std::printf("\n");
     std::fflush(stdout);
+    last_transition_ = e.from_mode + " -> " + e.to_mode + ": " + e.reason;
+    if (e.detail >= 0) last_transition_ += " (#" + std::to_string(e.detail) + ")";
+    last_transition_time_ = it.rec.time;
+  }
+  mode_ = it.rec.mode;
+  if (it.rec.motion_timed_out != motion_timed_out_) {
+    motion_timed_out_ = it.rec.motion_timed_out;
+    if (motion_timed_out_) {
+      std::printf("pronk-controller: %.3f s: no command for the command timeout: walking on the spot\n", it.rec.time);
+      std::fflush(stdout);
+    }
   }
   compute_max_ = std::max(compute_max_, it.compute_us);
   jitter_max_ = std::max(jitter_max_, it.wake_jitter_us);
@@ -94,6 +163,11 @@ void Telemetry::publish(const TelemetryItem& it) {
   const TickRecord& r = it.rec;
   s.utime = utime;
   s.mode = modeName(r.mode);
+  s.last_transition = last_transition_;
+  s.last_transition_time = last_transition_time_;
+  s.gait = gaitName(r.operator_gait);
+  for (int i = 0; i < 3; ++i) s.command[i] = r.command[i];
+  s.motion_timed_out = r.motion_timed_out;
   for (int i = 0; i < 3; ++i) {
     s.position[i] = r.p_WB[i];
     s.velocity[i] = r.v_WB[i];
@@ -131,6 +205,7 @@ void Telemetry::publish(const TelemetryItem& it) {
   s.commands_rejected = static_cast<std::int64_t>(commands_.validator().rejectedTotal());
   s.commands_clamped = static_cast<std::int64_t>(commands_.validator().clamped());
   s.commands_undecodable = static_cast<std::int64_t>(commands_.counters().undecodable);
+  s.commands_refused = static_cast<std::int64_t>(it.commands_refused);
   lcm_->publish("PRONK_STATE", &s);
 }
 

@@ -22,6 +22,22 @@ class ReceiveBuffer;
 
 namespace pronk::runtime {
 
+// What became of one operator command the loop took, as it hands it over once the period that
+// took it has run: its acknowledgement (PRONK_COMMAND_ACK) is made from it on the telemetry thread.
+struct CommandAck {
+  double time = 0.0;  // controller clock of that period
+  std::int64_t sender = 0, sequence = 0;
+  bool accepted = false;                    // false: only the e-stop of a rejected message taken
+  Rejection rejection = Rejection::kCount;  // when not accepted
+  std::uint8_t clamped = 0;                 // ClampedField bits
+  Refusal refusal;                          // its mode request, not taken
+  bool asked_motion = false;                // it asked for a velocity or yaw rate
+  bool walk_pending = false;                // its walk waits for the stand to settle
+  Mode mode = Mode::kPassive;               // after the period
+  OperatorCommand taken;                    // the command as validated (clamped)
+  int gait = -1;                            // the gait the operator's motion selects now
+};
+
 // One period, as the loop hands it over.
 struct TelemetryItem {
   TickRecord rec;
@@ -30,6 +46,7 @@ struct TelemetryItem {
   IoStats io;
   bool has_transition = false;
   Transition transition;
+  std::uint64_t commands_refused = 0;  // since start
 };
 
 class Telemetry {
@@ -46,10 +63,11 @@ class Telemetry {
 
   // Loop side.
   void push(const TelemetryItem& item) { ring_.push(item); }
+  void acknowledge(const CommandAck& ack) { acks_.push(ack); }
   // The oldest command not yet taken, if any (call until false: every one, in order).
   bool takeCommand(ReceivedCommand& out) { return commands_.take(out); }
 
-  std::uint64_t dropped() const { return ring_.dropped(); }
+  std::uint64_t dropped() const { return ring_.dropped() + acks_.dropped(); }
   const CommandValidator& validator() const { return commands_.validator(); }
   const lcmio::ChannelCounters& commandCounters() const { return commands_.counters(); }
   bool active() const { return lcm_ != nullptr; }
@@ -58,10 +76,19 @@ class Telemetry {
   void run();
   void publish(const TelemetryItem& item);
   void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void publishAck(const CommandAck& ack);
+  void publishRejection(const CommandReceipt& receipt, std::int64_t receipt_us);
+  std::string gaitName(int gait) const;
 
   CommandReceiver commands_;
   int decimation_;
   SpscRing<TelemetryItem, 1024> ring_;
+  SpscRing<CommandAck, 64> acks_;
+  std::vector<std::string> gait_names_;
+  Mode mode_ = Mode::kPassive;     // the newest the loop handed over
+  bool motion_timed_out_ = false;  // in the newest period
+  std::string last_transition_;
+  double last_transition_time_ = 0.0;
   double compute_max_ = 0.0, jitter_max_ = 0.0;
   std::int64_t count_ = 0;
   std::atomic<bool> stop_{false};

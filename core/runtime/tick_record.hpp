@@ -25,7 +25,9 @@ struct TickRecord {
   std::array<double, 3> p_ref{}, v_ref{};  // base origin, world
   std::array<double, 3> command{};         // v_x, v_y (heading frame), yaw rate
   int gait = -1;                           // index into the gait library, −1 not walking
+  int operator_gait = -1;                  // the gait the operator's motion selects, −1 none
   double plan_age = -1.0;                  // s since the tracked plan's state, −1 none
+  bool motion_timed_out = false;           // walking without fresh commands: the motion is zeroed
 };
 
 }  // namespace pronk::runtime

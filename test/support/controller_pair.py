@@ -61,9 +61,12 @@ class ControllerPair:
             setattr(m, k, v)
         return m.encode()
 
-    def pronkctl(self, *args):
-        subprocess.run([f"{self.tools}/pronkctl", "--lcm", self.url, *args], check=True, capture_output=True,
-                       timeout=30)
+    def pronkctl(self, *args, expect=0):
+        """Runs pronkctl on the pair's URL; asserts its exit code; returns stdout + stderr."""
+        r = subprocess.run([f"{self.tools}/pronkctl", "--lcm", self.url, *args], capture_output=True, text=True,
+                           timeout=60)
+        assert r.returncode == expect, f"pronkctl {' '.join(args)}: exit {r.returncode}, not {expect}:\n{r.stdout}{r.stderr}"
+        return r.stdout + r.stderr
 
     def stop(self):
         """Ends both; returns (controller stdout, controller stderr, emulator stderr)."""

@@ -23,6 +23,7 @@ URL = "udpm://239.255.76.67:7693?ttl=0"
 BUS = "udp:239.74.163.2:23960"
 CHANNELS = {  # channel: the type lcm-spy shows for it
     "PRONK_COMMAND": "command_t",
+    "PRONK_COMMAND_ACK": "command_ack_t",
     "PRONK_GROUND_TRUTH": "ground_truth_t",
     "PRONK_PLAN": "plan_t",
     "PRONK_SAFETY": "safety_event_t",
@@ -89,7 +90,8 @@ def spy(display, classpath):
 
 def drive(pair, seconds):
     """Traffic on every channel: the pair publishes state, safety, plans and ground truth; pronkctl
-    streams moves and asks for a walk; a sim command (no frame loss) every half second."""
+    asks for a walk, streams moves (each acknowledged) and asks to stand at the end; a sim command
+    (no frame loss) every half second."""
     from pronk_lcm import sim_command_t
     mover = subprocess.Popen([f"{tools}/pronkctl", "--lcm", URL, "move", "--vx", "0.2", "--for", str(seconds)],
                              stdout=subprocess.DEVNULL, preexec_fn=die_with_this_test)
@@ -104,6 +106,7 @@ def drive(pair, seconds):
         pair.lc.publish("PRONK_SIM_COMMAND", m.encode())
         pair.pump(0.5)
     mover.wait(timeout=30)
+    pair.pronkctl("stand")
 
 
 def stop(p):
@@ -142,11 +145,11 @@ try:
     assert s.poll() is None, f"lcm-spy exited: {stop(s)}"
     missing = set(CHANNELS) - decoded(text)
     assert not missing, f"not listed with their types: {sorted(missing)}; the screen read:\n{text}"
-    # A double click on PRONK_STATE (the last row) opens its decoded view, which draws with
-    # jchart2d: the fields, with their values, live.
-    row = [line for line in text.splitlines() if letters("PRONK_STATE") in letters(line)]
-    rows = [line for line in text.splitlines() if letters(line).startswith("PRONK")]
-    y = 10 + 16 * (rows.index(row[0]) + 1) + 8  # header, then 16-pixel rows
+    # A double click on PRONK_STATE (the last row: lcm-spy sorts the channels by name, and lists
+    # its own LCM_SELF_TEST when it saw it) opens its decoded view, which draws with jchart2d: the
+    # fields, with their values, live.
+    names = sorted(list(CHANNELS) + (["LCM_SELF_TEST"] if "LCMSELFTEST" in letters(text) else []))
+    y = 10 + 16 * (names.index("PRONK_STATE") + 1) + 8  # header, then 16-pixel rows
     env = dict(os.environ, DISPLAY=display)
     subprocess.run(["xdotool", "mousemove", "60", str(y), "click", "--repeat", "2", "--delay", "80", "1"], env=env,
                    check=True)
@@ -155,7 +158,7 @@ try:
     assert s.poll() is None, f"lcm-spy exited on the decoded view: {stop(s)}"
     out = stop(s)
     assert "Exception" not in out and "Error" not in out, out
-    fields = {"mode", "position", "velocity", "quaternion", "angular_velocity"}
+    fields = {"mode", "last_transition", "gait", "command", "motion_timed_out", "position", "velocity"}
     seen = {f for f in fields if letters(f) in letters(view)}
     assert seen == fields, f"decoded view shows {sorted(seen)} of {sorted(fields)}:\n{view}"
     assert any(m in view for m in ("STAND", "LOCOMOTION")), f"no live mode in the decoded view:\n{view}"

@@ -212,7 +212,7 @@ TEST(Controller, AWalkSubmitsEveryReplanIntervalAndTracksThePlansCom) {
   Rig rig("a30", true);
   rig.tick();
   rig.command(CommandMode::kStand);
-  for (int k = 0; k < 300; ++k) rig.tick();
+  for (int k = 0; k < 600; ++k) rig.tick();  // the stand-up, and the stand settled
   ASSERT_EQ(rig.mode(), Mode::kStand);
   const int trot = static_cast<int>(rig.gaits.find("trot") - rig.gaits.gaits.data());
   rig.command(CommandMode::kWalk, 0.3, trot);
@@ -241,22 +241,74 @@ TEST(Controller, AWalkSubmitsEveryReplanIntervalAndTracksThePlansCom) {
   EXPECT_LE(rec.plan_age, 0.05 + 1e-9);
 }
 
-// A command timeout ends the walk: back to STAND, still planning with every foot down and zero
-// velocity until the swings under way have landed.
-TEST(Controller, ACommandTimeoutEndsTheWalkWithZeroVelocity) {
+// A walk lasts until the operator says stand: when its commands stop, the motion falls to zero
+// after the command timeout and the robot walks on the spot (still trotting, planning with zero
+// velocity), and the next command moves it again.
+TEST(Controller, ACommandTimeoutZeroesTheMotionAndTheWalkGoesOn) {
   Rig rig("a30", true);
   rig.tick();
   rig.command(CommandMode::kStand);
-  for (int k = 0; k < 300; ++k) rig.tick();
+  for (int k = 0; k < 600; ++k) rig.tick();  // the stand-up, and the stand settled
   const int trot = static_cast<int>(rig.gaits.find("trot") - rig.gaits.gaits.data());
   rig.command(CommandMode::kWalk, 0.3, trot);
-  for (int k = 0; k < 700; ++k) rig.tick();  // no command for 0.7 s
+  for (int k = 0; k < 1000; ++k) {
+    if (k % 100 == 0) rig.command(CommandMode::kKeep, 0.3, trot);
+    rig.tick();
+  }
+  EXPECT_FALSE(rig.controller.record().motion_timed_out) << "within the timeout";
+  EXPECT_EQ(rig.controller.record().command[0], 0.3);
+  for (int k = 0; k < 350; ++k) rig.tick();
+  EXPECT_FALSE(rig.controller.record().motion_timed_out) << "0.45 s after the last command";
+  for (int k = 0; k < 100; ++k) rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kLocomotion);
+  EXPECT_TRUE(rig.controller.record().motion_timed_out) << "0.55 s after";
+  EXPECT_EQ(rig.controller.record().command[0], 0.0);
+  EXPECT_EQ(rig.controller.record().gait, trot) << "on the spot, in the same gait";
+  for (int k = 0; k < 1000; ++k) rig.tick();
+  EXPECT_GT(rig.plans.inputs.back().time, rig.now - 0.06);  // still submitting
+  for (int k = 0; k < 500; ++k) {
+    if (k % 100 == 0) rig.command(CommandMode::kKeep, 0.3);
+    rig.tick();
+  }
+  EXPECT_FALSE(rig.controller.record().motion_timed_out);
+  EXPECT_EQ(rig.controller.record().command[0], 0.3) << "moving again";
+  rig.command(CommandMode::kStand);
+  rig.tick();
   EXPECT_EQ(rig.mode(), Mode::kStand);
-  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("command timeout"));
-  const planning::PlannerInput& last = rig.plans.inputs.back();
-  EXPECT_GT(last.time, rig.now - 0.06);  // still submitting
-  EXPECT_EQ(last.v_ref.norm(), 0.0);
-  EXPECT_EQ(last.yaw_rate, 0.0);
+}
+
+// A walk with no gait named runs the default one (ControllerOptions::default_gait), and a default
+// that is not in the library is refused at construction.
+TEST(Controller, AWalkWithNoGaitNamedRunsTheDefaultGait) {
+  Rig rig("a30", true);
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  for (int k = 0; k < 600; ++k) rig.tick();  // the stand-up, and the stand settled
+  rig.command(CommandMode::kWalk);
+  for (int k = 0; k < 400; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), Mode::kLocomotion);
+  EXPECT_EQ(rig.controller.record().gait, static_cast<int>(rig.gaits.find("trot") - rig.gaits.gaits.data()));
+  ControllerOptions o = Rig::options();
+  o.default_gait = "moonwalk";
+  EXPECT_THROW(Controller(rig.robot, rig.hw, o, &rig.gaits, &rig.plans), std::invalid_argument);
+}
+
+// An operator's stand waits for the robot to come to rest (refused, naming the fastest joint);
+// the start-up stand of a harness (pronk-controller --stand) goes at once.
+TEST(Controller, AStandWaitsForTheJointsToComeToRestExceptAtStart) {
+  Rig rig;
+  rig.hw.r_.qd.setZero();
+  rig.hw.r_.qd[5] = 8.0;
+  rig.tick();
+  rig.command(CommandMode::kStand);
+  rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kPassive);
+  EXPECT_STREQ(rig.controller.safety().refusal().reason, kRefusalStillMoving);
+  EXPECT_EQ(rig.controller.safety().refusal().detail, 5);
+  rig.controller.standAtStart();
+  rig.tick();
+  EXPECT_EQ(rig.mode(), Mode::kStandUp);
+  EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("operator: stand"));
 }
 
 // Frames from another master reach the supervisor through the readings: DAMPING, naming the joint.
@@ -280,7 +332,7 @@ TEST(Controller, ADriverOutOfMotorModeIsFoundAndTheRobotComesBack) {
   Rig rig;
   rig.tick();
   rig.command(CommandMode::kStand);
-  for (int k = 0; k < 300; ++k) rig.tick();
+  for (int k = 0; k < 600; ++k) rig.tick();  // the stand-up, and the stand settled
   ASSERT_EQ(rig.mode(), Mode::kStand);
   const int knee = rig.robot.model.jointIndex("LF_KFE");
   rig.hw.resting = knee;
@@ -305,7 +357,7 @@ TEST(Controller, ADriverOutOfMotorModeIsFoundAndTheRobotComesBack) {
   rig.tick();
   ASSERT_EQ(rig.mode(), Mode::kStandUp);
   EXPECT_EQ(rig.hw.specials.size(), before + 1);  // asked into motor mode as the stand-up starts
-  for (int k = 0; k < 300; ++k) rig.tick();
+  for (int k = 0; k < 600; ++k) rig.tick();       // the stand-up, and the stand settled
   EXPECT_EQ(rig.mode(), Mode::kStand);
 }
 

@@ -14,13 +14,14 @@ namespace {
 
 struct Bench {
   std::array<int, 12> missed{};
-  std::array<double, 12> q{}, q_min{}, q_max{};
+  std::array<double, 12> q{}, qd{}, q_min{}, q_max{};
   SafetyInputs in;
   Bench() {
     q_min.fill(-1.0);
     q_max.fill(1.0);
     in.missed_replies = missed.data();
     in.q_j = q.data();
+    in.qd_j = qd.data();
     in.q_min = q_min.data();
     in.q_max = q_max.data();
     in.joints = 12;
@@ -44,8 +45,43 @@ void driveTo(SafetyMonitor& s, Bench& b, Mode target) {
   ASSERT_EQ(b.step(s), Mode::kStand);
   if (target == Mode::kStand) return;
   b.in.request_walk = true;
-  b.in.last_command_time = b.in.time;
-  ASSERT_EQ(b.step(s), Mode::kLocomotion);
+  ASSERT_EQ(b.step(s, SafetyLimits{}.stand_settle), Mode::kLocomotion);
+}
+
+// A walk asked for as the stand begins waits for the stand to settle, then starts by itself; a
+// stand asked for meanwhile cancels it, and so does a fault.
+TEST(Safety, AWalkJustAfterTheStandUpWaitsForTheStandToSettle) {
+  const double settle = SafetyLimits{}.stand_settle;
+  SafetyMonitor s;
+  Bench b;
+  driveTo(s, b, Mode::kStand);
+  b.in.request_walk = true;
+  EXPECT_EQ(b.step(s), Mode::kStand);
+  EXPECT_TRUE(s.walkPending());
+  EXPECT_EQ(s.refusal().reason, nullptr) << "taken, not refused";
+  EXPECT_EQ(b.step(s, settle - 0.01), Mode::kStand);
+  EXPECT_EQ(b.step(s, 0.01), Mode::kLocomotion);
+  EXPECT_STREQ(s.transition(0).reason, "operator: walk");
+  EXPECT_FALSE(s.walkPending());
+
+  SafetyMonitor c;
+  Bench d;
+  driveTo(c, d, Mode::kStand);
+  d.in.request_walk = true;
+  d.step(c);
+  d.in.request_stand = true;
+  d.step(c);
+  EXPECT_FALSE(c.walkPending()) << "a stand cancels it";
+  EXPECT_EQ(d.step(c, settle), Mode::kStand);
+
+  SafetyMonitor f;
+  Bench g;
+  driveTo(f, g, Mode::kStand);
+  g.in.request_walk = true;
+  g.step(f);
+  g.in.loop_stalled = true;
+  EXPECT_EQ(g.step(f), Mode::kDamping);
+  EXPECT_FALSE(f.walkPending()) << "a fault cancels it";
 }
 
 TEST(Safety, TheNormalSequenceAndItsReasons) {
@@ -91,7 +127,6 @@ TEST(Safety, EveryFaultFromEveryPoweredModeGoesToDamping) {
       SafetyMonitor s;
       Bench b;
       driveTo(s, b, start);
-      b.in.last_command_time = b.in.time;
       f.apply(b);
       EXPECT_EQ(b.step(s), Mode::kDamping) << modeName(start) << " " << f.reason;
       EXPECT_STREQ(s.transition(0).reason, f.reason);
@@ -140,18 +175,85 @@ TEST(Safety, ALostImuStopsEveryPoweredModeButNotPassive) {
   }
 }
 
-TEST(Safety, ACommandTimeoutOnlyMattersWhileWalking) {
+// Every request a mode does not take is refused with a reason the operator can act on, and
+// changes nothing; a refusal lasts one step.
+TEST(Safety, RefusedRequestsSayWhy) {
+  struct Case {
+    Mode from;
+    bool stand, walk, reset;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {Mode::kPassive, false, true, false, "walk starts from STAND: stand first"},
+      {Mode::kStandUp, false, true, false, "the stand-up is under way: walk once in STAND"},
+      {Mode::kPassive, false, false, true, "nothing to reset: not in DAMPING or E_STOP"},
+      {Mode::kLocomotion, false, false, true, "nothing to reset: not in DAMPING or E_STOP"},
+  };
+  for (const Case& c : cases) {
+    SafetyMonitor s;
+    Bench b;
+    driveTo(s, b, c.from);
+    const std::uint64_t transitions = s.transitions(), refused = s.refusedRequests();
+    b.in.request_stand = c.stand;
+    b.in.request_walk = c.walk;
+    b.in.reset = c.reset;
+    EXPECT_EQ(b.step(s), c.from) << c.reason;
+    ASSERT_NE(s.refusal().reason, nullptr) << c.reason;
+    EXPECT_STREQ(s.refusal().reason, c.reason);
+    EXPECT_EQ(s.transitions(), transitions);
+    EXPECT_EQ(s.refusedRequests(), refused + 1);
+    b.step(s);
+    EXPECT_EQ(s.refusal().reason, nullptr) << "a refusal is of one step";
+  }
+  // In DAMPING and E_STOP, stand and walk wait for a reset.
   SafetyMonitor s;
   Bench b;
   driveTo(s, b, Mode::kStand);
-  b.in.last_command_time = -10.0;
-  EXPECT_EQ(b.step(s), Mode::kStand) << "standing needs no operator";
+  b.in.loop_stalled = true;
+  ASSERT_EQ(b.step(s), Mode::kDamping);
+  b.in.loop_stalled = false;
   b.in.request_walk = true;
-  b.in.last_command_time = b.in.time;
-  EXPECT_EQ(b.step(s), Mode::kLocomotion);
-  EXPECT_EQ(b.step(s, 0.4), Mode::kLocomotion);
-  EXPECT_EQ(b.step(s, 0.2), Mode::kStand) << "stops walking, does not collapse";
-  EXPECT_STREQ(s.transition(0).reason, "command timeout");
+  EXPECT_EQ(b.step(s), Mode::kDamping);
+  EXPECT_STREQ(s.refusal().reason, "in DAMPING after a fault: reset first");
+  b.in.estop = true;
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kEStop);
+  EXPECT_STREQ(s.refusal().reason, "e-stop: the request was not taken");
+  b.in.estop = false;
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kEStop);
+  EXPECT_STREQ(s.refusal().reason, "the e-stop is latched: reset first");
+  // Requests that are taken, or ask for the mode already in force, refuse nothing.
+  SafetyMonitor t;
+  Bench c;
+  driveTo(t, c, Mode::kStand);
+  c.in.request_stand = true;
+  EXPECT_EQ(c.step(t), Mode::kStand);
+  EXPECT_EQ(t.refusal().reason, nullptr);
+}
+
+// A stand-up starts from the posture the robot is in: not while it is still falling or being put
+// down (a joint moving faster than the limit), with the fastest joint named; once at rest it goes.
+TEST(Safety, AStandUpWaitsForTheJointsToComeToRest) {
+  SafetyMonitor s;
+  Bench b;
+  const double limit = SafetyLimits{}.stand_up_joint_speed;
+  b.qd[3] = 0.5 * limit;
+  b.qd[8] = -1.5 * limit;
+  b.qd[10] = 1.2 * limit;
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kPassive);
+  ASSERT_NE(s.refusal().reason, nullptr);
+  EXPECT_STREQ(s.refusal().reason, "a joint is still moving: let the robot come to rest, then stand");
+  EXPECT_EQ(s.refusal().detail, 8) << "the fastest";
+  b.qd[8] = std::nan("");
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kPassive) << "an unknown speed is not at rest";
+  EXPECT_EQ(s.refusal().detail, 8);
+  b.qd.fill(0.9 * limit);
+  b.in.request_stand = true;
+  EXPECT_EQ(b.step(s), Mode::kStandUp);
+  EXPECT_EQ(s.refusal().reason, nullptr);
 }
 
 TEST(Safety, TheEStopLatchesUntilAnExplicitReset) {

@@ -1,5 +1,5 @@
 """The pass criteria of a scenario: each a function of its limit, the report's metrics and the
-report, giving (passed, detail)."""
+report, giving (passed, detail). Each check in the report carries its limit and unit."""
 
 
 def _velocity_rms(lim, m, r):
@@ -48,10 +48,16 @@ CRITERIA = {
                                                  and m["estimator_height_error"] <= lim,
                                                  f"{m.get('estimator_height_error')} m at most"),
     "max_deadline_misses": lambda lim, m, r: ((m["deadline_misses"] or 0) <= lim, f"{m['deadline_misses']}"),
-    "final_mode": lambda want, m, r: (r["mode_at_end"] == want, f"{r['mode_at_end']}"),
+    "final_mode": lambda want, m, r: (r["final_mode"] == want, f"{r['final_mode']}"),
     "mode_reached": _mode_reached,
     "no_mode": _no_mode,
 }
+
+
+CHECK_UNITS = {"velocity_rms": "m/s", "yaw_rate_rms": "rad/s", "min_distance": "m", "top_speed": "m/s",
+               "max_tilt": "rad", "min_height": "m", "joint_limit_violation": "rad", "hard_stop_speed": "rad/s",
+               "estimator_velocity_rms": "m/s", "estimator_height_error": "m", "max_deadline_misses": "count",
+               "no_fall": "", "final_mode": "mode", "mode_reached": "mode", "no_mode": "modes"}
 
 
 def judge(s, r):
@@ -63,6 +69,6 @@ def judge(s, r):
         if name == "no_fall" and not limit:
             continue  # asked not to judge falls
         ok, detail = CRITERIA[name](limit, r["metrics"], r)
-        r["checks"][name] = {"passed": bool(ok), "detail": detail}
+        r["checks"][name] = {"passed": bool(ok), "detail": detail, "limit": limit, "unit": CHECK_UNITS.get(name, "")}
     r["passed"] = all(c["passed"] for c in r["checks"].values())
     return r

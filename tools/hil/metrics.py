@@ -1,11 +1,27 @@
 """Metrics of a run, each from the recorded ground truth and the controller's telemetry: velocity
-and yaw-rate tracking in the heading frame, falls, joint limits and hard stops, cost of transport,
-and the controller's side (modes, deadline misses, the estimator against the truth)."""
+and yaw-rate tracking in the heading frame (over the run and per command segment), falls, joint
+limits and hard stops, cost of transport, the ZMP against the support polygon in force, and the
+controller's side (modes, deadline misses, timing, the estimator against the truth). UNITS gives
+every metric's unit."""
 import math
+import re
 
 import numpy as np
 
 AVERAGE_WINDOW = 0.5  # s: tracking is judged on the true velocity averaged over this
+
+UNITS = {
+    "velocity_rms": "m/s", "velocity_rms_instantaneous": "m/s", "yaw_rate_rms": "rad/s", "judged_seconds": "s",
+    "average_window": "s", "top_speed": "m/s", "max_roll": "rad", "max_pitch": "rad", "distance": "m",
+    "final_position": "m", "falls": "count", "fall_time": "s", "min_height": "m", "joint_limit_violation": "rad",
+    "joints_left_out": "joint names", "hard_stop_speed": "rad/s", "cost_of_transport": "1 (energy / weight × distance)",
+    "deadline_misses": "count", "frames_clamped": "count", "compute_us_max": "µs", "compute_us_p50": "µs",
+    "compute_us_p99": "µs", "rate_hz": "Hz", "estimator_velocity_rms": "m/s", "estimator_height_error": "m",
+    "zmp_margin_min": "m (> 0 inside the support polygon)", "zmp_outside_fraction": "1 (of the samples in stance)",
+    "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
+                                  "velocity_rms m/s, yaw_rate_rms rad/s",
+    "controller_summary": "text",
+}
 
 
 def yaw_of(q):
@@ -89,6 +105,79 @@ def command_in_force(timeline, t, settle):
             cmd[i] = (mo["vx"], mo["vy"], mo["yaw_rate"]) if walking else (0, 0, 0)
         judged[i] = walking and gait not in ("", "stand") and ti >= last_change + settle
     return cmd, judged
+
+
+def segment_metrics(x, cmd, judged, timeline):
+    """Tracking per command segment (from one timeline entry to the next), judged as the whole."""
+    t, out = x["t"], []
+    bounds = [at for at, _, _ in timeline] + [float(t[-1])]
+    for k, (at, mode, motion) in enumerate(timeline):
+        sel = judged & (t >= at) & (t < bounds[k + 1])
+        if not np.any(sel):
+            continue
+        c = cmd[sel][0]
+        e_v = x["v_avg"][sel] - cmd[sel, :2]
+        mean = [float(np.mean(x["v_avg"][sel, 0])), float(np.mean(x["v_avg"][sel, 1])), float(np.mean(x["yr_avg"][sel]))]
+        out.append({"t": [round(at, 3), round(bounds[k + 1], 3)], "gait": motion["gait"],
+                    "command": [float(v) for v in c], "mean_velocity": [round(v, 4) for v in mean],
+                    "velocity_rms": round(rms(np.linalg.norm(e_v, axis=1)), 4),
+                    "yaw_rate_rms": round(rms(x["yr_avg"][sel] - c[2]), 4)})
+    return out
+
+
+def polygon_margin(p, poly):
+    """Signed distance from p to a convex polygon (vertices in order, either way round): > 0 inside
+    (to the nearest edge), < 0 outside. Two vertices are a segment and one a point: never inside."""
+    v, p = np.asarray(poly, dtype=float), np.asarray(p, dtype=float)
+    n = len(v)
+    if n == 0:
+        return None
+    if n == 1:
+        return -float(np.linalg.norm(p - v[0]))
+    edges = [(v[i], v[(i + 1) % n]) for i in range(n)] if n > 2 else [(v[0], v[1])]
+
+    def to_segment(a, b):
+        ab = b - a
+        s = np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-18), 0.0, 1.0)
+        return float(np.linalg.norm(p - (a + s * ab)))
+
+    d = min(to_segment(a, b) for a, b in edges)
+    if n < 3:
+        return -d
+    area = sum(v[i, 0] * v[(i + 1) % n, 1] - v[(i + 1) % n, 0] * v[i, 1] for i in range(n))
+    inside = all(np.sign(area) * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])) >= 0 for a, b in edges)
+    return d if inside else -d
+
+
+def zmp_series(plans):
+    """The ZMP of the plan in force at each of its samples (a plan is in force until the next
+    one), with the support polygon of the phase it falls in: times (s), margins (m), polygons.
+    Samples in flight (no polygon) are left out: the ZMP is undefined there."""
+    times, margins, polygons = [], [], []
+    for k, pl in enumerate(plans):
+        end = plans[k + 1].utime if k + 1 < len(plans) else pl.utime + 1e12
+        for i in range(pl.num_samples):
+            t_abs = pl.utime + pl.t[i] * 1e6
+            if t_abs > end:
+                break
+            phase = next((j for j in range(pl.num_phases) if pl.phase_start[j] <= pl.t[i] < pl.phase_end[j]), None)
+            if phase is None:
+                continue
+            poly = [pl.vertex[v] for v in range(pl.num_vertices) if pl.vertex_phase[v] == phase]
+            if len(poly) == 0 or not np.all(np.isfinite(pl.zmp[i])):
+                continue
+            times.append(t_abs * 1e-6)
+            margins.append(polygon_margin(pl.zmp[i], poly))
+            polygons.append(poly)
+    return np.array(times), np.array(margins), polygons
+
+
+def zmp_metrics(rec):
+    t, margin, _ = zmp_series(rec.plans)
+    if len(t) == 0:
+        return {"plans": len(rec.plans), "zmp_margin_min": None, "zmp_outside_fraction": None}
+    return {"plans": len(rec.plans), "zmp_margin_min": round(float(np.min(margin)), 4),
+            "zmp_outside_fraction": round(float(np.mean(margin < -1e-3)), 4)}
 
 
 def tracking_metrics(x, cmd, judged):
@@ -188,22 +277,27 @@ def controller_metrics(x, rec, summary, clock):
         z_err = np.abs(est_z[ok] - x["p"][idx][ok][:, 2])
         m["estimator_height_error"] = float(np.max(z_err[in_use])) if np.any(in_use) else None
     m["controller_summary"] = summary.strip().splitlines()[-1] if summary.strip() else ""
+    rate = re.search(r" at (\d+) Hz", summary)
+    m["rate_hz"] = float(rate.group(1)) if rate else None
+    pct = re.search(r"compute p50 (\d+) p99 (\d+)", summary)
+    m["compute_us_p50"], m["compute_us_p99"] = (float(pct.group(1)), float(pct.group(2))) if pct else (None, None)
     return m
 
 
 def modes(rec):
-    """Every transition, the last mode seen, and the last mode before the controller's own stop."""
+    """Every transition, and the mode the run ended in: the last before the controller's own stop
+    (which always damps)."""
     transitions = [{"t": round(e.utime * 1e-6, 4), "from": e.from_mode, "to": e.to_mode, "reason": e.reason}
                    for e in rec.events]
     before_stop = [st for st in rec.state if not any(ev.reason == "controller stopping" and st.utime >= ev.utime
                                                        for ev in rec.events)]
-    return transitions, rec.state[-1].mode if rec.state else None, before_stop[-1].mode if before_stop else None
+    return transitions, before_stop[-1].mode if before_stop else None
 
 
 def evaluate(s, robot, facts, rec, summary, timeline, clock):
     """The report of a run without its checks (hil.criteria.judge adds them)."""
     r = {"scenario": s["name"], "robot": robot, "description": s.get("description", "").strip(),
-         "duration": s["duration"], "checks": {}, "metrics": {}}
+         "duration": s["duration"], "checks": {}, "metrics": {}, "units": UNITS}
     if len(rec.truth) < 10:
         r["error"] = "no ground truth recorded"
         return r
@@ -212,9 +306,11 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     judged &= x["running"]
     m = r["metrics"]
     m.update(tracking_metrics(x, cmd, judged))
+    m["segments"] = segment_metrics(x, cmd, judged, timeline)
     m.update(fall_metrics(x, rec, facts))
     m.update(joint_metrics(s, rec, facts))
     m.update(cost_of_transport(x, cmd, rec, facts))
-    r["transitions"], r["final_mode"], r["mode_at_end"] = modes(rec)
+    r["transitions"], r["final_mode"] = modes(rec)
     m.update(controller_metrics(x, rec, summary, clock))
+    m.update(zmp_metrics(rec))
     return r

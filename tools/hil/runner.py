@@ -10,12 +10,16 @@ import sys
 import time
 
 import lcm
-from pronk_lcm import command_t, controller_state_t, ground_truth_t, safety_event_t
+from pronk_lcm import command_ack_t, command_t, controller_state_t, ground_truth_t, plan_t, safety_event_t
 
 from hil.criteria import judge
 from hil.metrics import evaluate
 from hil.plots import plot
 from hil.scenario import MODES, ROOT, ScenarioError, command_timeline, merged_world, robot_facts
+
+
+# The controller's refusals that mean "not yet" (command_ack_t.reason).
+TRANSIENT_REFUSALS = ("a joint is still moving", "the stand-up is under way")
 
 
 class Recorder:
@@ -29,10 +33,20 @@ class Recorder:
         self.logger = subprocess.Popen(["lcm-logger", "-q", "--lcm-url=" + url, "-f", log_path, "--force"],
                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                        preexec_fn=_die_with_parent)
-        self.truth, self.state, self.events = [], [], []
+        self.truth, self.state, self.events, self.plans = [], [], [], []
         self.sim_time = 0.0
         self.live_states = 0
+        self.refused = []  # (sequence, reason) of the runner's commands the controller refused
         self.lc.subscribe("PRONK_STATE", self.on_state)
+        self.lc.subscribe("PRONK_COMMAND_ACK", self.on_ack)
+
+    def on_ack(self, channel, data):
+        try:
+            a = command_ack_t.decode(data)
+        except (ValueError, struct.error):
+            return
+        if a.outcome == 3:
+            self.refused.append((a.sequence, a.reason))
 
     def on_state(self, channel, data):
         try:
@@ -49,7 +63,7 @@ class Recorder:
         except subprocess.TimeoutExpired:
             self.logger.kill()
         decoders = {"PRONK_GROUND_TRUTH": (ground_truth_t, self.truth), "PRONK_STATE": (controller_state_t, self.state),
-                    "PRONK_SAFETY": (safety_event_t, self.events)}
+                    "PRONK_SAFETY": (safety_event_t, self.events), "PRONK_PLAN": (plan_t, self.plans)}
         try:
             log = lcm.EventLog(self.log_path, "r")
         except OSError as e:
@@ -62,6 +76,9 @@ class Recorder:
                 d[1].append(d[0].decode(ev.data))
             except (ValueError, struct.error) as e:  # a truncated message is a struct.error
                 print(f"pronk-hil: skipped a malformed {ev.channel} message: {e}", file=sys.stderr)
+        for pl in self.plans:  # lcm-python gives boolean arrays as one-pass iterators
+            pl.leg_swings = list(pl.leg_swings)
+            pl.foothold = [list(f) for f in pl.foothold]
 
 
 def spawn(argv, log_path):
@@ -138,6 +155,7 @@ def run_one(s, robot, args, index):
             raise ScenarioError("the emulator did not come up: see " + os.path.join(out_dir, "emulator.log"))
         ctl, ctl_log = spawn(ctl_argv, os.path.join(out_dir, "controller.log"))
         sent_modes = set()
+        mode_sequences = {}  # sequence of each mode request sent → its timeline entry
         seq = 0
         sender = random.getrandbits(62)  # replay protection is per sender
         next_send = 0.0
@@ -162,6 +180,12 @@ def run_one(s, robot, args, index):
             if current is None:
                 continue
             k, mode, motion = current
+            # A mode request refused for now (the robot still settling, the stand-up under way)
+            # is asked again, as an operator would.
+            while rec.refused:
+                seq_refused, reason = rec.refused.pop(0)
+                if reason.startswith(TRANSIENT_REFUSALS) and mode_sequences.get(seq_refused) == k:
+                    sent_modes.discard(k)
             now = time.monotonic()
             fresh_mode = mode != "keep" and k not in sent_modes
             if fresh_mode or now >= next_send:
@@ -178,6 +202,7 @@ def run_one(s, robot, args, index):
                 rec.lc.publish("PRONK_COMMAND", m.encode())
                 if fresh_mode:
                     sent_modes.add(k)
+                    mode_sequences[seq] = k
                 next_send = now + 0.03
     finally:
         for p in (ctl, emu):

@@ -74,7 +74,7 @@ def merged_world(s, out_dir):
 
 
 def robot_facts(robot):
-    """Mass, nominal base height and joint limits, read independently of the C++ model."""
+    """Mass, nominal base height, joint limits and torque limits, read independently of the C++ model."""
     cfg_path = os.path.join(ROOT, "config", "robots", robot + ".yaml")
     with open(cfg_path) as f:
         cfg = yaml.safe_load(f)
@@ -82,10 +82,11 @@ def robot_facts(robot):
     mass = sum(float(m.get("value")) for m in urdf.iter("mass"))
     names = [j for leg in cfg["legs"] for j in leg["joints"]]
     limits = [cfg["joint_limits"][n]["position"] for n in names]
+    effort = [float(cfg["joint_limits"][n]["effort"]) for n in names]
     hard = {}
     for j in urdf.iter("joint"):
         lim = j.find("limit")
         if lim is not None and j.get("name") in names:
             hard[j.get("name")] = (float(lim.get("lower")), float(lim.get("upper")))
     return {"config": cfg_path, "mass": mass, "base_height": cfg["nominal_stance"]["base_height"],
-            "joints": names, "limits": limits, "hard_limits": [hard[n] for n in names]}
+            "joints": names, "limits": limits, "effort": effort, "hard_limits": [hard[n] for n in names]}
