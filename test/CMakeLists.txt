@@ -39,6 +39,10 @@ endfunction()
 pronk_unit_test(test_model
   SOURCES unit/test_model_dynamics.cpp unit/test_model_kinematics.cpp unit/test_model_loading.cpp
   LIBS pronk_test_support)
+# Published quadruped URDFs, as their makers ship them: example-robot-data (PyPI, cmeel).
+find_path(PRONK_EXAMPLE_ROBOT_DATA robots/anymal_c_simple_description/urdf/anymal.urdf
+          PATH_SUFFIXES share/example-robot-data REQUIRED)
+target_compile_definitions(test_model PRIVATE PRONK_EXAMPLE_ROBOT_DATA="${PRONK_EXAMPLE_ROBOT_DATA}")
 pronk_unit_test(test_model_no_alloc
   SOURCES unit/test_model_no_alloc.cpp support/alloc_counter.cpp
   LIBS pronk_test_support)

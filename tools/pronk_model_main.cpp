@@ -92,6 +92,8 @@ void printSummary(const Robot& robot) {
   std::printf("base         %s, %.3f kg\n", model.body_names[0].c_str(), model.inertia[0].mass);
   std::printf("nominal      base height %.3f m, CoM at (%.3f, %.3f, %.3f) m\n", cfg.nominal_base_height,
               data.p_WCoM.x(), data.p_WCoM.y(), data.p_WCoM.z());
+  std::printf("loading      %s\n", model.load_report.empty() ? "the URDF as it is" : "changed:");
+  for (const std::string& line : model.load_report) std::printf("  %s\n", line.c_str());
   std::printf("\n%-4s %-8s %8s %16s %7s %7s   %-4s %-3s %-18s %4s\n", "leg", "joint", "q0", "limits [rad]", "rad/s",
               "N·m", "bus", "id", "motor", "dir");
   for (const Leg& leg : cfg.legs) {

@@ -90,6 +90,9 @@ struct Model {
   std::vector<Frame> frames;
   std::vector<Collision> collisions;
   int skipped_mesh_collisions = 0;
+  // What loading changed, one line each: links treated as massless, inertias repaired, collision
+  // shapes left out (urdf_loader.hpp gives the rules).
+  std::vector<std::string> load_report;
 
   int nbodies() const { return static_cast<int>(parent.size()); }
   // Index of a frame or joint by name, or -1.

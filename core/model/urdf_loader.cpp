@@ -91,30 +91,91 @@ class Builder {
     limits_.push_back(lim);
   }
 
+  // Inertias are judged once the whole robot's mass is known (what is negligible is relative).
   void addLinkInertia(const urdf::Link& link, int body, const Matrix3d& R_BL, const Vector3d& p_BL) {
-    if (!link.inertial) return;
-    const urdf::Inertial& in = *link.inertial;
-    Matrix3d I;
-    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    const std::string where = "link '" + link.name + "': ";
-    if (!std::isfinite(in.mass) || in.mass < 0.0) fail(where + "mass must be finite and >= 0");
-    if (!I.allFinite()) fail(where + "inertia is not finite");
-    const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Matrix3d>(I).eigenvalues();
-    const double tol = 1e-9 * std::max(1.0, l.cwiseAbs().maxCoeff());
-    if (l.minCoeff() < -tol) fail(where + "inertia is not positive semi-definite");
-    if (l[0] + l[1] < l[2] - tol) {
-      std::ostringstream s;
-      s << where << "principal moments " << l[0] << ", " << l[1] << ", " << l[2]
-        << " violate the triangle inequality (no physical body has them)";
-      fail(s.str());
+    if (link.inertial) inertials_.push_back({&link, body, R_BL, p_BL});
+  }
+
+  // The rules of urdf_loader.hpp, every link judged before any fault is raised.
+  void addInertias() {
+    double robot_mass = 0.0;
+    for (const PendingInertial& p : inertials_)
+      if (std::isfinite(p.link->inertial->mass) && p.link->inertial->mass > 0.0) robot_mass += p.link->inertial->mass;
+    std::vector<std::string> faults;
+    for (const PendingInertial& p : inertials_) {
+      const urdf::Inertial& in = *p.link->inertial;
+      const std::string where = "link '" + p.link->name + "': ";
+      Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      if (!std::isfinite(in.mass) || in.mass < 0.0) {
+        faults.push_back(where + "mass must be finite and >= 0");
+        continue;
+      }
+      if (!I.allFinite()) {
+        faults.push_back(where + "inertia is not finite");
+        continue;
+      }
+      if (in.mass < kNegligibleMassFraction * robot_mass) {
+        if (in.mass > 0.0 || I.cwiseAbs().maxCoeff() > 0.0) {
+          std::ostringstream s;
+          s << where << in.mass << " kg, below " << 100 * kNegligibleMassFraction << " % of the robot's " << robot_mass
+            << " kg: treated as massless";
+          model_.load_report.push_back(s.str());
+        }
+        continue;
+      }
+      std::string problem;
+      if (!physical(I, where, in.mass <= kLightLinkFraction * robot_mass ? in.mass / robot_mass : -1.0, problem)) {
+        faults.push_back(problem);
+        continue;
+      }
+      if (!problem.empty()) model_.load_report.push_back(problem);
+      const Matrix3d R_BI = p.R_BL * toRotation(in.origin.rotation);
+      const Vector3d c = p.p_BL + p.R_BL * toVector(in.origin.position);
+      BodyMass& bm = mass_[p.body];
+      bm.m += in.mass;
+      bm.h += in.mass * c;
+      bm.I_O += R_BI * I * R_BI.transpose() + in.mass * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
     }
-    if (in.mass == 0.0 && l.maxCoeff() > tol) fail(where + "has rotational inertia but no mass");
-    const Matrix3d R_BI = R_BL * toRotation(in.origin.rotation);
-    const Vector3d c = p_BL + R_BL * toVector(in.origin.position);
-    BodyMass& bm = mass_[body];
-    bm.m += in.mass;
-    bm.h += in.mass * c;
-    bm.I_O += R_BI * I * R_BI.transpose() + in.mass * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
+    if (faults.empty()) return;
+    std::string all = std::to_string(faults.size()) + (faults.size() == 1 ? " link" : " links") +
+                      " with mass properties no physical body has:";
+    for (const std::string& f : faults) all += "\n  " + f;
+    fail(all);
+  }
+
+  // Whether I (symmetric) is, or is near enough to be made, a physical inertia: its principal
+  // moments non-negative and each at most the sum of the other two. A repair (the moments
+  // projected onto that set: negative ones to zero, then the largest brought down and the others
+  // up by the same third of the excess, which is the nearest point of the triangle's plane) keeps
+  // the principal axes; `note` says what was done, or why not.
+  // light: the link's share of the robot's mass when below kLightLinkFraction, else −1.
+  static bool physical(Matrix3d& I, const std::string& where, double light, std::string& note) {
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(I);
+    const Vector3d l = eig.eigenvalues();  // ascending
+    const double scale = std::max(l.norm(), 1e-300);
+    const double tol = 1e-9 * std::max(1.0, l.cwiseAbs().maxCoeff());
+    if (l.minCoeff() >= -tol && l[0] + l[1] >= l[2] - tol) return true;
+    Vector3d r = l.cwiseMax(0.0);
+    const double excess = r[2] - r[0] - r[1];
+    if (excess > 0.0) r += excess / 3.0 * Vector3d(1.0, 1.0, -1.0);
+    const double change = (r - l).norm() / scale;
+    std::ostringstream s;
+    s << where << "principal moments " << l[0] << ", " << l[1] << ", " << l[2];
+    if ((change > kInertiaRepairFraction && light < 0.0) || !(r.maxCoeff() > 0.0)) {
+      s << (l.minCoeff() < -tol ? " are not positive semi-definite" : " violate the triangle inequality") << ", "
+        << 100 * change << " % from the nearest physical inertia (at most " << 100 * kInertiaRepairFraction
+        << " % is repaired)";
+      note = s.str();
+      return false;
+    }
+    I = eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
+    s << " repaired to the nearest physical " << r[0] << ", " << r[1] << ", " << r[2] << " (" << 100 * change
+      << " % change";
+    if (light >= 0.0) s << "; a light link, " << 100 * light << " % of the robot's mass";
+    s << ")";
+    note = s.str();
+    return true;
   }
 
   void addCollisions(const urdf::Link& link, int body, const Matrix3d& R_BL, const Vector3d& p_BL) {
@@ -144,6 +205,8 @@ class Builder {
           break;
         }
         default:
+          if (mesh_links_.find("'" + link.name + "'") == std::string::npos)
+            mesh_links_ += (mesh_links_.empty() ? "'" : ", '") + link.name + "'";
           ++model_.skipped_mesh_collisions;
           continue;
       }
@@ -186,6 +249,12 @@ class Builder {
 
   // Joint order, mass properties, support sets; then checks that the result is a usable model.
   void finish(const std::vector<std::string>& joint_order) {
+    addInertias();
+    if (!mesh_links_.empty())
+      model_.load_report.push_back(std::to_string(model_.skipped_mesh_collisions) +
+                                   " mesh collision shapes left out (the model and the emulator collide only spheres, "
+                                   "boxes and cylinders), on " +
+                                   mesh_links_);
     const int nb = static_cast<int>(model_.parent.size());
     model_.nj = nb - 1;
     model_.nq = 7 + model_.nj;
@@ -262,9 +331,17 @@ class Builder {
  private:
   std::string source_;
   Model& model_;
+  struct PendingInertial {
+    const urdf::Link* link;
+    int body;
+    Matrix3d R_BL;
+    Vector3d p_BL;
+  };
   std::vector<BodyMass> mass_;
-  std::vector<std::string> joint_names_;  // per body
-  std::vector<JointLimits> limits_;       // per body
+  std::vector<PendingInertial> inertials_;  // judged in addInertias
+  std::string mesh_links_;                  // links with mesh collisions, quoted, for the report
+  std::vector<std::string> joint_names_;    // per body
+  std::vector<JointLimits> limits_;         // per body
 };
 
 Model build(const urdf::ModelInterfaceSharedPtr& urdf, const std::string& parse_messages, std::string_view source,

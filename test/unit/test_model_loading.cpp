@@ -2,6 +2,9 @@
 // robots' physical figures, and every error path (one InputError naming the file and the fault).
 #include <gtest/gtest.h>
 
+#include <iomanip>
+#include <sstream>
+
 #include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +176,112 @@ TEST(UrdfLoading, ErrorsNameTheSourceAndTheFault) {
   expectInputError([&] { loadUrdfString(two, "order.urdf", {"ja"}); }, {"order.urdf", "leaves out", "jb"});
   expectInputError([&] { loadUrdfString(two, "order.urdf", {"ja", "ja"}); }, {"order.urdf", "twice"});
   EXPECT_NO_THROW(loadUrdfString(two, "order.urdf", {"jb", "ja"}));
+}
+
+std::string inertia(const std::string& mass, double ixx, double iyy, double izz, double ixy = 0) {
+  std::ostringstream s;
+  s << std::setprecision(17) << "<inertial><mass value=\"" << mass << "\"/><inertia ixx=\"" << ixx << "\" ixy=\"" << ixy
+    << "\" ixz=\"0\" iyy=\"" << iyy << "\" iyz=\"0\" izz=\"" << izz << "\"/></inertial>";
+  return s.str();
+}
+
+// Published URDFs as they are: a dummy root of 1 µg (treated as massless), a link whose inertia
+// misses the triangle inequality by a rounding (repaired to the nearest physical one, which is
+// checked against the closed form: the moments moved by a third of the excess along (1, 1, −1),
+// the axes kept), each reported; the rest of the robot is unchanged.
+TEST(UrdfLoading, PublishedQuirksAreRepairedAndReported) {
+  const double a = 0.010, b = 0.012, c = 0.0222;  // c exceeds a + b by 0.0002 (0.7 %)
+  const std::string fixed =
+      "<joint name=\"root_to_base\" type=\"fixed\"><parent link=\"dummy\"/><child link=\"base\"/></joint>";
+  const std::string urdf = "<robot name=\"r\"><link name=\"dummy\">" + inertia("1e-9", 1e-6, 1e-6, 1e-6) + "</link>" +
+                           kLinkBase + fixed + "<link name=\"a\">" + inertia("1", a, b, c, 0.001) + "</link>" +
+                           hinge("j", "a") + "</robot>";
+  const Model m = loadUrdfString(urdf, "published.urdf");
+  ASSERT_EQ(m.load_report.size(), 2u);
+  EXPECT_NE(m.load_report[0].find("link 'dummy'"), std::string::npos) << m.load_report[0];
+  EXPECT_NE(m.load_report[0].find("treated as massless"), std::string::npos) << m.load_report[0];
+  EXPECT_NE(m.load_report[1].find("link 'a'"), std::string::npos) << m.load_report[1];
+  EXPECT_NE(m.load_report[1].find("repaired to the nearest physical"), std::string::npos) << m.load_report[1];
+  EXPECT_EQ(m.total_mass, 6.0) << "the dummy's microgram is left out";
+  // The repaired inertia, independently: the published matrix's eigen-decomposition, its moments
+  // projected onto the triangle's plane.
+  Eigen::Matrix3d I;
+  I << a, 0.001, 0, 0.001, b, 0, 0, 0, c;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  Eigen::Vector3d l = eig.eigenvalues();
+  ASSERT_GT(l[2], l[0] + l[1]);
+  l += (l[2] - l[0] - l[1]) / 3.0 * Eigen::Vector3d(1, 1, -1);
+  const Eigen::Matrix3d want = eig.eigenvectors() * l.asDiagonal() * eig.eigenvectors().transpose();
+  const int body = m.joint_body[0];
+  EXPECT_LT((m.inertia[body].I_C - want).norm(), 1e-15);
+  const Eigen::Vector3d r = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.inertia[body].I_C).eigenvalues();
+  EXPECT_NEAR(r[0] + r[1], r[2], 1e-15) << "on the boundary: the nearest physical point";
+  // A URDF that needs nothing reports nothing.
+  EXPECT_TRUE(loadUrdfString(robotWith("<link name=\"a\">" + inertial("1", "0.01") + "</link>" + hinge("j", "a")), "ok")
+                  .load_report.empty());
+}
+
+// A real fault is refused, naming every offending link in one error.
+TEST(UrdfLoading, EveryFaultyLinkIsNamed) {
+  const std::string urdf = robotWith(
+      "<link name=\"far\">" + inertia("1", 0.01, 0.01, 0.05) + "</link>" + "<link name=\"negative\">" +
+      inertia("1", 0.01, 0.01, 0.01, 0.02) + "</link>" + "<link name=\"flat\">" + inertia("1", 0.01, 0.01, 0.03) +
+      "</link>" + "<link name=\"fine\">" + inertial("1", "0.01") + "</link>" + hinge("j1", "far") +
+      hinge("j2", "negative", "1 0 0") + hinge("j3", "flat", "0 0 1") + hinge("j4", "fine"));
+  expectInputError(
+      [&] { loadUrdfString(urdf, "faults.urdf"); },
+      {"faults.urdf", "3 links with mass properties no physical body has", "link 'far'", "triangle inequality, 33",
+       "link 'negative'", "not positive semi-definite", "link 'flat'", "triangle inequality, 17"});
+  try {
+    loadUrdfString(urdf, "faults.urdf");
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("'fine'"), std::string::npos) << "a good link is not named";
+  }
+}
+
+// Published quadruped URDFs load as their makers ship them (example-robot-data), with what was
+// changed reported: the model's mass is the file's (summed here from its <mass> elements, without
+// urdfdom) less exactly the links reported as massless; the ANYmal C's camera and hatch inertias
+// are repaired, named.
+TEST(UrdfLoading, PublishedQuadrupedUrdfsLoadAsShipped) {
+  struct Case {
+    const char* path;
+    int massless, repaired, meshes;
+  };
+  const Case cases[] = {{"anymal_b_simple_description/robots/anymal.urdf", 5, 0, 0},
+                        {"anymal_c_simple_description/urdf/anymal.urdf", 12, 5, 0},
+                        {"a1_description/urdf/a1.urdf", 1, 0, 0},
+                        {"go1_description/urdf/go1.urdf", 10, 0, 0},
+                        {"go2_description/urdf/go2.urdf", 0, 0, 19},
+                        {"solo_description/robots/solo12.urdf", 0, 0, 17},
+                        {"hyq_description/robots/hyq_no_sensors.urdf", 5, 0, 9}};
+  for (const Case& c : cases) {
+    const std::string path = std::string(PRONK_EXAMPLE_ROBOT_DATA) + "/robots/" + c.path;
+    SCOPED_TRACE(path);
+    Model m;
+    ASSERT_NO_THROW(m = loadUrdfFile(path));
+    EXPECT_EQ(m.nj, 12);
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::regex mass_re("<mass\\s+value\\s*=\\s*\"([^\"]+)\"");
+    double file_mass = 0.0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), mass_re); it != std::sregex_iterator(); ++it)
+      file_mass += std::stod((*it)[1]);
+    double dropped = 0.0;
+    int massless = 0, repaired = 0, meshes = 0;
+    for (const std::string& line : m.load_report) {
+      if (line.find("treated as massless") != std::string::npos) {
+        ++massless;
+        dropped += std::stod(line.substr(line.find("': ") + 3));
+      }
+      repaired += line.find("repaired to the nearest physical") != std::string::npos;
+      if (line.find("mesh collision shapes left out") != std::string::npos) meshes = std::stoi(line);
+    }
+    EXPECT_EQ(massless, c.massless);
+    EXPECT_EQ(repaired, c.repaired);
+    EXPECT_EQ(meshes, c.meshes);
+    EXPECT_NEAR(m.total_mass, file_mass - dropped, 1e-9 * file_mass);
+  }
 }
 
 // Robot config errors: each case edits one line of the bundled a30 config.
