@@ -58,16 +58,34 @@ def project(p):
     return W / 2 + k * d.dot(r) / d.dot(f), H / 2 - k * d.dot(u) / d.dot(f)
 
 
-def robot_pixels(png):
-    """The robot's orange (ESTIMATE_COLOUR, lit) below the page's panels: centroid and box."""
+def orange(png):
+    """The robot's orange (ESTIMATE_COLOUR, lit) below the page's panels, as pixel coordinates."""
     import matplotlib.image as mpimg
     img = (mpimg.imread(png)[..., :3] * 255).astype(float)
     r, g, b = img[..., 0], img[..., 1], img[..., 2]
     mask = (r > 110) & (g > 0.2 * r) & (g < 0.7 * r) & (b < 0.35 * r)
     mask[:230, :] = False  # the status panel and the notice at the top
-    ys, xs = np.nonzero(mask)
+    return np.nonzero(mask)
+
+
+def robot_pixels(png):
+    ys, xs = orange(png)
     assert len(xs) > 300, f"{png}: no robot drawn ({len(xs)} orange pixels)"
     return (xs.mean(), ys.mean()), (xs.min(), xs.max(), ys.min(), ys.max())
+
+
+def screenshot_with_robot(pg, png, seconds=30):
+    """A screenshot once the robot shows in full: the page fades a newly shown object in, which a
+    software renderer on a busy machine takes a while to do."""
+    end = time.time() + seconds
+    last = -1
+    while True:
+        pg.screenshot(path=png)
+        n = len(orange(png)[0])
+        if (n > 300 and n == last) or time.time() > end:
+            return
+        last = n
+        pg.wait_for_timeout(500)
 
 
 def check_pose(png, x):
@@ -148,13 +166,11 @@ try:
         # From the log: drawn at the start, moved by the log's distance once played.
         pg = page(8731)
         pg.get_by_text("mode LOCOMOTION").wait_for(timeout=60000)
-        pg.wait_for_timeout(1500)
-        pg.screenshot(path=os.path.join(out, "view_start.png"))
+        screenshot_with_robot(pg, os.path.join(out, "view_start.png"))
         cx0 = check_pose(os.path.join(out, "view_start.png"), 0.0)
         pg.get_by_role("button", name="Play").click()
         pg.get_by_text("t 3.00 s").wait_for(timeout=60000)
-        pg.wait_for_timeout(1500)
-        pg.screenshot(path=os.path.join(out, "view_end.png"))
+        screenshot_with_robot(pg, os.path.join(out, "view_end.png"))
         cx1 = check_pose(os.path.join(out, "view_end.png"), 1.5)
         want = project([1.5, 0, BASE_Z])[0] - project([0, 0, BASE_Z])[0]
         assert abs((cx1 - cx0) - want) < 0.2 * want, f"moved {cx1 - cx0:.0f} px, the log says {want:.0f}"
@@ -162,8 +178,7 @@ try:
         # Live.
         live = page(8732)
         live.get_by_text("mode LOCOMOTION").wait_for(timeout=60000)
-        live.wait_for_timeout(1500)
-        live.screenshot(path=os.path.join(out, "view_live.png"))
+        screenshot_with_robot(live, os.path.join(out, "view_live.png"))
         check_pose(os.path.join(out, "view_live.png"), 0.8)
         browser.close()
     stop.set()
