@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/runtime/modes.hpp"
 #include "core/runtime/telemetry.hpp"
 #include "pronk_lcm/command_ack_t.hpp"
 #include "pronk_lcm/command_t.hpp"
@@ -152,8 +153,7 @@ int sendSimCommand(lcm::LCM& lcm, Heard& h, pronk_lcm::sim_command_t& m, double 
 // and base-frame angular velocity.
 Eigen::Vector3d headingVelocity(const pronk_lcm::controller_state_t& s) {
   const Eigen::Quaterniond q(s.quaternion[3], s.quaternion[0], s.quaternion[1], s.quaternion[2]);
-  const Eigen::Vector3d x_W = q * Eigen::Vector3d::UnitX();
-  const double yaw = std::atan2(x_W.y(), x_W.x());
+  const double yaw = pronk::runtime::headingOf(q);
   const Eigen::Vector2d v = Eigen::Rotation2Dd(-yaw) * Eigen::Vector2d(s.velocity[0], s.velocity[1]);
   const Eigen::Vector3d w_W = q * Eigen::Vector3d(s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
   return {v.x(), v.y(), w_W.z()};

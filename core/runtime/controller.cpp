@@ -82,14 +82,14 @@ Controller::Controller(const model::Robot& robot, HardwareInterface& io, const C
       locomotion_(robot, options.locomotion, dt_, gaits, planner, body_) {
   checkGains(robot, options);
   if (gaits != nullptr && !options.default_gait.empty()) {
-    std::string known;
-    for (std::size_t g = 0; g < gaits->gaits.size(); ++g) {
-      if (gaits->gaits[g].name == options.default_gait) motion_.gait = static_cast<int>(g);
-      known += (known.empty() ? "" : ", ") + gaits->gaits[g].name;
-    }
-    if (motion_.gait < 0)
+    const planning::Gait* g = gaits->find(options.default_gait);
+    if (g == nullptr) {
+      std::string known;
+      for (const planning::Gait& k : gaits->gaits) known += (known.empty() ? "" : ", ") + k.name;
       throw std::invalid_argument("default gait '" + options.default_gait + "' is not in the gait library (" + known +
                                   ")");
+    }
+    motion_.gait = static_cast<int>(g - gaits->gaits.data());
   }
   const int nj = robot.model.nj;
   cmd_.resize(static_cast<std::size_t>(nj));

@@ -94,7 +94,6 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
   ReceivedCommand rc;
   // The commands taken this period, answered once it has run (the queue holds fewer than this).
   std::array<CommandAck, 32> acks;
-  std::uint64_t refused = 0;
   clock_.start();
   for (std::int64_t k = 0;; ++k) {
     const std::int64_t wake = clock_.wait();
@@ -131,7 +130,6 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
       // The period's refusal answers the commands that asked for a mode change (or a reset).
       if (a.accepted && a.taken.mode != CommandMode::kKeep) a.refusal = controller_.safety().refusal();
       a.walk_pending = a.accepted && a.taken.mode == CommandMode::kWalk && controller_.safety().walkPending();
-      refused += a.refusal.reason != nullptr ? 1 : 0;
       telemetry_.acknowledge(a);
     }
     const std::int64_t done = can::monotonicNs();
@@ -147,7 +145,7 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
     item.deadline_misses = timing_.deadline_misses;
     item.periods = timing_.periods;
     item.io = controller_.io().stats();
-    item.commands_refused = refused;
+    item.commands_refused = controller_.safety().refusedRequests();
     if (controller_.safety().transitions() != transitions) {
       transitions = controller_.safety().transitions();
       item.has_transition = true;

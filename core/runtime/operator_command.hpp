@@ -60,6 +60,7 @@ class CommandValidator {
   std::string explainRejection(const pronk_lcm::command_t& msg, std::int64_t receipt_us) const;
   std::string explainClamp(std::uint8_t clamped) const;
   const CommandLimits& limits() const { return limits_; }
+  const std::vector<std::string>& gaitNames() const { return gaits_; }
 
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t clamped() const { return clamped_; }

@@ -22,7 +22,7 @@ std::int64_t wallMicros() {
 
 Telemetry::Telemetry(const std::string& url, const CommandLimits& limits, std::vector<std::string> gaits,
                      int decimation)
-    : commands_(limits, gaits), decimation_(std::max(1, decimation)), gait_names_(std::move(gaits)) {
+    : commands_(limits, std::move(gaits)), decimation_(std::max(1, decimation)) {
   if (url.empty() || url == "none") return;
   lcm_ = std::make_unique<lcm::LCM>(url);
   if (!lcm_->good()) {
@@ -42,7 +42,8 @@ void Telemetry::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 }
 
 std::string Telemetry::gaitName(int gait) const {
-  return gait >= 0 && gait < static_cast<int>(gait_names_.size()) ? gait_names_[static_cast<std::size_t>(gait)] : "";
+  const std::vector<std::string>& names = commands_.validator().gaitNames();
+  return gait >= 0 && gait < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(gait)] : "";
 }
 
 void Telemetry::publishRejection(const CommandReceipt& r, std::int64_t receipt_us) {

@@ -84,7 +84,6 @@ class Telemetry {
   int decimation_;
   SpscRing<TelemetryItem, 1024> ring_;
   SpscRing<CommandAck, 64> acks_;
-  std::vector<std::string> gait_names_;
   Mode mode_ = Mode::kPassive;     // the newest the loop handed over
   bool motion_timed_out_ = false;  // in the newest period
   std::string last_transition_;

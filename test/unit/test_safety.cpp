@@ -50,13 +50,20 @@ void driveTo(SafetyMonitor& s, Bench& b, Mode target) {
 
 // A walk asked for as the stand begins waits for the stand to settle, then starts by itself; a
 // stand asked for meanwhile cancels it, and so does a fault.
+// A fresh monitor in STAND with a walk asked for at once.
+void walkAtOnce(SafetyMonitor& s, Bench& b, Mode& after) {
+  driveTo(s, b, Mode::kStand);
+  b.in.request_walk = true;
+  after = b.step(s);
+}
+
 TEST(Safety, AWalkJustAfterTheStandUpWaitsForTheStandToSettle) {
   const double settle = SafetyLimits{}.stand_settle;
   SafetyMonitor s;
   Bench b;
-  driveTo(s, b, Mode::kStand);
-  b.in.request_walk = true;
-  EXPECT_EQ(b.step(s), Mode::kStand);
+  Mode after;
+  walkAtOnce(s, b, after);
+  EXPECT_EQ(after, Mode::kStand);
   EXPECT_TRUE(s.walkPending());
   EXPECT_EQ(s.refusal().reason, nullptr) << "taken, not refused";
   EXPECT_EQ(b.step(s, settle - 0.01), Mode::kStand);
@@ -66,9 +73,7 @@ TEST(Safety, AWalkJustAfterTheStandUpWaitsForTheStandToSettle) {
 
   SafetyMonitor c;
   Bench d;
-  driveTo(c, d, Mode::kStand);
-  d.in.request_walk = true;
-  d.step(c);
+  walkAtOnce(c, d, after);
   d.in.request_stand = true;
   d.step(c);
   EXPECT_FALSE(c.walkPending()) << "a stand cancels it";
@@ -76,9 +81,7 @@ TEST(Safety, AWalkJustAfterTheStandUpWaitsForTheStandToSettle) {
 
   SafetyMonitor f;
   Bench g;
-  driveTo(f, g, Mode::kStand);
-  g.in.request_walk = true;
-  g.step(f);
+  walkAtOnce(f, g, after);
   g.in.loop_stalled = true;
   EXPECT_EQ(g.step(f), Mode::kDamping);
   EXPECT_FALSE(f.walkPending()) << "a fault cancels it";

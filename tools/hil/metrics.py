@@ -151,9 +151,9 @@ def polygon_margin(p, poly):
 
 def zmp_series(plans):
     """The ZMP of the plan in force at each of its samples (a plan is in force until the next
-    one), with the support polygon of the phase it falls in: times (s), margins (m), polygons.
-    Samples in flight (no polygon) are left out: the ZMP is undefined there."""
-    times, margins, polygons = [], [], []
+    one), with the support polygon of the phase it falls in: times (s), ZMPs (m), margins (m),
+    polygons. Samples in flight (no polygon) are left out: the ZMP is undefined there."""
+    times, points, margins, polygons = [], [], [], []
     for k, pl in enumerate(plans):
         end = plans[k + 1].utime if k + 1 < len(plans) else pl.utime + 1e12
         for i in range(pl.num_samples):
@@ -167,13 +167,14 @@ def zmp_series(plans):
             if len(poly) == 0 or not np.all(np.isfinite(pl.zmp[i])):
                 continue
             times.append(t_abs * 1e-6)
+            points.append(pl.zmp[i])
             margins.append(polygon_margin(pl.zmp[i], poly))
             polygons.append(poly)
-    return np.array(times), np.array(margins), polygons
+    return np.array(times), np.array(points), np.array(margins), polygons
 
 
 def zmp_metrics(rec):
-    t, margin, _ = zmp_series(rec.plans)
+    t, _, margin, _ = zmp_series(rec.plans)
     if len(t) == 0:
         return {"plans": len(rec.plans), "zmp_margin_min": None, "zmp_outside_fraction": None}
     return {"plans": len(rec.plans), "zmp_margin_min": round(float(np.min(margin)), 4),

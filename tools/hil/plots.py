@@ -60,7 +60,10 @@ def plot(out_dir, report, rec, facts, timeline):
     files.append(save(fig, out_dir, "velocity.png"))
 
     # The ZMP against the support polygon in force, in the plane and as a margin over time.
-    z_t, margin, polygons = zmp_series([pl for pl in rec.plans if pl.utime * 1e-6 <= t_stop])
+    z_t, zmp, margin, polygons = zmp_series([pl for pl in rec.plans if pl.utime * 1e-6 <= t_stop])
+    before_stop = z_t <= t_stop
+    z_t, zmp, margin = z_t[before_stop], zmp[before_stop], margin[before_stop]
+    polygons = [p for p, keep_it in zip(polygons, before_stop) if keep_it]
     fig, ax = plt.subplots(2, 1, figsize=(11, 8), gridspec_kw={"height_ratios": [3, 2]})
     p = np.array([g.position for g in rec.truth])[keep]
     step = max(1, len(polygons) // 150)  # enough outlines to see the sequence, not a solid block
@@ -68,7 +71,6 @@ def plot(out_dir, report, rec, facts, timeline):
         poly = np.array(polygons[k] + [polygons[k][0]])
         ax[0].plot(poly[:, 0], poly[:, 1], color="0.6", lw=0.4, alpha=0.6,
                    label="support polygon in force" if k == 0 else None)
-    zmp = zmp_points(rec.plans, t_stop)
     if len(zmp):
         ax[0].plot(zmp[:, 0], zmp[:, 1], color="tab:orange", lw=0.8, label="ZMP (plan in force)")
     ax[0].plot(p[:, 0], p[:, 1], color="k", lw=0.8, label="base (true)")
@@ -208,18 +210,6 @@ def command_series(timeline, spans, t_end):
         pts.append((ti, *((motion["vx"], motion["vy"], motion["yaw_rate"]) if on and motion else (0.0, 0.0, 0.0))))
     a = np.array(pts)
     return a[:, 0], a[:, 1:]
-
-
-def zmp_points(plans, t_stop):
-    pts = []
-    for k, pl in enumerate(plans):
-        end = plans[k + 1].utime if k + 1 < len(plans) else pl.utime + 1e9
-        for i in range(pl.num_samples):
-            t_abs = pl.utime + pl.t[i] * 1e6
-            if t_abs > end or t_abs * 1e-6 > t_stop:
-                break
-            pts.append(pl.zmp[i])
-    return np.array(pts)
 
 
 def save(fig, out_dir, name):
