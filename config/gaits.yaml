@@ -1,8 +1,9 @@
 # Gaits as data (docs/method.md, gaits): a cycle duration and, per leg, the phases in [0, 1) of the
 # cycle at which it lifts off and touches down (its swing runs from lift_off to touch_down,
-# wrapping around 1). Legs are named as in the robot config. full_stance_min: the shortest
-# all-feet-down phase inserted when switching gaits, s (the longer of the two gaits' own full
-# stance is used when that is longer). A gait starts at phase 0 after a transition's full stance,
+# wrapping around 1). Legs are named by role (front_left, front_right, hind_left, hind_right),
+# which each robot config gives its legs, so the file serves robots whatever their makers call
+# them. full_stance_min: the shortest all-feet-down phase inserted when switching gaits, s (the
+# longer of the two gaits' own full stance is used when that is longer). A gait starts at phase 0 after a transition's full stance,
 # so phase 0 is never a flight.
 # stance_length (optional, default 1): default footholds at this fraction of the feet's nominal
 # fore-aft distance from the CoM. A bound's pair in stance carries the robot alone; from under the
@@ -10,11 +11,11 @@
 # inward.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
-  static_walk:  {cycle: 1.6,  legs: {LH: [0.00, 0.20], LF: [0.25, 0.45], RH: [0.50, 0.70], RF: [0.75, 0.95]}}
-  walking_trot: {cycle: 0.8,  legs: {LF: [0.00, 0.35], RH: [0.00, 0.35], RF: [0.50, 0.85], LH: [0.50, 0.85]}}
-  trot:         {cycle: 0.5,  legs: {LF: [0.00, 0.50], RH: [0.00, 0.50], RF: [0.50, 0.00], LH: [0.50, 0.00]}}
-  flying_trot:  {cycle: 0.5,  legs: {LF: [0.10, 0.70], RH: [0.10, 0.70], RF: [0.60, 0.20], LH: [0.60, 0.20]}}
-  pace:         {cycle: 0.6,  legs: {LF: [0.00, 0.50], LH: [0.00, 0.50], RF: [0.50, 0.00], RH: [0.50, 0.00]}}
-  bound:        {cycle: 0.5,  legs: {LF: [0.00, 0.40], RF: [0.00, 0.40], LH: [0.50, 0.90], RH: [0.50, 0.90]}, stance_length: 0.75}
-  pronk:        {cycle: 0.5,  legs: {LF: [0.00, 0.30], RF: [0.00, 0.30], LH: [0.00, 0.30], RH: [0.00, 0.30]}}
+  static_walk:  {cycle: 1.6,  legs: {hind_left: [0.00, 0.20], front_left: [0.25, 0.45], hind_right: [0.50, 0.70], front_right: [0.75, 0.95]}}
+  walking_trot: {cycle: 0.8,  legs: {front_left: [0.00, 0.35], hind_right: [0.00, 0.35], front_right: [0.50, 0.85], hind_left: [0.50, 0.85]}}
+  trot:         {cycle: 0.5,  legs: {front_left: [0.00, 0.50], hind_right: [0.00, 0.50], front_right: [0.50, 0.00], hind_left: [0.50, 0.00]}}
+  flying_trot:  {cycle: 0.5,  legs: {front_left: [0.10, 0.70], hind_right: [0.10, 0.70], front_right: [0.60, 0.20], hind_left: [0.60, 0.20]}}
+  pace:         {cycle: 0.6,  legs: {front_left: [0.00, 0.50], hind_left: [0.00, 0.50], front_right: [0.50, 0.00], hind_right: [0.50, 0.00]}}
+  bound:        {cycle: 0.5,  legs: {front_left: [0.00, 0.40], front_right: [0.00, 0.40], hind_left: [0.50, 0.90], hind_right: [0.50, 0.90]}, stance_length: 0.75}
+  pronk:        {cycle: 0.5,  legs: {front_left: [0.00, 0.30], front_right: [0.00, 0.30], hind_left: [0.00, 0.30], hind_right: [0.00, 0.30]}}
 full_stance_min: 0.15

@@ -20,9 +20,9 @@
 namespace pronk::sim {
 namespace {
 
-std::vector<int> footFrames(const model::Robot& robot) {
+std::vector<int> footCollisions(const model::Robot& robot) {
   std::vector<int> f;
-  for (const model::Leg& leg : robot.config.legs) f.push_back(leg.foot_frame);
+  for (const model::Leg& leg : robot.config.legs) f.push_back(leg.foot_collision);
   return f;
 }
 
@@ -87,7 +87,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
     : robot_(robot),
       config_(world),
       options_(options),
-      world_(robot.model, world, footFrames(robot)),
+      world_(robot.model, world, footCollisions(robot)),
       imu_(world.imu, world.faults.seed + 17),
       gt_data_(robot.model),
       fault_rng_(world.faults.seed),

@@ -109,8 +109,8 @@ struct OdeWorld::Impl {
   }
 };
 
-OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const std::vector<int>& foot_frames)
-    : impl_(std::make_unique<Impl>(model)), model_(model), dt_(world.physics_dt), feet_(foot_frames.size()) {
+OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const std::vector<int>& foot_collisions)
+    : impl_(std::make_unique<Impl>(model)), model_(model), dt_(world.physics_dt), feet_(foot_collisions.size()) {
   static std::once_flag init;
   std::call_once(init, [] { dInitODE2(0); });
   Impl& w = *impl_;
@@ -169,7 +169,8 @@ OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const st
   }
 
   // Collision shapes on the bodies, offset from the centre of mass.
-  for (const model::Collision& c : model.collisions) {
+  for (std::size_t ci = 0; ci < model.collisions.size(); ++ci) {
+    const model::Collision& c = model.collisions[ci];
     dGeomID g = nullptr;
     switch (c.shape) {
       case model::Collision::Shape::kSphere:
@@ -189,10 +190,8 @@ OdeWorld::OdeWorld(const model::Model& model, const WorldConfig& world, const st
     toOde(c.R_BG, Ro);
     dGeomSetOffsetRotation(g, Ro);
     int foot = -1;
-    for (std::size_t f = 0; f < foot_frames.size(); ++f) {
-      if (model.frames[foot_frames[f]].name == c.link && c.shape == model::Collision::Shape::kSphere) {
-        foot = static_cast<int>(f);
-      }
+    for (std::size_t f = 0; f < foot_collisions.size(); ++f) {
+      if (foot_collisions[f] == static_cast<int>(ci)) foot = static_cast<int>(f);
     }
     w.robot_geoms.push_back(g);
     w.geom_body.push_back(c.body);

@@ -20,8 +20,9 @@ struct FootContact {
 
 class OdeWorld {
  public:
-  // foot_frames: model frames whose collision spheres are feet (their contact forces reported).
-  OdeWorld(const model::Model& model, const WorldConfig& world, const std::vector<int>& foot_frames);
+  // foot_collisions: the model's collision spheres that are feet (their contact forces reported),
+  // model::Leg::foot_collision of each leg.
+  OdeWorld(const model::Model& model, const WorldConfig& world, const std::vector<int>& foot_collisions);
   ~OdeWorld();
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;

@@ -5,7 +5,7 @@ find_package(Ceres REQUIRED)  # the reference leg IK in test_planning
 include(GoogleTest)
 
 # Fixtures shared by tests and benchmarks: bundled robots, random trees, random states.
-add_library(pronk_test_support STATIC support/random_robot.cpp)
+add_library(pronk_test_support STATIC support/random_robot.cpp support/robot_variants.cpp)
 target_include_directories(pronk_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_test_support PUBLIC pronk::model GTest::gtest)
 target_compile_definitions(pronk_test_support PRIVATE PRONK_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")

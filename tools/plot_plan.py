@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from pronk_lcm import plan_t
 
-LEGS = ["LF", "RF", "LH", "RH"]
+LEGS = ["LF", "RF", "LH", "RH"]  # per-leg arrays are in role order (model::kRoleLabels)
 
 
 def read_plans(path, channel):

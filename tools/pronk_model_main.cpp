@@ -68,7 +68,8 @@ void printJson(const Robot& robot, const Eigen::VectorXd& q, const Eigen::Vector
   for (const Leg& leg : robot.config.legs) {
     frameTranslationJacobian(model, data, leg.foot_frame, J);
     j.beginObject();
-    j.field("leg", leg.name).field("frame", model.frames[leg.foot_frame].name);
+    j.field("leg", leg.name).field("role", kRoleNames[static_cast<int>(leg.role)]);
+    j.field("frame", model.frames[leg.foot_frame].name);
     j.field("position", data.p_WF[leg.foot_frame]);
     j.field("jacobian", J);
     j.field("jdot_u", frameDrift(model, data, leg.foot_frame).head<3>());
@@ -105,11 +106,13 @@ void printSummary(const Robot& robot) {
                   m.id, m.model.c_str(), m.direction);
     }
   }
-  std::printf("\nfeet at the nominal stance (radius %.3f m):\n", cfg.foot_radius);
+  std::printf("\nfeet at the nominal stance (contact spheres of radius %.3f m; the frame at their centres):\n",
+              cfg.foot_radius);
   for (const Leg& leg : cfg.legs) {
     const Eigen::Vector3d& p = data.p_WF[leg.foot_frame];
-    std::printf("  %-4s %-10s (%7.3f, %7.3f, %7.3f) m, sole %+.4f m above ground\n", leg.name.c_str(),
-                model.frames[leg.foot_frame].name.c_str(), p.x(), p.y(), p.z(), p.z() - cfg.foot_radius);
+    std::printf("  %-4s %-11s %-10s (%7.3f, %7.3f, %7.3f) m, sole %+.4f m above ground\n", leg.name.c_str(),
+                kRoleNames[static_cast<int>(leg.role)], model.frames[leg.foot_frame].name.c_str(), p.x(), p.y(), p.z(),
+                contactPoint(cfg, p).z());
   }
   const pronk::runtime::BusBudget budget = pronk::runtime::busBudget(cfg, 1000.0);
   std::printf("\nCAN load at 1 kHz (worst case, 1 Mbit/s; IMU on bus %d):", cfg.imu_bus);

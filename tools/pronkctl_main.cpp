@@ -179,10 +179,9 @@ void printStatus(const pronk_lcm::controller_state_t& s, double age_s) {
   std::printf("            estimated v_x %+.2f v_y %+.2f m/s, yaw %+.2f rad/s\n", v.x(), v.y(), v.z());
   std::printf("base        height %.3f m  roll %+.1f°  pitch %+.1f°\n", s.position[2], roll * 180 / M_PI,
               pitch * 180 / M_PI);
-  static const char* kLegs[4] = {"LF", "RF", "LH", "RH"};
   std::printf("contacts   ");
-  for (int f = 0; f < 4; ++f)
-    std::printf(" %s %s %4.0f N", kLegs[f], s.contact[f] ? "down" : "air ",
+  for (int f = 0; f < pronk::model::kLegs; ++f)
+    std::printf(" %s %s %4.0f N", pronk::model::kRoleLabels[f], s.contact[f] ? "down" : "air ",
                 std::abs(s.normal_force[f]) < 0.5 ? 0.0 : s.normal_force[f]);
   static const char* kWbc[] = {"not running", "ok", "slack used", "FAILED"};
   std::printf("\nWBC         %s\n", kWbc[std::clamp(s.wbc_status + 1, 0, 3)]);

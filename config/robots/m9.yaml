@@ -3,12 +3,13 @@
 name: pronk-m9
 urdf: m9.urdf
 
-# Leg order and, within each leg, joint order (hip to foot) define q_j.
+# Each leg's role is what the gaits call it. Legs in role order, and within each leg the joint
+# order (hip to foot), define q_j.
 legs:
-  - {name: LF, joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_FOOT}
-  - {name: RF, joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_FOOT}
-  - {name: LH, joints: [LH_HAA, LH_HFE, LH_KFE], foot: LH_FOOT}
-  - {name: RH, joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_FOOT}
+  - {name: LF, role: front_left, joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_FOOT}
+  - {name: RF, role: front_right, joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_FOOT}
+  - {name: LH, role: hind_left, joints: [LH_HAA, LH_HFE, LH_KFE], foot: LH_FOOT}
+  - {name: RH, role: hind_right, joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_FOOT}
 
 nominal_stance:
   base_height: 0.301

@@ -38,7 +38,7 @@ void StateEstimator::legKinematics(const EstimatorInput& in) {
 
 Eigen::Vector3d StateEstimator::rollingVelocity(const Eigen::Matrix3d& R_WB, const EstimatorInput& in, int f) const {
   const Eigen::Vector3d w_WF = R_WB * (in.omega_B + w_BF_[f]);
-  return w_WF.cross(Eigen::Vector3d(0, 0, robot_.config.foot_radius));
+  return model::rollingCentreVelocity(robot_.config, w_WF);
 }
 
 void StateEstimator::reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB0) {

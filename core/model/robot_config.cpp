@@ -10,6 +10,8 @@
 
 #include "core/common/config_reader.hpp"
 #include "core/common/error.hpp"
+#include "core/model/algorithms.hpp"
+#include "core/model/data.hpp"
 #include "core/model/urdf_loader.hpp"
 #include "firmware_if/mit_protocol.hpp"
 
@@ -35,15 +37,122 @@ std::vector<YAML::Node> perJoint(const ConfigReader& r, const YAML::Node& map, c
   return out;
 }
 
-double footRadius(const ConfigReader& r, const Model& model, const Leg& leg) {
-  const std::string& foot = model.frames[leg.foot_frame].name;
-  for (const Collision& c : model.collisions) {
-    if (c.link == foot && c.shape == Collision::Shape::kSphere) return c.size.x();
+// The legs as the config lists them, before the URDF is loaded.
+struct LegEntry {
+  Leg leg;
+  std::vector<std::string> joints;
+  std::string where;      // "legs[i]"
+  std::size_t index = 0;  // in the config's list (a YAML::Node member would not survive sorting: its
+                          // assignment copies content)
+};
+
+LegRole parseRole(const ConfigReader& r, const YAML::Node& node, const std::string& where) {
+  const std::string name = r.as<std::string>(node, where);
+  for (int k = 0; k < kLegs; ++k)
+    if (name == kRoleNames[k]) return static_cast<LegRole>(k);
+  r.fail(where, "'" + name + "' is not a leg role (" + roleList() + ")");
+}
+
+// Puts the config's contact sphere on the foot link, in place of any sphere the URDF gives it:
+// for a foot whose collision is a mesh (left out by the loader) or another shape.
+void addConfiguredContact(const ConfigReader& r, Model& model, const LegEntry& e, const YAML::Node& contact,
+                          const std::string& where) {
+  r.onlyKeys(contact, where, {"radius", "centre"});
+  // A foot between a millimetre and half a metre across covers every robot this is meant for.
+  const double radius = r.inRange(r.require(contact, "radius", where), where + ".radius", 0.001, 0.5);
+  const YAML::Node c = r.require(contact, "centre", where);
+  if (!c.IsSequence() || c.size() != 3) r.fail(where + ".centre", "must be [x, y, z], m, in the foot link's frame");
+  const Eigen::Vector3d p_FG(r.finite(c[0], where + ".centre"), r.finite(c[1], where + ".centre"),
+                             r.finite(c[2], where + ".centre"));
+  const Frame& foot = model.frames[e.leg.foot_frame];
+  const auto replaced = std::remove_if(model.collisions.begin(), model.collisions.end(), [&](const Collision& col) {
+    return col.link == foot.name && col.shape == Collision::Shape::kSphere;
+  });
+  const bool had_sphere = replaced != model.collisions.end();
+  model.collisions.erase(replaced, model.collisions.end());
+  Collision sphere;
+  sphere.link = foot.name;
+  sphere.body = foot.body;
+  sphere.shape = Collision::Shape::kSphere;
+  sphere.size = Eigen::Vector3d(radius, 0, 0);
+  sphere.R_BG = foot.R_BF;
+  sphere.p_BG = foot.p_BF + foot.R_BF * p_FG;
+  model.collisions.push_back(sphere);
+  std::ostringstream line;
+  line << where << ": contact sphere of radius " << radius << " m at (" << p_FG.x() << ", " << p_FG.y() << ", "
+       << p_FG.z() << ") in " << foot.name << ", from the config"
+       << (had_sphere ? ", in place of the URDF's sphere" : "");
+  model.load_report.push_back(line.str());
+}
+
+// The leg's contact sphere: the one sphere collision of its foot link.
+int footCollision(const ConfigReader& r, const Model& model, const Leg& leg, const std::string& where) {
+  int found = -1;
+  int count = 0;
+  for (std::size_t i = 0; i < model.collisions.size(); ++i) {
+    const Collision& c = model.collisions[i];
+    if (c.link == leg.foot_link && c.shape == Collision::Shape::kSphere) {
+      found = static_cast<int>(i);
+      ++count;
+    }
   }
-  r.fail("legs." + leg.name, "foot link '" + foot + "' has no sphere collision in the URDF");
+  if (count == 0) {
+    r.fail(where, "foot link '" + leg.foot_link +
+                      "' has no sphere collision in the URDF; give its contact sphere as contact: {radius, centre}");
+  }
+  if (count > 1) {
+    r.fail(where, "foot link '" + leg.foot_link + "' has " + std::to_string(count) +
+                      " sphere collisions; say which touches the ground as contact: {radius, centre}");
+  }
+  return found;
+}
+
+// The foot frame at the contact sphere's centre: the link's frame when the sphere sits at its
+// origin, else a frame added there (and said so).
+int footCentreFrame(Model& model, const Leg& leg, const std::string& where) {
+  const int link_frame = model.frameIndex(leg.foot_link);
+  const Frame link = model.frames[link_frame];
+  const Collision& sphere = model.collisions[leg.foot_collision];
+  const double offset = (sphere.p_BG - link.p_BF).norm();
+  if (offset < 1e-9) return link_frame;
+  Frame centre{leg.foot_link + "/contact_centre", link.body, link.R_BF, sphere.p_BG};
+  model.frames.push_back(centre);
+  std::ostringstream line;
+  line.precision(3);
+  line << where << ": the contact sphere's centre is " << 100.0 * offset << " cm from " << leg.foot_link
+       << "'s origin; the foot frame is " << centre.name << ", at the centre";
+  model.load_report.push_back(line.str());
+  return static_cast<int>(model.frames.size()) - 1;
+}
+
+// Each role must be where its name says: front hips ahead of hind ones, left hips left of the
+// right hip at the same end (base axes, x forward, y left, at q_j = 0). A swapped role would walk
+// the gaits with the wrong legs.
+void checkRoles(const ConfigReader& r, const Model& model, const std::vector<Leg>& legs) {
+  Data data(model);
+  forwardKinematics(model, data, model.neutralConfiguration());
+  auto hip = [&](const Leg& l) -> Eigen::Vector3d { return data.p_AB[model.joint_body[l.joints.front()]]; };
+  auto fail = [&](const Leg& a, const Leg& b, const char* relation) {
+    r.fail("legs", a.name + " is " + kRoleNames[static_cast<int>(a.role)] + " and " + b.name + " " +
+                       kRoleNames[static_cast<int>(b.role)] + ", but " + a.name + "'s hip is not " + relation + " " +
+                       b.name + "'s (base axes: x forward, y left): a role is wrong");
+  };
+  for (const Leg& a : legs)
+    for (const Leg& b : legs)
+      if (isFront(a.role) && !isFront(b.role) && !(hip(a).x() > hip(b).x())) fail(a, b, "ahead of");
+  for (const Leg& a : legs)
+    for (const Leg& b : legs)
+      if (isLeft(a.role) && !isLeft(b.role) && isFront(a.role) == isFront(b.role) && !(hip(a).y() > hip(b).y()))
+        fail(a, b, "left of");
 }
 
 }  // namespace
+
+std::string roleList() {
+  std::string s;
+  for (const char* n : kRoleNames) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
 
 Eigen::VectorXd Robot::nominalConfiguration() const {
   Eigen::VectorXd q = model.neutralConfiguration();
@@ -66,51 +175,79 @@ Robot loadRobot(const std::string& config_path) {
   cfg.urdf_path = (urdf.is_absolute() ? urdf : std::filesystem::path(config_path).parent_path() / urdf).string();
   if (!std::filesystem::is_regular_file(cfg.urdf_path)) r.fail("urdf", "no file '" + cfg.urdf_path + "'");
 
-  // Legs give the joint order: hip to foot, leg after leg.
+  // Legs, in role order, give the joint order: hip to foot, leg after leg.
   const YAML::Node legs = r.require(root, "legs", "");
-  if (!legs.IsSequence() || legs.size() == 0) r.fail("legs", "must be a non-empty list");
-  std::vector<std::string> joint_order;
-  std::vector<std::string> foot_names;
+  if (!legs.IsSequence() || legs.size() != kLegs)
+    r.fail("legs", "must list the robot's " + std::to_string(kLegs) + " legs");
+  std::vector<LegEntry> entries;
   for (std::size_t i = 0; i < legs.size(); ++i) {
-    const std::string where = "legs[" + std::to_string(i) + "]";
-    r.onlyKeys(legs[i], where, {"name", "joints", "foot"});
-    Leg leg;
-    leg.name = r.as<std::string>(r.require(legs[i], "name", where), where + ".name");
-    for (const Leg& other : cfg.legs) {
-      if (other.name == leg.name) r.fail(where, "leg name '" + leg.name + "' is used twice");
+    LegEntry e;
+    e.where = "legs[" + std::to_string(i) + "]";
+    r.onlyKeys(legs[i], e.where, {"name", "role", "joints", "foot", "contact"});
+    e.leg.name = r.as<std::string>(r.require(legs[i], "name", e.where), e.where + ".name");
+    for (const LegEntry& other : entries) {
+      if (other.leg.name == e.leg.name) r.fail(e.where, "leg name '" + e.leg.name + "' is used twice");
     }
-    const YAML::Node joints = r.require(legs[i], "joints", where);
-    if (!joints.IsSequence() || joints.size() == 0) r.fail(where + ".joints", "must be a non-empty list");
-    for (const auto& j : joints) joint_order.push_back(r.as<std::string>(j, where + ".joints"));
-    foot_names.push_back(r.as<std::string>(r.require(legs[i], "foot", where), where + ".foot"));
-    cfg.legs.push_back(leg);
+    e.leg.role = parseRole(r, r.require(legs[i], "role", e.where), e.where + ".role");
+    for (const LegEntry& other : entries) {
+      if (other.leg.role == e.leg.role) {
+        r.fail(e.where + ".role",
+               std::string(kRoleNames[static_cast<int>(e.leg.role)]) + " is also leg " + other.leg.name + "'s role");
+      }
+    }
+    const YAML::Node joints = r.require(legs[i], "joints", e.where);
+    if (!joints.IsSequence() || joints.size() == 0) r.fail(e.where + ".joints", "must be a non-empty list");
+    for (const auto& j : joints) e.joints.push_back(r.as<std::string>(j, e.where + ".joints"));
+    e.leg.foot_link = r.as<std::string>(r.require(legs[i], "foot", e.where), e.where + ".foot");
+    e.index = i;
+    entries.push_back(e);
   }
+  std::sort(entries.begin(), entries.end(),
+            [](const LegEntry& a, const LegEntry& b) { return a.leg.role < b.leg.role; });
+  std::vector<std::string> joint_order;
+  for (const LegEntry& e : entries) joint_order.insert(joint_order.end(), e.joints.begin(), e.joints.end());
   // The URDF's own faults name the URDF; the config is named too, since its legs give the order.
   try {
     robot.model = loadUrdfFile(cfg.urdf_path, joint_order);
   } catch (const InputError& e) {
     r.fail("urdf", e.what());
   }
-  const Model& model = robot.model;
+  Model& model = robot.model;
 
   std::size_t next_joint = 0;
-  for (std::size_t i = 0; i < cfg.legs.size(); ++i) {
-    Leg& leg = cfg.legs[i];
+  for (LegEntry& e : entries) {
+    Leg& leg = e.leg;
     const std::string where = "legs." + leg.name;
-    for (std::size_t k = 0; k < legs[i]["joints"].size(); ++k) leg.joints.push_back(static_cast<int>(next_joint++));
-    leg.foot_frame = model.frameIndex(foot_names[i]);
-    if (leg.foot_frame < 0) r.fail(where, "foot frame '" + foot_names[i] + "' is not a link of the URDF");
+    for (std::size_t k = 0; k < e.joints.size(); ++k) leg.joints.push_back(static_cast<int>(next_joint++));
+    leg.foot_frame = model.frameIndex(leg.foot_link);
+    if (leg.foot_frame < 0) r.fail(where, "foot frame '" + leg.foot_link + "' is not a link of the URDF");
     // The leg's joints must all move the foot.
     const std::vector<int>& chain = model.support[model.frames[leg.foot_frame].body];
     for (int j : leg.joints) {
       if (std::find(chain.begin(), chain.end(), model.joint_body[j]) == chain.end()) {
-        r.fail(where, "joint '" + model.joint_names[j] + "' does not move foot '" + foot_names[i] + "'");
+        r.fail(where, "joint '" + model.joint_names[j] + "' does not move foot '" + leg.foot_link + "'");
       }
     }
-    const double radius = footRadius(r, model, leg);
-    if (i > 0 && std::abs(radius - cfg.foot_radius) > 1e-9) r.fail(where, "feet of different radii");
-    cfg.foot_radius = radius;
+    if (const YAML::Node contact = legs[e.index]["contact"])
+      addConfiguredContact(r, model, e, contact, where + ".contact");
   }
+  // Collisions are final now: the indices hold.
+  for (LegEntry& e : entries) {
+    Leg& leg = e.leg;
+    const std::string where = "legs." + leg.name;
+    leg.foot_collision = footCollision(r, model, leg, where);
+    leg.foot_frame = footCentreFrame(model, leg, where);
+    const double radius = model.collisions[leg.foot_collision].size.x();
+    if (!cfg.legs.empty() && std::abs(radius - cfg.foot_radius) > 1e-9) {
+      std::ostringstream msg;
+      msg << "contact sphere of radius " << radius << " m, " << cfg.legs[0].name << "'s " << cfg.foot_radius
+          << " m: the feet must have one radius";
+      r.fail(where, msg.str());
+    }
+    cfg.foot_radius = radius;
+    cfg.legs.push_back(leg);
+  }
+  checkRoles(r, model, cfg.legs);
 
   // Joint limits: the controller's, never wider than the URDF's.
   const std::vector<YAML::Node> lim = perJoint(r, r.require(root, "joint_limits", ""), "joint_limits", model);

@@ -25,10 +25,30 @@ inline std::array<Eigen::Vector3d, kLegs> zeroPerLeg() {
   return a;
 }
 
+// What a leg is to the gaits and the planner, whatever its maker calls it. Legs are stored in
+// this order, so leg k of any per-leg array is the leg of role k.
+enum class LegRole { kFrontLeft, kFrontRight, kHindLeft, kHindRight };
+inline constexpr std::array<const char*, kLegs> kRoleNames{"front_left", "front_right", "hind_left", "hind_right"};
+// Two letters for tables and plots: side, then end (the ANYmal convention).
+inline constexpr std::array<const char*, kLegs> kRoleLabels{"LF", "RF", "LH", "RH"};
+// "front_left, front_right, hind_left, hind_right", for messages.
+std::string roleList();
+inline bool isFront(LegRole r) {
+  return r == LegRole::kFrontLeft || r == LegRole::kFrontRight;
+}
+inline bool isLeft(LegRole r) {
+  return r == LegRole::kFrontLeft || r == LegRole::kHindLeft;
+}
+
 struct Leg {
-  std::string name;
+  std::string name;  // the maker's
+  LegRole role = LegRole::kFrontLeft;
   std::vector<int> joints;  // indices into q_j, hip to foot
+  std::string foot_link;    // the URDF link the config names as the foot
+  // The centre of the foot's contact sphere: the link's own frame when the sphere sits at its
+  // origin, else a frame the config loader adds at the sphere's centre.
   int foot_frame = -1;
+  int foot_collision = -1;  // the contact sphere, an index into Model::collisions
 };
 
 // Where a joint's motor sits on the CAN side, and how its angle maps to the joint's.
@@ -44,9 +64,9 @@ struct MotorMapEntry {
 struct RobotConfig {
   std::string name;
   std::string config_path;
-  std::string urdf_path;  // resolved against the config's folder
-  std::vector<Leg> legs;
-  double foot_radius = 0.0;  // from the URDF's foot spheres
+  std::string urdf_path;     // resolved against the config's folder
+  std::vector<Leg> legs;     // kLegs of them, in LegRole order
+  double foot_radius = 0.0;  // of the contact spheres: the URDF's, or the config's `contact`
   double nominal_base_height = 0.0;
   Eigen::VectorXd nominal_joints;         // q_j order
   std::vector<JointLimits> joint_limits;  // q_j order; inside the URDF's limits
@@ -64,6 +84,14 @@ inline Eigen::Vector3d contactPoint(const RobotConfig& config, const Eigen::Vect
 }
 inline Eigen::Vector3d footCentre(const RobotConfig& config, const Eigen::Vector3d& p_contact) {
   return p_contact + Eigen::Vector3d(0, 0, config.foot_radius);
+}
+// Velocity of the centre of a foot that turns at w_WF and rolls on level ground without slipping.
+inline Eigen::Vector3d rollingCentreVelocity(const RobotConfig& config, const Eigen::Vector3d& w_WF) {
+  return w_WF.cross(Eigen::Vector3d(0, 0, config.foot_radius));
+}
+// The height of the foot centres above level ground they stand on.
+inline double footCentreHeight(const RobotConfig& config) {
+  return config.foot_radius;
 }
 
 struct Robot {

@@ -65,7 +65,7 @@ const Gait* GaitLibrary::find(const std::string& name) const {
   return nullptr;
 }
 
-GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& leg_names) {
+GaitLibrary loadGaits(const std::string& path) {
   const ConfigReader r(path);
   const YAML::Node root = r.load("gait file");
   r.onlyKeys(root, "", {"gaits", "full_stance_min"});
@@ -84,13 +84,13 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
     g.stance_length = r.optional(kv.second, "stance_length", where, 1.0,
                                  [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.3, 1.5); });
     const YAML::Node legs = r.require(kv.second, "legs", where);
-    if (!legs.IsMap()) r.fail(where + ".legs", "must map leg names to [lift_off, touch_down]");
+    if (!legs.IsMap()) r.fail(where + ".legs", "must map leg roles to [lift_off, touch_down]");
     for (const auto& leg : legs) {
       const std::string name = leg.first.as<std::string>();
-      const auto it = std::find(leg_names.begin(), leg_names.end(), name);
-      if (it == leg_names.end() || it - leg_names.begin() >= kLegs)
-        r.fail(where + ".legs", "'" + name + "' is not a leg");
-      const int k = static_cast<int>(it - leg_names.begin());
+      const auto it = std::find(model::kRoleNames.begin(), model::kRoleNames.end(), name);
+      if (it == model::kRoleNames.end())
+        r.fail(where + ".legs", "'" + name + "' is not a leg role (" + model::roleList() + ")");
+      const int k = static_cast<int>(it - model::kRoleNames.begin());
       const std::string lw = where + ".legs." + name;
       if (!leg.second.IsSequence() || leg.second.size() != 2) r.fail(lw, "must be [lift_off, touch_down]");
       g.lift_off[k] = r.inRange(leg.second[0], lw, 0.0, 0.999999);
@@ -105,9 +105,7 @@ GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& l
 }
 
 GaitLibrary loadGaits(const std::string& path, const model::RobotConfig& robot) {
-  std::vector<std::string> legs;
-  for (const model::Leg& l : robot.legs) legs.push_back(l.name);
-  GaitLibrary lib = loadGaits(path, legs);
+  GaitLibrary lib = loadGaits(path);
   for (const auto& [name, cycle] : robot.gait_cycles) {
     auto it = std::find_if(lib.gaits.begin(), lib.gaits.end(), [&](const Gait& g) { return g.name == name; });
     if (it == lib.gaits.end()) throw InputError(robot.config_path, "gait_cycles." + name + ": no such gait in " + path);

@@ -39,9 +39,10 @@ struct GaitLibrary {
   const Gait* find(const std::string& name) const;
 };
 
-// Leg names give the order of legs in the robot config (LF, RF, LH, RH for the bundled robots).
-GaitLibrary loadGaits(const std::string& path, const std::vector<std::string>& leg_names);
-// The library for one robot: its leg names, and its gait_cycles in place of the file's cycles.
+// A gait names its legs by role (model::kRoleNames), so one file serves robots whatever their
+// makers call the legs; per-leg arrays are in role order, like the robot config's legs.
+GaitLibrary loadGaits(const std::string& path);
+// The library for one robot: its gait_cycles in place of the file's cycles.
 // A gait_cycles entry that names no gait of the file is an InputError naming the robot config.
 GaitLibrary loadGaits(const std::string& path, const model::RobotConfig& robot);
 

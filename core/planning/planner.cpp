@@ -155,9 +155,9 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
   // limits that follow from it (the legs stretch to reach_fraction of their length).
   hip_height_ =
       std::max(0.05, robot.config.nominal_base_height + data.p_AB[m.joint_body[robot.config.legs[0].joints[1]]].z() -
-                         robot.config.foot_radius);
+                         model::footCentreHeight(robot.config));
   reach_length_ = config.reach_fraction * max_leg_length_;
-  nominal_height_ = p_WB.z() + p_BC_nominal_.z() - foot_z + robot.config.foot_radius;
+  nominal_height_ = p_WB.z() + p_BC_nominal_.z() - foot_z + model::footCentreHeight(robot.config);
 }
 
 Planner::~Planner() = default;

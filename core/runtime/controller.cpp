@@ -189,7 +189,7 @@ void Controller::estimate() {
     double lowest = 0.0;
     for (int f = 0; f < model::kLegs; ++f) lowest = std::min(lowest, data_.p_WF[robot_.config.legs[f].foot_frame].z());
     const Eigen::Vector3d held = estimator_started_ ? est_.estimate().p_WB : Eigen::Vector3d::Zero();
-    est_.reset(ein_, Eigen::Vector3d(held.x(), held.y(), -lowest + robot_.config.foot_radius));
+    est_.reset(ein_, Eigen::Vector3d(held.x(), held.y(), -lowest + model::footCentreHeight(robot_.config)));
     estimator_started_ = true;
     restart_estimate_ = false;
   } else if (!estimate_held_) {

@@ -27,9 +27,7 @@ struct ReplanCounts {
 // time from the last plan's own prediction, warm-started from it.
 ReplanCounts timeReplans(benchmark::State& state, const PlannerConfig& cfg, const char* gait_name) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  std::vector<std::string> names;
-  for (const model::Leg& l : robot.config.legs) names.push_back(l.name);
-  const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
+  const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml");
   Planner planner(robot, cfg);
   PlannerInput in = standingInput(robot, *lib.find(gait_name));
   in.v_ref = Eigen::Vector2d(0.5, 0.0);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <thread>
 
 #include "core/planning/planner_thread.hpp"
@@ -14,6 +15,7 @@
 #include "sim/emulator.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/support/random_robot.hpp"
+#include "test/support/robot_variants.hpp"
 
 namespace pronk::runtime {
 namespace {
@@ -22,9 +24,11 @@ class Emulated {
  public:
   Emulated(const model::Robot& robot, const sim::WorldConfig& world, const std::string& bus)
       : emulator(robot, world, opts(bus)), thread([this] { emulator.run(stop); }) {}
-  ~Emulated() {
+  ~Emulated() { finish(); }
+  // Stops the emulator's thread; its world can then be read.
+  void finish() {
     stop = true;
-    thread.join();
+    if (thread.joinable()) thread.join();
   }
   static sim::EmulatorOptions opts(const std::string& bus) {
     sim::EmulatorOptions o;
@@ -37,22 +41,39 @@ class Emulated {
   std::thread thread;
 };
 
+// A robot lying in the emulator on flat ground, its controller brought up and told to stand.
+struct StandingUp {
+  StandingUp(const std::string& config, int port)
+      : robot(model::loadRobot(config)),
+        bus("udp:239.74.163.2:" + std::to_string(port)),
+        emu(robot, sim::loadWorldConfig(test::sourceDir() + "/config/worlds/flat_lying.yaml"), bus),
+        io(robot, bus, true),
+        c(robot, io, options()) {
+    std::string why;
+    EXPECT_TRUE(c.bringUp(10.0, why)) << why;
+    OperatorCommand stand;
+    stand.mode = CommandMode::kStand;
+    c.command(stand, 0.0);
+  }
+  static ControllerOptions options() {
+    ControllerOptions opt;
+    opt.stand_up_time = 1.0;
+    return opt;
+  }
+  void tick(int k) { c.tick(k * 0.001, can::monotonicNs() + 2000000000); }
+
+  model::Robot robot;
+  std::string bus;
+  Emulated emu;
+  RobotIo io;
+  Controller c;
+};
+
 TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
-  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  sim::WorldConfig world = sim::loadWorldConfig(test::sourceDir() + "/config/worlds/flat_lying.yaml");
-  const std::string bus = "udp:239.74.163.2:23800";
-  Emulated emu(robot, world, bus);
-  RobotIo io(robot, bus, true);
-  ControllerOptions opt;
-  opt.stand_up_time = 1.0;
-  Controller c(robot, io, opt);
-  std::string why;
-  ASSERT_TRUE(c.bringUp(10.0, why)) << why;
-  OperatorCommand stand;
-  stand.mode = CommandMode::kStand;
-  c.command(stand, 0.0);
-  auto tick = [&](int k) { c.tick(k * 0.001, can::monotonicNs() + 2000000000); };
+  StandingUp rig(test::robotConfigPath("a30"), 23800);
+  Controller& c = rig.c;
+  auto tick = [&](int k) { rig.tick(k); };
   // Warm-up: the first ticks of each mode may size what they use.
   int k = 1;
   for (; k < 50; ++k) tick(k);
@@ -79,15 +100,42 @@ TEST(ControllerLoop, ATickAllocatesNothingAfterStartUp) {
   EXPECT_EQ(allocations, 0u);
 }
 
+// A URDF whose foot frames sit 2.5 cm above the foot spheres' centres (as published ANYmal
+// descriptions put them at the sole) and a config with its maker's leg names, listed out of role
+// order: the same robot stands up from lying to the same height as the bundled a30, and the
+// estimate agrees with the emulator's truth (with the link frames taken as the feet it stood
+// 2.5 cm low).
+TEST(ControllerLoop, ARobotWhoseFootFramesAreNotTheSpheresCentresStandsAtItsHeight) {
+  struct Stood {
+    double true_z, estimated_z;
+  };
+  auto standUp = [](const std::string& config, int port) {
+    StandingUp rig(config, port);
+    for (int k = 1; k < 2500; ++k) rig.tick(k);
+    EXPECT_EQ(rig.c.record().mode, Mode::kStand);
+    const double estimated = rig.c.estimator().estimate().p_WB.z();
+    rig.emu.finish();
+    Eigen::VectorXd q(rig.robot.model.nq), u(rig.robot.model.nu);
+    rig.emu.emulator.world().getState(q, u);
+    return Stood{q[2], estimated};
+  };
+  const Stood a30 = standUp(test::robotConfigPath("a30"), 23810);
+  const std::string variant = test::writeA30Variant({true, false, true}, "stand");
+  const Stood other = standUp(variant, 23812);
+  std::filesystem::remove_all(std::filesystem::path(variant).parent_path());
+  EXPECT_NEAR(a30.true_z, model::loadRobot(test::robotConfigPath("a30")).config.nominal_base_height, 0.01);
+  EXPECT_NEAR(other.true_z, a30.true_z, 0.002);
+  EXPECT_NEAR(other.estimated_z, other.true_z, 0.005);
+  EXPECT_NEAR(a30.estimated_z, a30.true_z, 0.005);
+}
+
 // Walking: a trot commanded after the stand-up. The ticks allocate nothing (the planner runs
 // between them, as pronk-controller runs it in lockstep, and is not counted), the robot moves
 // forward as asked, and every tick tracks a plan no older than two re-plan intervals.
 TEST(ControllerLoop, TrottingTicksAllocateNothingAndTheRobotGoesWhereItIsSent) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
-  std::vector<std::string> legs;
-  for (const model::Leg& l : robot.config.legs) legs.push_back(l.name);
-  const planning::GaitLibrary gaits = planning::loadGaits(test::sourceDir() + "/config/gaits.yaml", legs);
+  const planning::GaitLibrary gaits = planning::loadGaits(test::sourceDir() + "/config/gaits.yaml");
   planning::Planner planner(robot);
   planning::PlannerThread thread(planner, 0.001);
   sim::WorldConfig world = sim::flatWorld();

@@ -15,11 +15,10 @@
 namespace pronk::planning {
 namespace {
 
-const std::vector<std::string> kLegNames{"LF", "RF", "LH", "RH"};
 const Eigen::Vector3d kG(0, 0, -9.81);
 
 const Gait& gait(const char* name) {
-  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", kLegNames);
+  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml");
   const Gait* g = lib.find(name);
   if (g == nullptr) throw std::runtime_error(std::string("no gait ") + name);
   return *g;

@@ -13,11 +13,10 @@
 namespace pronk::planning {
 namespace {
 
-const std::vector<std::string> kLegNames{"LF", "RF", "LH", "RH"};
 enum { LF, RF, LH, RH };
 
 const GaitLibrary& library() {
-  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml", kLegNames);
+  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml");
   return lib;
 }
 const Gait& gait(const char* name) {
@@ -137,15 +136,16 @@ TEST(Gaits, BadFilesAreNamed) {
   auto expect = [&](const std::string& text, const std::string& fragment) {
     std::ofstream(path) << text;
     try {
-      loadGaits(path, kLegNames);
+      loadGaits(path);
       ADD_FAILURE() << text;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  expect("gaits: {trot: {cycle: 0.5, legs: {XX: [0, 0.5]}}}\n", "'XX' is not a leg");
-  expect("gaits: {trot: {cycle: 0.5, legs: {LF: [0, 1.5]}}}\n", "gaits.trot.legs.LF");
-  expect("gaits: {trot: {cycle: 0.5, legs: {LF: [0.2, 0.2]}}}\n", "same phase");
+  // Gaits name roles, not a robot's leg names.
+  expect("gaits: {trot: {cycle: 0.5, legs: {LF: [0, 0.5]}}}\n", "'LF' is not a leg role (front_left, front_right");
+  expect("gaits: {trot: {cycle: 0.5, legs: {front_left: [0, 1.5]}}}\n", "gaits.trot.legs.front_left");
+  expect("gaits: {trot: {cycle: 0.5, legs: {front_left: [0.2, 0.2]}}}\n", "same phase");
   expect("gaits: {trot: {cycle: 0, legs: {}}}\n", "gaits.trot.cycle");
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
   expect("gaits: {bound: {cycle: 0.5, legs: {}, stance_length: 0.1}}\n", "gaits.bound.stance_length");
@@ -156,9 +156,9 @@ TEST(Gaits, BadFilesAreNamed) {
 // (it was read and then ignored: every caller used 0.15).
 TEST(Gaits, TheLibrarysFullStanceMinIsThePause) {
   const std::string path = (std::filesystem::temp_directory_path() / "pronk_gaits_pause.yaml").string();
-  std::ofstream(path) << "gaits: {stand: {cycle: 1.0, legs: {}}, trot: {cycle: 0.5, legs: {LF: [0, 0.5], RH: [0, 0.5], "
-                         "RF: [0.5, 0], LH: [0.5, 0]}}}\nfull_stance_min: 0.4\n";
-  const GaitLibrary lib = loadGaits(path, kLegNames);
+  std::ofstream(path) << "gaits: {stand: {cycle: 1.0, legs: {}}, trot: {cycle: 0.5, legs: {front_left: [0, 0.5], "
+                         "hind_right: [0, 0.5], front_right: [0.5, 0], hind_left: [0.5, 0]}}}\nfull_stance_min: 0.4\n";
+  const GaitLibrary lib = loadGaits(path);
   std::filesystem::remove(path);
   const Gait& trot = *lib.find("trot");
   const Gait& stand = *lib.find("stand");

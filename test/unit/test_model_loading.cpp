@@ -15,6 +15,7 @@
 #include "core/model/robot_config.hpp"
 #include "core/model/urdf_loader.hpp"
 #include "test/support/random_robot.hpp"
+#include "test/support/robot_variants.hpp"
 
 namespace pronk::model {
 namespace {
@@ -359,7 +360,108 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: {trot: 0.01}", {"gait_cycles.trot", "0.1"});
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: [trot, 0.3]", {"gait_cycles", "must map"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
+  // Roles: each leg has one, each role one leg, and a role is where its name says.
+  expectError("{name: LF, role: front_left, ", "{name: LF, ", {"legs[0]", "missing key 'role'"});
+  expectError("role: front_left", "role: front", {"legs[0].role", "'front' is not a leg role", "hind_right"});
+  expectError("role: front_right", "role: front_left", {"legs[1].role", "front_left is also leg LF's role"});
+  expectError(
+      "{name: LF, role: front_left, joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_FOOT}\n"
+      "  - {name: RF, role: front_right,",
+      "{name: LF, role: front_right, joints: [LF_HAA, LF_HFE, LF_KFE], foot: LF_FOOT}\n"
+      "  - {name: RF, role: front_left,",
+      {"legs: RF is front_left and LF front_right, but RF's hip is not left of LF's", "a role is wrong"});
+  expectError(
+      "{name: RF, role: front_right, joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_FOOT}\n"
+      "  - {name: LH, role: hind_left,",
+      "{name: RF, role: hind_left, joints: [RF_HAA, RF_HFE, RF_KFE], foot: RF_FOOT}\n"
+      "  - {name: LH, role: front_right,",
+      {"legs: LF is front_left and RF hind_left, but LF's hip is not ahead of RF's"});
+  expectError("  - {name: RH, role: hind_right, joints: [RH_HAA, RH_HFE, RH_KFE], foot: RH_FOOT}\n", "",
+              {"legs", "must list the robot's 4 legs"});
+  expectError("foot: LF_FOOT}", "foot: LF_FOOT, contact: {radius: 0.03, centre: [0, 0]}}",
+              {"legs.LF.contact.centre", "[x, y, z]"});
+  expectError("foot: LF_FOOT}", "foot: LF_FOOT, contact: {radius: 0, centre: [0, 0, 0]}}",
+              {"legs.LF.contact.radius", "must be in"});
+  expectError("foot: LF_FOOT}", "foot: LF_FOOT, contact: {radius: 0.05, centre: [0, 0, 0]}}",
+              {"legs.RF: contact sphere of radius 0.03 m, LF's 0.05 m", "one radius"});
   expectError("config/robots/a30.urdf", "config/robots/a31.urdf", {"urdf: no file", "a31.urdf"});
+}
+
+// Published URDFs put the foot frame where their makers like (ANYmal's at the sole, 2.3 cm
+// below the sphere's centre), give the foot a mesh, and name the legs their own way. The same
+// a30 written each of those ways is the same robot: the same joint order, foot centres,
+// Jacobians and dynamics at any state, and a load report that says what was taken how.
+TEST(RobotDescriptions, TheFootIsTheContactSpheresCentreAndLegsAreTheirRoles) {
+  const Robot a30 = loadRobot(test::robotConfigPath("a30"));
+  struct Case {
+    test::A30Variant v;
+    const char* tag;
+    std::vector<std::string> report;  // fragments of the load report
+  };
+  const std::vector<Case> cases{
+      {{true, false, false},
+       "raised",
+       {"legs.LF: the contact sphere's centre is 2.5 cm from LF_FOOT's origin",
+        "the foot frame is LF_FOOT/contact_centre"}},
+      {{false, true, false},
+       "mesh",
+       {"legs.RH.contact: contact sphere of radius 0.03 m at (0, 0, 0) in RH_FOOT, from the config"}},
+      {{true, true, true},
+       "all",
+       {"legs.FL.contact: contact sphere of radius 0.03 m at (0, 0, -0.025) in LF_FOOT",
+        "legs.HR: the contact sphere's centre is 2.5 cm"}},
+  };
+  std::mt19937 rng(7);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.tag);
+    const std::string path = test::writeA30Variant(c.v, c.tag);
+    const Robot r = loadRobot(path);
+    std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+    std::string report;
+    for (const std::string& line : r.model.load_report) report += line + "\n";
+    for (const std::string& frag : c.report) EXPECT_NE(report.find(frag), std::string::npos) << report;
+    ASSERT_EQ(r.model.joint_names, a30.model.joint_names);
+    EXPECT_EQ(r.config.foot_radius, a30.config.foot_radius);
+    EXPECT_NEAR(r.model.total_mass, a30.model.total_mass, 1e-12);
+    EXPECT_EQ((r.nominalConfiguration() - a30.nominalConfiguration()).norm(), 0.0);
+    for (int k = 0; k < kLegs; ++k) {
+      EXPECT_EQ(r.config.legs[k].role, a30.config.legs[k].role);
+      EXPECT_EQ(r.config.legs[k].name,
+                c.v.maker_leg_names ? std::string("FL FR HL HR").substr(3 * k, 2) : a30.config.legs[k].name);
+      EXPECT_EQ(r.config.legs[k].joints, a30.config.legs[k].joints);
+    }
+    Data d(r.model), d0(a30.model);
+    Eigen::MatrixXd J(3, r.model.nu), J0(3, a30.model.nu);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd q = test::randomConfiguration(r.model, rng);
+      const Eigen::VectorXd u = test::randomVelocity(r.model, rng);
+      computeAll(r.model, d, q, u);
+      computeAll(a30.model, d0, q, u);
+      for (int k = 0; k < kLegs; ++k) {
+        const int f = r.config.legs[k].foot_frame, f0 = a30.config.legs[k].foot_frame;
+        EXPECT_LT((d.p_WF[f] - d0.p_WF[f0]).norm(), 1e-12) << k;
+        frameTranslationJacobian(r.model, d, f, J);
+        frameTranslationJacobian(a30.model, d0, f0, J0);
+        EXPECT_LT((J - J0).norm(), 1e-12) << k;
+        EXPECT_LT((frameDrift(r.model, d, f) - frameDrift(a30.model, d0, f0)).norm(), 1e-10) << k;
+      }
+      EXPECT_LT((d.M - d0.M).norm(), 1e-12);
+      EXPECT_LT((d.h - d0.h).norm(), 1e-10);
+    }
+  }
+}
+
+// A foot with no sphere is refused unless the config gives its contact sphere, and the message
+// says how.
+TEST(RobotDescriptions, AMeshFootNeedsItsContactSphereInTheConfig) {
+  const std::string path = test::writeA30Variant({false, true, false}, "nocontact");
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = std::regex_replace(text, std::regex(", contact: \\{radius: 0.03, centre: \\[0, 0, 0\\]\\}"), "");
+  std::ofstream(path) << text;
+  expectInputError([&] { loadRobot(path); },
+                   {path, "legs.LF", "foot link 'LF_FOOT' has no sphere collision", "contact: {radius, centre}"});
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
 TEST(RobotConfigFiles, MissingFilesAreNamed) {

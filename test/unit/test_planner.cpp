@@ -26,11 +26,7 @@ const model::Robot& robot() {
   return r;
 }
 const GaitLibrary& library() {
-  static const GaitLibrary lib = [] {
-    std::vector<std::string> names;
-    for (const model::Leg& l : robot().config.legs) names.push_back(l.name);
-    return loadGaits(test::sourceDir() + "/config/gaits.yaml", names);
-  }();
+  static const GaitLibrary lib = loadGaits(test::sourceDir() + "/config/gaits.yaml");
   return lib;
 }
 const Gait& gait(const char* name) {

@@ -16,7 +16,7 @@ struct Fixture {
   model::Robot robot;
   std::vector<int> feet;
   explicit Fixture(const char* name) : robot(model::loadRobot(test::robotConfigPath(name))) {
-    for (const auto& leg : robot.config.legs) feet.push_back(leg.foot_frame);
+    for (const auto& leg : robot.config.legs) feet.push_back(leg.foot_collision);
   }
 };
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from hil.metrics import AVERAGE_WINDOW, heading_frame, moving_average, zmp_series
 
-LEGS = ["LF", "RF", "LH", "RH"]
+LEGS = ["LF", "RF", "LH", "RH"]  # per-leg arrays are in role order (model::kRoleLabels)
 MODE_COLOURS = {"PASSIVE": "0.92", "STAND_UP": "#fde7c8", "STAND": "#e3f0e3", "LOCOMOTION": "#dde8f7",
                 "DAMPING": "#f7d4d4", "E_STOP": "#f2b8b8"}
 
