@@ -12,6 +12,7 @@ pronk_target_warnings(pronk_common)
 add_library(pronk_model
   model/algorithms.cpp
   model/configuration.cpp
+  model/leg_geometry.cpp
   model/model.cpp
   model/robot_config.cpp
   model/urdf_loader.cpp

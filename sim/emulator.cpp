@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/model/algorithms.hpp"
+#include "core/model/leg_geometry.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/lcm_subscribe.hpp"
 #include "firmware_if/sync_protocol.hpp"
@@ -41,19 +42,15 @@ double terrainHeight(const WorldConfig& w, double x, double y) {
 }
 
 // The start pose: the robot's nominal stance at the world's start position (z < 0: the nominal
-// height above the terrain there), or lying: knees folded, hips level, resting 1 cm above the ground.
+// height above the terrain there), or lying: knees folded the way each bends, feet under the hips
+// (model::foldedJoints), hips level, resting 1 cm above the ground.
 Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig& w) {
   const model::Model& m = robot.model;
   Eigen::VectorXd q = robot.nominalConfiguration();
   q.head<2>() = w.start_position.head<2>();
   q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(w.start_yaw, Eigen::Vector3d::UnitZ())).coeffs();
   if (w.start_lying) {
-    for (const model::Leg& leg : robot.config.legs) {
-      const int knee = leg.joints.back();
-      const int hip = leg.joints[leg.joints.size() - 2];
-      q[7 + knee] = robot.config.joint_limits[knee].q_min + 0.05;
-      q[7 + hip] = std::min(robot.config.joint_limits[hip].q_max, -0.5 * q[7 + knee]);
-    }
+    q.tail(m.nj) = model::foldedJoints(robot);
     q[2] = 0.0;
     model::Data data(m);
     model::forwardKinematics(m, data, q);

@@ -38,6 +38,7 @@ endfunction()
 
 pronk_unit_test(test_model
   SOURCES unit/test_model_dynamics.cpp unit/test_model_kinematics.cpp unit/test_model_loading.cpp
+          unit/test_leg_geometry.cpp
   LIBS pronk_test_support)
 # Published quadruped URDFs, as their makers ship them: example-robot-data (PyPI, cmeel).
 find_path(PRONK_EXAMPLE_ROBOT_DATA robots/anymal_c_simple_description/urdf/anymal.urdf

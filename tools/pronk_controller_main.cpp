@@ -104,7 +104,7 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     std::unique_ptr<planning::PlannerThread> planner_thread;
     if (!(command_timeout >= 0.05 && command_timeout <= 10))
       throw InputError("--command-timeout", "must be 0.05..10 s");
-    ControllerOptions opt;
+    ControllerOptions opt = ControllerOptions::forRobot(robot);
     opt.rate = rate;
     opt.command_timeout = command_timeout;
     opt.default_gait = gaits_path.empty() ? "" : default_gait;

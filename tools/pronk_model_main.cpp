@@ -93,6 +93,15 @@ void printSummary(const Robot& robot) {
   std::printf("base         %s, %.3f kg\n", model.body_names[0].c_str(), model.inertia[0].mass);
   std::printf("nominal      base height %.3f m, CoM at (%.3f, %.3f, %.3f) m\n", cfg.nominal_base_height,
               data.p_WCoM.x(), data.p_WCoM.y(), data.p_WCoM.z());
+  const RobotGains& g = cfg.gains;
+  std::printf("gains        swing height %.3f m, stand-up %.2f s, contact %.1f N, friction %.2f\n", g.swing_height,
+              g.stand_up_time, g.contact_force, g.friction);
+  std::printf(
+      "             base kp (%.0f %.0f %.0f) kd (%.1f %.1f %.1f), orientation kp (%.0f %.0f %.0f) kd (%.1f %.1f "
+      "%.1f), swing kp %.0f kd %.1f\n",
+      g.base_kp.x(), g.base_kp.y(), g.base_kp.z(), g.base_kd.x(), g.base_kd.y(), g.base_kd.z(), g.orientation_kp.x(),
+      g.orientation_kp.y(), g.orientation_kp.z(), g.orientation_kd.x(), g.orientation_kd.y(), g.orientation_kd.z(),
+      g.swing_kp, g.swing_kd);
   std::printf("loading      %s\n", model.load_report.empty() ? "the URDF as it is" : "changed:");
   for (const std::string& line : model.load_report) std::printf("  %s\n", line.c_str());
   std::printf("\n%-4s %-8s %8s %16s %7s %7s   %-4s %-3s %-18s %4s\n", "leg", "joint", "q0", "limits [rad]", "rad/s",

@@ -60,3 +60,18 @@ imu: {bus: 4}
 gait_cycles:
   flying_trot: 0.35
   bound: 0.55
+
+# The m9 was tuned with the a30's gains, and its scenarios pass with them: kept here in place of
+# the scaled defaults (for its legs and 8.95 kg: swing height 0.059 m, stand-up 1.71 s,
+# stiffnesses ×1.36, contact at 9 N), which have not been through its HIL suite.
+gains:
+  swing_height: 0.08
+  stand_up_time: 2.0
+  contact_force: 30.0
+  base_kp: [100.0, 100.0, 150.0]
+  base_kd: [20.0, 20.0, 25.0]
+  orientation_kp: [150.0, 150.0, 80.0]
+  orientation_kd: [25.0, 25.0, 18.0]
+  swing_kp: 600.0
+  swing_kd: 50.0
+  friction: 0.6

@@ -12,6 +12,7 @@
 #include "core/common/error.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
+#include "core/model/leg_geometry.hpp"
 #include "core/model/urdf_loader.hpp"
 #include "firmware_if/mit_protocol.hpp"
 
@@ -146,7 +147,52 @@ void checkRoles(const ConfigReader& r, const Model& model, const std::vector<Leg
         fail(a, b, "left of");
 }
 
+// The config's gains over the scaled ones, each checked against a range no robot leaves.
+void readGains(const ConfigReader& r, const YAML::Node& node, RobotGains& g) {
+  r.onlyKeys(node, "gains",
+             {"swing_height", "stand_up_time", "contact_force", "base_kp", "base_kd", "orientation_kp",
+              "orientation_kd", "swing_kp", "swing_kd", "friction"});
+  auto number = [&](const char* key, double lo, double hi, double& out) {
+    out = r.optional(node, key, "gains", out,
+                     [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, lo, hi); });
+  };
+  auto vector = [&](const char* key, double hi, Eigen::Vector3d& out) {
+    out = r.optional(node, key, "gains", out, [&](const YAML::Node& v, const std::string& w) {
+      const Eigen::Vector3d x = r.vector3(v, w);
+      if (!(x.minCoeff() > 0.0 && x.maxCoeff() <= hi))
+        r.fail(w, "each must be in (0, " + std::to_string(static_cast<int>(hi)) + "]");
+      return x;
+    });
+  };
+  number("swing_height", 0.005, 0.5, g.swing_height);
+  number("stand_up_time", 0.2, 20.0, g.stand_up_time);
+  number("contact_force", 0.1, 1e4, g.contact_force);
+  vector("base_kp", 1e4, g.base_kp);
+  vector("base_kd", 1e3, g.base_kd);
+  vector("orientation_kp", 1e4, g.orientation_kp);
+  vector("orientation_kd", 1e3, g.orientation_kd);
+  number("swing_kp", 1.0, 1e5, g.swing_kp);
+  number("swing_kd", 0.1, 1e3, g.swing_kd);
+  number("friction", 0.05, 2.0, g.friction);
+}
+
 }  // namespace
+
+RobotGains scaledGains(double leg_length, double mass) {
+  const double s = leg_length / kReferenceLegLength;
+  const double rs = std::sqrt(s);
+  RobotGains g;
+  g.swing_height *= s;
+  g.stand_up_time *= rs;
+  g.contact_force *= mass / kReferenceMass;
+  g.base_kp /= s;
+  g.orientation_kp /= s;
+  g.swing_kp /= s;
+  g.base_kd /= rs;
+  g.orientation_kd /= rs;
+  g.swing_kd /= rs;
+  return g;
+}
 
 std::string roleList() {
   std::string s;
@@ -165,7 +211,8 @@ Robot loadRobot(const std::string& config_path) {
   const ConfigReader r(config_path);
   const YAML::Node root = r.load("robot config");
   r.onlyKeys(root, "",
-             {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu", "gait_cycles"});
+             {"name", "description", "urdf", "legs", "nominal_stance", "joint_limits", "motors", "imu", "gait_cycles",
+              "gains"});
 
   Robot robot;
   RobotConfig& cfg = robot.config;
@@ -304,6 +351,25 @@ Robot loadRobot(const std::string& config_path) {
     }
   }
 
+  // The stance and the height must agree: at the nominal configuration every sole is on level
+  // ground under the base. A sign slip in a knee angle (a knees-in leg given a knees-back angle)
+  // shows here, not as a robot that stands on three legs.
+  {
+    Data data(model);
+    forwardKinematics(model, data, robot.nominalConfiguration());
+    for (const Leg& leg : cfg.legs) {
+      const double sole = contactPoint(cfg, data.p_WF[leg.foot_frame]).z();
+      if (std::abs(sole) > kStanceSoleTolerance) {
+        std::ostringstream e;
+        e.precision(3);
+        e << leg.name << "'s sole is " << 100.0 * sole << " cm " << (sole > 0 ? "above" : "below")
+          << " the ground at base_height " << cfg.nominal_base_height
+          << " m: the stance's joint angles and base height disagree";
+        r.fail("nominal_stance", e.str());
+      }
+    }
+  }
+
   // Motor map.
   const std::vector<YAML::Node> mot = perJoint(r, r.require(root, "motors", ""), "motors", model);
   std::set<std::pair<int, int>> used;
@@ -365,6 +431,10 @@ Robot loadRobot(const std::string& config_path) {
       cfg.gait_cycles.emplace_back(name, r.inRange(kv.second, "gait_cycles." + name, 0.1, 10.0));
     }
   }
+  double leg_length = 0.0;
+  for (int leg = 0; leg < kLegs; ++leg) leg_length = std::max(leg_length, legFold(robot, leg).length);
+  cfg.gains = scaledGains(leg_length, model.total_mass);
+  if (const YAML::Node gains = root["gains"]) readGains(r, gains, cfg.gains);
   return robot;
 }
 

@@ -61,6 +61,29 @@ struct MotorMapEntry {
   double zero_offset = 0.0;
 };
 
+// Per-robot tuning: what differs between a 9 kg and a 30 kg robot. Every key of a config's
+// `gains:` is optional; a missing one is scaledGains' (config/robots/README.md gives the rule).
+struct RobotGains {
+  double swing_height = 0.08;   // m, of the feet's swing above their touch-down height
+  double stand_up_time = 2.0;   // s, lying to the nominal stance
+  double contact_force = 30.0;  // N of estimated normal force above which a foot is in contact
+  // The WBC's task gains: base position and orientation in the control frame (1/s², 1/s), swing
+  // feet (1/s², 1/s), and the friction coefficient of its force pyramid.
+  Eigen::Vector3d base_kp{100.0, 100.0, 150.0};
+  Eigen::Vector3d base_kd{20.0, 20.0, 25.0};
+  Eigen::Vector3d orientation_kp{150.0, 150.0, 80.0};
+  Eigen::Vector3d orientation_kd{25.0, 25.0, 18.0};
+  double swing_kp = 600.0;
+  double swing_kd = 50.0;
+  double friction = 0.6;
+};
+// The a30's tuning (RobotGains' defaults) scaled to a robot of this leg length (hip pitch joint
+// to foot centre, straight) and mass: lengths with the leg, stiffnesses (1/s²) as g/l, damping
+// (1/s) as √(g/l), times as √(l/g), forces with the weight. Gives the a30's for the a30.
+inline constexpr double kReferenceLegLength = 0.55;  // m, the a30's
+inline constexpr double kReferenceMass = 30.0;       // kg, the a30's
+RobotGains scaledGains(double leg_length, double mass);
+
 struct RobotConfig {
   std::string name;
   std::string config_path;
@@ -75,6 +98,7 @@ struct RobotConfig {
   // Gait cycles of this robot in place of the gait library's (name, s): a small robot's legs
   // need a faster cycle for the same speed. Applied by planning::loadGaits(path, config).
   std::vector<std::pair<std::string, double>> gait_cycles;
+  RobotGains gains;
 };
 
 // A foot frame is the centre of the foot's contact sphere; the point that touches level ground is
@@ -93,6 +117,9 @@ inline Eigen::Vector3d rollingCentreVelocity(const RobotConfig& config, const Ei
 inline double footCentreHeight(const RobotConfig& config) {
   return config.foot_radius;
 }
+
+// How far a sole of the nominal stance may be from level ground, m.
+inline constexpr double kStanceSoleTolerance = 0.01;
 
 struct Robot {
   RobotConfig config;

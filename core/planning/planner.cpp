@@ -113,6 +113,14 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot) {
   return model::centerOfMass(robot.model, data, q) - q.head<3>();
 }
 
+PlannerConfig PlannerConfig::forRobot(const model::Robot& robot) {
+  PlannerConfig c;
+  c.swing_height = robot.config.gains.swing_height;
+  return c;
+}
+
+Planner::Planner(const model::Robot& robot) : Planner(robot, PlannerConfig::forRobot(robot)) {}
+
 Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     : robot_(robot),
       config_(config),

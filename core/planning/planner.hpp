@@ -50,6 +50,8 @@ struct PlannerConfig {
   // Feet further than this (RMS, m) from the plane through them do not stand on one plane (a
   // step, some feet up and some down): the ground is then level at the stance feet's mean height.
   double terrain_max_residual = 0.015;
+  // These defaults with the robot config's `gains:` in place of theirs.
+  static PlannerConfig forRobot(const model::Robot& robot);
 };
 
 // The state and command one re-plan starts from (world frame W, z up).
@@ -126,7 +128,9 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot);
 
 class Planner {
  public:
-  Planner(const model::Robot& robot, const PlannerConfig& config = {});
+  // With the robot config's gains (PlannerConfig::forRobot).
+  explicit Planner(const model::Robot& robot);
+  Planner(const model::Robot& robot, const PlannerConfig& config);
   ~Planner();
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;

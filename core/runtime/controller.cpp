@@ -34,6 +34,21 @@ void requireWithin(const model::Robot& robot, int k, double kp, double kd, const
 
 }  // namespace
 
+ControllerOptions ControllerOptions::forRobot(const model::Robot& robot) {
+  const model::RobotGains& g = robot.config.gains;
+  ControllerOptions o;
+  o.stand_up_time = g.stand_up_time;
+  o.contact_force = g.contact_force;
+  o.wbc.base_kp = g.base_kp;
+  o.wbc.base_kd = g.base_kd;
+  o.wbc.orientation_kp = g.orientation_kp;
+  o.wbc.orientation_kd = g.orientation_kd;
+  o.wbc.swing_kp = g.swing_kp;
+  o.wbc.swing_kd = g.swing_kd;
+  o.wbc.friction = g.friction;
+  return o;
+}
+
 double Controller::standUpKp(const model::Robot& robot, const ControllerOptions& o) {
   if (o.stand_up_kp > 0) return o.stand_up_kp;
   double effort = 1e9;

@@ -71,6 +71,8 @@ struct ControllerOptions {
   SafetyLimits safety;
   wbc::WbcGains wbc;
   estimation::EstimatorNoise noise;
+  // These defaults with the robot config's `gains:` in place of theirs.
+  static ControllerOptions forRobot(const model::Robot& robot);
 };
 
 class Controller {

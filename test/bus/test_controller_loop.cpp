@@ -129,6 +129,29 @@ TEST(ControllerLoop, ARobotWhoseFootFramesAreNotTheSpheresCentresStandsAtItsHeig
   EXPECT_NEAR(a30.estimated_z, a30.true_z, 0.005);
 }
 
+// Hind knees that bend forward (knees in, as on ANYmal): the robot lies with every knee folded
+// its own way, level, and stands up without tipping (with the knees all folded toward their
+// lower limits its hind legs lay straight: 0.59 rad nose-down, and it never reached STAND).
+TEST(ControllerLoop, AKneesInRobotLiesLevelAndStandsUpWithoutTipping) {
+  test::A30Variant v;
+  v.knees_in = true;
+  const std::string path = test::writeA30Variant(v, "knees_in_stand");
+  StandingUp rig(path, 23814);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  double worst_tilt = 0.0;
+  for (int k = 1; k < 2500; ++k) {
+    rig.tick(k);
+    const Eigen::Vector3d z = rig.c.estimator().estimate().q_WB * Eigen::Vector3d::UnitZ();
+    worst_tilt = std::max(worst_tilt, std::acos(std::clamp(z.z(), -1.0, 1.0)));
+  }
+  EXPECT_EQ(rig.c.record().mode, Mode::kStand);
+  EXPECT_LT(worst_tilt, 0.05);
+  rig.emu.finish();
+  Eigen::VectorXd q(rig.robot.model.nq), u(rig.robot.model.nu);
+  rig.emu.emulator.world().getState(q, u);
+  EXPECT_NEAR(q[2], rig.robot.config.nominal_base_height, 0.01);
+}
+
 // Walking: a trot commanded after the stand-up. The ticks allocate nothing (the planner runs
 // between them, as pronk-controller runs it in lockstep, and is not counted), the robot moves
 // forward as asked, and every tick tracks a plan no older than two re-plan intervals.

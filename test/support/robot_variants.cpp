@@ -45,11 +45,23 @@ std::string writeA30Variant(const A30Variant& v, const std::string& tag) {
     if (v.raised_foot_frames) {
       const std::size_t joint = urdf.find("<joint name=\"" + foot + "_FIXED\"");
       const std::size_t origin = urdf.find("<origin xyz=\"0 0 -0.3\"", joint);
-      urdf.replace(origin, 22, "<origin xyz=\"0 0 " + std::to_string(-0.3 + kFootFrameRaise) + "\"");
+      urdf.replace(origin, std::string("<origin xyz=\"0 0 -0.3\"").size(),
+                   "<origin xyz=\"0 0 " + std::to_string(-0.3 + kFootFrameRaise) + "\"");
     }
     if (v.mesh_feet) {
       replaceAll(cfg, "foot: " + foot + "}",
                  "foot: " + foot + ", contact: {radius: 0.03, centre: [0, 0, " + centre + "]}}");
+    }
+  }
+  if (v.knees_in) {
+    for (const char* leg : {"LH", "RH"}) {
+      const std::size_t joint = urdf.find(std::string("<joint name=\"") + leg + "_KFE\"");
+      const std::string from = "<limit lower=\"-2.8\" upper=\"0\"";
+      urdf.replace(urdf.find(from, joint), from.size(), "<limit lower=\"0\" upper=\"2.8\"");
+      replaceAll(cfg, std::string(leg) + "_KFE: {position: [-2.7, -0.05]",
+                 std::string(leg) + "_KFE: {position: [0.05, 2.7]");
+      replaceAll(cfg, std::string("    ") + leg + ": [0.0, 0.6, -1.2]",
+                 std::string("    ") + leg + ": [0.0, -0.6, 1.2]");
     }
   }
   if (v.maker_leg_names) {

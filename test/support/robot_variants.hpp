@@ -14,6 +14,8 @@ struct A30Variant {
   bool mesh_feet = false;
   // Legs named FL, FR, HL, HR and listed in another order than their roles'.
   bool maker_leg_names = false;
+  // Hind knees bending forward (knees in, as on ANYmal): their limits and stance mirrored.
+  bool knees_in = false;
 };
 inline constexpr double kFootFrameRaise = 0.025;
 

@@ -4,6 +4,9 @@
 // writes, checked against closed forms.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +19,7 @@
 #include "core/planning/planner.hpp"
 #include "core/runtime/controller.hpp"
 #include "test/support/random_robot.hpp"
+#include "test/support/robot_variants.hpp"
 
 namespace pronk::runtime {
 namespace {
@@ -129,6 +133,26 @@ struct Rig {
   Controller controller;
   double now = 0.001;
 };
+
+// The robot config's gains reach the controller and the planner that pronk-controller builds.
+TEST(Controller, TheRobotConfigsGainsAreTheOptions) {
+  const std::string path = test::writeA30Variant({}, "options");
+  std::ofstream(path, std::ios::app)
+      << "gains: {swing_height: 0.07, stand_up_time: 1.5, contact_force: 25, base_kp: [90, 91, 140], "
+         "orientation_kd: [20, 21, 15], swing_kp: 500, swing_kd: 40, friction: 0.5}\n";
+  const model::Robot robot = model::loadRobot(path);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  const ControllerOptions o = ControllerOptions::forRobot(robot);
+  EXPECT_EQ(o.stand_up_time, 1.5);
+  EXPECT_EQ(o.contact_force, 25.0);
+  EXPECT_EQ(o.wbc.base_kp, Eigen::Vector3d(90, 91, 140));
+  EXPECT_EQ(o.wbc.base_kd, model::RobotGains{}.base_kd);
+  EXPECT_EQ(o.wbc.orientation_kd, Eigen::Vector3d(20, 21, 15));
+  EXPECT_EQ(o.wbc.swing_kp, 500.0);
+  EXPECT_EQ(o.wbc.swing_kd, 40.0);
+  EXPECT_EQ(o.wbc.friction, 0.5);
+  EXPECT_EQ(planning::PlannerConfig::forRobot(robot).swing_height, 0.07);
+}
 
 TEST(Controller, PassiveWritesZeroCommandsEveryPeriod) {
   Rig rig;

@@ -347,6 +347,9 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
   expectError("LF: [0.0, 0.6, -1.2]", "LF: [0.0, 0.6, 1.2]",
               {"nominal_stance.joint_positions.LF", "outside its joint limits"});
   expectError("base_height: 0.484", "base_height: -0.1", {"nominal_stance.base_height", "must be in"});
+  expectError("base_height: 0.484", "base_height: 0.5",
+              {"nominal_stance: LF's sole is 1.61 cm above the ground at base_height 0.5 m", "disagree"});
+  expectError("RH: [0.0, 0.6, -1.2]", "RH: [0.0, 0.3, -0.6]", {"nominal_stance: RH's sole is", "below the ground"});
   expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 1", {"motors.LF_HFE", "used by another joint"});
   expectError("LF_HFE: {bus: 0, id: 2", "LF_HFE: {bus: 0, id: 200", {"motors.LF_HFE.id", "1..127"});
   expectError("LF_HFE: {bus: 0, id: 2, model: pronk-d40, direction: 1",
@@ -359,6 +362,10 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
   expectError("imu: {bus: 4}", "imu: {bus: 4, rate: 5}", {"imu", "unknown key 'rate'"});
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: {trot: 0.01}", {"gait_cycles.trot", "0.1"});
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: [trot, 0.3]", {"gait_cycles", "must map"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {swing_hight: 0.1}", {"gains", "unknown key 'swing_hight'"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {swing_height: 2}", {"gains.swing_height", "must be in"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {base_kp: [100, -1, 150]}", {"gains.base_kp", "each must be in"});
+  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {base_kd: [1, 2]}", {"gains.base_kd"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
   // Roles: each leg has one, each role one leg, and a role is where its name says.
   expectError("{name: LF, role: front_left, ", "{name: LF, ", {"legs[0]", "missing key 'role'"});
@@ -462,6 +469,42 @@ TEST(RobotDescriptions, AMeshFootNeedsItsContactSphereInTheConfig) {
   expectInputError([&] { loadRobot(path); },
                    {path, "legs.LF", "foot link 'LF_FOOT' has no sphere collision", "contact: {radius, centre}"});
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+}
+
+// The a30's tuning scaled by leg length l and mass m: lengths ∝ l, stiffnesses ∝ g/l, damping
+// ∝ √(g/l), times ∝ √(l/g), forces ∝ m g.
+TEST(RobotGainsScaling, FollowsLengthAndMass) {
+  const RobotGains a = RobotGains{};
+  const RobotGains same = scaledGains(kReferenceLegLength, kReferenceMass);
+  EXPECT_DOUBLE_EQ(same.swing_height, a.swing_height);
+  EXPECT_EQ(same.base_kp, a.base_kp);
+  const RobotGains h = scaledGains(kReferenceLegLength / 4, kReferenceMass / 2);
+  EXPECT_DOUBLE_EQ(h.swing_height, a.swing_height / 4);
+  EXPECT_DOUBLE_EQ(h.stand_up_time, a.stand_up_time / 2);
+  EXPECT_DOUBLE_EQ(h.contact_force, a.contact_force / 2);
+  EXPECT_TRUE(h.base_kp.isApprox(4 * a.base_kp));
+  EXPECT_TRUE(h.orientation_kd.isApprox(2 * a.orientation_kd));
+  EXPECT_DOUBLE_EQ(h.swing_kp, 4 * a.swing_kp);
+  EXPECT_DOUBLE_EQ(h.swing_kd, 2 * a.swing_kd);
+  EXPECT_DOUBLE_EQ(h.friction, a.friction);
+}
+
+// A config without `gains:` gets the scaled ones (for the a30, its own tuning); keys given
+// replace theirs one by one.
+TEST(RobotGainsScaling, TheConfigsGainsOverTheScaledOnes) {
+  const Robot a30 = loadRobot(test::robotConfigPath("a30"));
+  EXPECT_NEAR(a30.config.gains.swing_height, RobotGains{}.swing_height, 1e-12);
+  EXPECT_TRUE(a30.config.gains.base_kp.isApprox(RobotGains{}.base_kp, 1e-12));
+  const Robot m9 = loadRobot(test::robotConfigPath("m9"));
+  EXPECT_EQ(m9.config.gains.swing_height, 0.08);
+  EXPECT_EQ(m9.config.gains.contact_force, 30.0);
+  // The a30 with one key given: that key, the scaled value of every other.
+  const std::string path = test::writeA30Variant({}, "gains");
+  { std::ofstream(path, std::ios::app) << "gains: {swing_kd: 44.0}\n"; }
+  const Robot edited = loadRobot(path);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  EXPECT_EQ(edited.config.gains.swing_kd, 44.0);
+  EXPECT_NEAR(edited.config.gains.swing_kp, RobotGains{}.swing_kp, 1e-9);
 }
 
 TEST(RobotConfigFiles, MissingFilesAreNamed) {
