@@ -168,6 +168,8 @@ pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
 pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
 pronk_process_test(operator_commands)
+# pronk-robot init on the a30 and on published URDFs as shipped; two stand-ups on what it wrote.
+pronk_process_test(pronk_robot ${PRONK_EXAMPLE_ROBOT_DATA})
 
 # Ten minutes of real time: the controller's resident size stays flat (label slow).
 add_test(NAME memory_flat COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}

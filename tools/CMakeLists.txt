@@ -31,3 +31,7 @@ pronk_target_warnings(pronk_gamepad)
 add_executable(pronkctl pronkctl_main.cpp)
 target_link_libraries(pronkctl PRIVATE pronk::runtime pronk_gamepad CLI11::CLI11)
 pronk_target_warnings(pronkctl)
+
+add_executable(pronk-robot pronk_robot_main.cpp)
+target_link_libraries(pronk-robot PRIVATE pronk::model pronk::firmware_if CLI11::CLI11)
+pronk_target_warnings(pronk-robot)

@@ -11,7 +11,8 @@
 namespace pronk::model {
 
 struct LegFold {
-  double straight_knee = 0.0;  // knee angle of the longest leg, within the URDF's limits
+  double straight_knee = 0.0;  // knee angle of the longest leg (within half a turn of nominal,
+                               // whatever the limits)
   int sign = -1;               // the knee folds from straight toward +1 (its upper limit) or −1
   double length = 0.0;         // m, hip pitch joint to foot centre, straight, in the plane the
                                // hip pitch turns in
@@ -27,6 +28,15 @@ LegFold legFold(const Robot& robot, int leg);
 inline constexpr double kMaxFold = 2.65;     // rad
 inline constexpr double kFoldMargin = 0.05;  // rad
 Eigen::VectorXd foldedJoints(const Robot& robot);
+
+// The hip pitch angle that puts the leg's foot centre under its hip pitch joint (base level, the
+// other joints at q_j): of the angles inside the joint's limits with the foot below the hip, the
+// one nearest q_j's; without one, the angle nearest to it.
+double hipPitchWithFootUnderHip(const Robot& robot, int leg, const Eigen::VectorXd& q_j);
+
+// |foot centre − hip pitch joint| in the plane the hip pitch joint turns in (the links' lateral
+// offsets along its axis are not reach), for the joint angles q_j.
+double planarReach(const Robot& robot, int leg, const Eigen::VectorXd& q_j);
 
 // The foot centre relative to the leg's hip pitch joint, base axes, for the joint angles q_j
 // (base level at the origin).

@@ -37,8 +37,8 @@ TEST(LegGeometry, AFoldedLegBendsTheWayItsStanceDoesWithTheFootUnderTheHip) {
       const Leg& l = r.robot.config.legs[leg];
       const int knee = l.joints.back();
       const LegFold fold = legFold(r.robot, leg);
-      // Every bundled leg is longest straight, at knee 0 (within the search's step).
-      EXPECT_NEAR(fold.straight_knee, 0.0, 0.01);
+      // Every bundled leg is longest straight, at knee 0.
+      EXPECT_NEAR(fold.straight_knee, 0.0, 1e-6);
       const double nominal = r.robot.config.nominal_joints[knee];
       EXPECT_EQ(fold.sign, nominal > 0 ? 1 : -1);
       EXPECT_GT((q[knee] - fold.straight_knee) * fold.sign, 2.5);
@@ -66,7 +66,7 @@ TEST(LegGeometry, TheA30sFoldIsThePlanarClosedForm) {
       const double l1 = -m.p_PJ[m.joint_body[l.joints[2]]].z();
       const double l2 = -m.frames[l.foot_frame].p_BF.z();
       const double k = q[l.joints[2]];
-      EXPECT_NEAR(std::abs(k), kMaxFold, 1e-12);
+      EXPECT_NEAR(std::abs(k), kMaxFold, 1e-6);
       EXPECT_NEAR(q[l.joints[1]], std::atan2(-l2 * std::sin(k), l1 + l2 * std::cos(k)), 1e-9);
     }
   }
