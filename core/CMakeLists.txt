@@ -1,4 +1,8 @@
-find_package(urdfdom REQUIRED)
+# Debian's urdfdom and its dependencies, never the copies that pip packages (Pinocchio's, a test
+# dependency, under cmeel.prefix) bring along: found here first, their configs are the ones used.
+find_package(console_bridge REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
+find_package(urdfdom_headers REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
+find_package(urdfdom REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
 find_package(yaml-cpp REQUIRED)
 
 # core/common: the input-error type, strict YAML reading, a JSON writer.

@@ -65,6 +65,11 @@ add_test(NAME pronk_model_cli COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR
                                       $<TARGET_FILE:pronk-model> ${PROJECT_SOURCE_DIR}/config/robots)
 set_tests_properties(pronk_model_cli PROPERTIES LABELS unit)
 
+# The model against Pinocchio (PyPI, test only) on the bundled and the published robots.
+add_test(NAME model_reference COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_model_reference.py
+                                      $<TARGET_FILE:pronk-model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(model_reference PROPERTIES LABELS unit)
+
 # firmware_if: codecs and bus budget.
 pronk_unit_test(test_firmware_if
   SOURCES unit/test_mit_protocol.cpp unit/test_imu_protocol.cpp unit/test_bus_budget.cpp

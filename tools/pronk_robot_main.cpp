@@ -118,7 +118,14 @@ struct Written {
   Inferred inferred;
 };
 
-Written infer(const std::string& urdf_path, const std::string& out_path, const std::string& name, Knees knees) {
+// Torque and speed for every joint in place of the URDF's (0: the URDF's).
+struct Ratings {
+  double effort = 0.0;
+  double velocity = 0.0;
+};
+
+Written infer(const std::string& urdf_path, const std::string& out_path, const std::string& name, Knees knees,
+              const Ratings& ratings) {
   Written w;
   Inferred& inf = w.inferred;
   Robot robot;
@@ -308,8 +315,10 @@ Written infer(const std::string& urdf_path, const std::string& out_path, const s
       const int j = l.joints[k];
       const std::string& jn = model.joint_names[j];
       const JointLimits& u = model.limits[j];
-      const double effort = std::isfinite(u.effort) && u.effort > 0 ? u.effort : 0.0;
-      const double velocity = std::isfinite(u.velocity) && u.velocity > 0 ? u.velocity : 0.0;
+      double effort = std::isfinite(u.effort) && u.effort > 0 ? u.effort : 0.0;
+      double velocity = std::isfinite(u.velocity) && u.velocity > 0 ? u.velocity : 0.0;
+      if (ratings.effort > 0) effort = effort > 0 ? std::min(effort, ratings.effort) : ratings.effort;
+      if (ratings.velocity > 0) velocity = velocity > 0 ? std::min(velocity, ratings.velocity) : ratings.velocity;
       const auto& a = chooseActuator(effort, velocity, jn, inf);
       const double e = std::min(effort > 0 ? effort : a.t.max, a.t.max);
       const double v = std::min(velocity > 0 ? velocity : a.v.max, a.v.max);
@@ -401,6 +410,13 @@ int main(int argc, char** argv) {
                    "which way knees point where the URDF's limits allow both: back (every knee), in (front "
                    "back, hind forward: ANYmal, Solo), out; limits (default): from the limits, else in")
       ->check(CLI::IsMember({"limits", "back", "in", "out"}));
+  Ratings ratings;
+  init->add_option("--effort", ratings.effort,
+                   "every joint's torque limit, N·m, in place of a larger one in the URDF (a placeholder such as "
+                   "Solo-12's 1000)")
+      ->check(CLI::PositiveNumber);
+  init->add_option("--velocity", ratings.velocity, "every joint's speed limit, rad/s, likewise")
+      ->check(CLI::PositiveNumber);
   init->add_flag("--force", force, "overwrite an existing config");
   PRONK_CLI_PARSE(app, argc, argv);
 
@@ -412,7 +428,7 @@ int main(int argc, char** argv) {
                         : knees_text == "out" ? Knees::kOut
                                               : Knees::kLimits;
     if (name.empty()) name = loadUrdfFile(urdf).name;
-    const Written w = infer(urdf, out, name, knees);
+    const Written w = infer(urdf, out, name, knees, ratings);
     std::ofstream(out) << w.text;
     // Loaded back as every tool loads it: the config is never one the controller would refuse.
     Robot robot;

@@ -110,6 +110,23 @@ cfg, out = written["hyq"]
 st = stance(cfg)
 check(st["lf"][2] < 0 < st["lh"][2], f"hyq: front knees back, hind forward, from its limits {st}")
 
+# The published robots of config/robots are what init writes today, with the options README
+# "Adding your robot" lists for each.
+committed = {
+    "anymal_b": ("anymal_b_simple_description/robots/anymal.urdf", []),
+    "go1": ("go1_description/urdf/go1.urdf", []),
+    "solo12": ("solo_description/robots/solo12.urdf", ["--effort", "2.7", "--velocity", "25"]),
+}
+for name, (path, options) in committed.items():
+    cfg = f"{tmp}/committed_{name}.yaml"
+    init(f"{erd}/robots/{path}", cfg, "--name", name, *options)
+
+    def body(f):
+        return [ln for ln in open(f).read().splitlines() if not ln.startswith(("# Written", "urdf:"))]
+
+    check(body(cfg) == body(f"{src}/config/robots/{name}.yaml"),
+          f"config/robots/{name}.yaml is not what pronk-robot init writes: regenerate it (README, Adding your robot)")
+
 # Faults: one clear error each, exit 2.
 p = run(f"{tools}/pronk-robot", "init", f"{tmp}/a30.urdf", "-o", a30)
 check(p.returncode == 2 and "exists; --force" in p.stderr, f"overwrite: {p.returncode} {p.stderr}")

@@ -80,7 +80,9 @@ def robot_facts(robot):
         cfg = yaml.safe_load(f)
     urdf = ET.parse(os.path.join(os.path.dirname(cfg_path), cfg["urdf"])).getroot()
     mass = sum(float(m.get("value")) for m in urdf.iter("mass"))
-    names = [j for leg in cfg["legs"] for j in leg["joints"]]
+    # Joints in the model's order: legs in role order (a config may list them in any).
+    roles = ["front_left", "front_right", "hind_left", "hind_right"]
+    names = [j for leg in sorted(cfg["legs"], key=lambda leg: roles.index(leg["role"])) for j in leg["joints"]]
     limits = [cfg["joint_limits"][n]["position"] for n in names]
     effort = [float(cfg["joint_limits"][n]["effort"]) for n in names]
     hard = {}
