@@ -3,6 +3,8 @@
 find_package(console_bridge REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
 find_package(urdfdom_headers REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
 find_package(urdfdom REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
+# Collision meshes (STL, COLLADA, OBJ) for their bounding boxes: Debian's assimp, likewise.
+find_package(assimp REQUIRED NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
 find_package(yaml-cpp REQUIRED)
 
 # core/common: the input-error type, strict YAML reading, a JSON writer.
@@ -17,6 +19,7 @@ add_library(pronk_model
   model/algorithms.cpp
   model/configuration.cpp
   model/leg_geometry.cpp
+  model/mesh_bounds.cpp
   model/model.cpp
   model/robot_config.cpp
   model/urdf_loader.cpp
@@ -24,7 +27,7 @@ add_library(pronk_model
 add_library(pronk::model ALIAS pronk_model)
 target_include_directories(pronk_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pronk_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES} tinyxml)
+target_link_libraries(pronk_model PUBLIC Eigen3::Eigen PRIVATE pronk::common pronk::firmware_if ${urdfdom_LIBRARIES} tinyxml assimp::assimp)
 pronk_target_warnings(pronk_model)
 
 # core/wbc: whole-body control by hierarchical optimization (QPs on eiquadprog).

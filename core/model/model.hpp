@@ -42,7 +42,9 @@ struct Frame {
   Eigen::Vector3d p_BF = Eigen::Vector3d::Zero();
 };
 
-// A primitive collision shape of the URDF, attached to a body. Meshes are not kept.
+// A primitive collision shape of the URDF, attached to a body. A mesh is kept as its bounding
+// box in its own frame (model/mesh_bounds.hpp), `mesh` naming the file; one that cannot be read
+// is left out (Model::load_report says which and why).
 struct Collision {
   enum class Shape { kSphere, kBox, kCylinder };
   std::string link;
@@ -52,6 +54,7 @@ struct Collision {
                                                    // cylinder along z (r, length, 0)
   Eigen::Matrix3d R_BG = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_BG = Eigen::Vector3d::Zero();
+  std::string mesh;  // the mesh file this box stands for; empty for the URDF's own primitives
 };
 
 struct JointLimits {

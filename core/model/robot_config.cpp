@@ -66,8 +66,10 @@ void addConfiguredContact(const ConfigReader& r, Model& model, const LegEntry& e
   const Eigen::Vector3d p_FG(r.finite(c[0], where + ".centre"), r.finite(c[1], where + ".centre"),
                              r.finite(c[2], where + ".centre"));
   const Frame& foot = model.frames[e.leg.foot_frame];
+  // The sphere stands for the foot: the URDF's spheres and mesh boxes on the link go (a box
+  // beside it would take the foot's load and leave the contact sphere's force short).
   const auto replaced = std::remove_if(model.collisions.begin(), model.collisions.end(), [&](const Collision& col) {
-    return col.link == foot.name && col.shape == Collision::Shape::kSphere;
+    return col.link == foot.name && (col.shape == Collision::Shape::kSphere || !col.mesh.empty());
   });
   const bool had_sphere = replaced != model.collisions.end();
   model.collisions.erase(replaced, model.collisions.end());
@@ -82,7 +84,7 @@ void addConfiguredContact(const ConfigReader& r, Model& model, const LegEntry& e
   std::ostringstream line;
   line << where << ": contact sphere of radius " << radius << " m at (" << p_FG.x() << ", " << p_FG.y() << ", "
        << p_FG.z() << ") in " << foot.name << ", from the config"
-       << (had_sphere ? ", in place of the URDF's sphere" : "");
+       << (had_sphere ? ", in place of the URDF's shapes there" : "");
   model.load_report.push_back(line.str());
 }
 

@@ -10,11 +10,13 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/common/error.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
+#include "core/model/mesh_bounds.hpp"
 
 namespace pronk::model {
 namespace {
@@ -204,11 +206,31 @@ class Builder {
           col.size << cy.radius, cy.length, 0.0;
           break;
         }
-        default:
+        case urdf::Geometry::MESH: {
+          const auto& mesh = static_cast<const urdf::Mesh&>(g);
+          const std::string path = resolveMeshPath(mesh.filename, source_);
+          std::string why = "not found";
+          const std::optional<MeshBox> box = path.empty() ? std::nullopt : meshBounds(path, why);
+          if (!box) {
+            mesh_left_out_ +=
+                (mesh_left_out_.empty() ? "" : "; ") + link.name + " (" + mesh.filename + ": " + why + ")";
+            ++model_.skipped_mesh_collisions;
+            continue;
+          }
+          // The box in the mesh's frame, the URDF's scale applied; a flat mesh gets a millimetre.
+          const Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+          const Vector3d lo = box->lo.cwiseProduct(scale), hi = box->hi.cwiseProduct(scale);
+          col.shape = Collision::Shape::kBox;
+          col.size = (hi - lo).cwiseAbs().cwiseMax(1e-3);
+          col.p_BG += col.R_BG * (0.5 * (lo + hi));
+          col.mesh = path;
           if (mesh_links_.find("'" + link.name + "'") == std::string::npos)
             mesh_links_ += (mesh_links_.empty() ? "'" : ", '") + link.name + "'";
-          ++model_.skipped_mesh_collisions;
-          continue;
+          ++meshes_boxed_;
+          break;
+        }
+        default:
+          fail("link '" + link.name + "' has a collision shape of unknown type");
       }
       if (!col.size.allFinite() || col.size.minCoeff() < 0.0 || col.size.maxCoeff() <= 0.0) {
         fail("link '" + link.name + "' has a collision shape with invalid size");
@@ -250,11 +272,14 @@ class Builder {
   // Joint order, mass properties, support sets; then checks that the result is a usable model.
   void finish(const std::vector<std::string>& joint_order) {
     addInertias();
-    if (!mesh_links_.empty())
-      model_.load_report.push_back(std::to_string(model_.skipped_mesh_collisions) +
-                                   " mesh collision shapes left out (the model and the emulator collide only spheres, "
-                                   "boxes and cylinders), on " +
+    if (meshes_boxed_ > 0)
+      model_.load_report.push_back(std::to_string(meshes_boxed_) +
+                                   " mesh collision shapes stand as their bounding boxes, in their own frames (the "
+                                   "model and the emulator collide primitives), on " +
                                    mesh_links_);
+    if (!mesh_left_out_.empty())
+      model_.load_report.push_back(std::to_string(model_.skipped_mesh_collisions) +
+                                   " mesh collision shapes left out, unreadable: " + mesh_left_out_);
     const int nb = static_cast<int>(model_.parent.size());
     model_.nj = nb - 1;
     model_.nq = 7 + model_.nj;
@@ -339,9 +364,11 @@ class Builder {
   };
   std::vector<BodyMass> mass_;
   std::vector<PendingInertial> inertials_;  // judged in addInertias
-  std::string mesh_links_;                  // links with mesh collisions, quoted, for the report
-  std::vector<std::string> joint_names_;    // per body
-  std::vector<JointLimits> limits_;         // per body
+  std::string mesh_links_;                  // links with boxed mesh collisions, quoted, for the report
+  std::string mesh_left_out_;               // meshes that could not be read, and why
+  int meshes_boxed_ = 0;
+  std::vector<std::string> joint_names_;  // per body
+  std::vector<JointLimits> limits_;       // per body
 };
 
 Model build(const urdf::ModelInterfaceSharedPtr& urdf, const std::string& parse_messages, std::string_view source,

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -24,6 +25,25 @@ void replaceAll(std::string& text, const std::string& from, const std::string& t
   std::size_t pos = text.find(from);
   if (pos == std::string::npos) throw std::runtime_error("variant: no '" + from + "' to replace");
   for (; pos != std::string::npos; pos = text.find(from, pos + to.size())) text.replace(pos, from.size(), to);
+}
+
+// An ASCII STL of the box [c − h, c + h], twelve triangles.
+std::string boxStl(const double c[3], const double h[3]) {
+  std::string out = "solid box\n";
+  auto corner = [&](int i) {
+    char b[96];
+    std::snprintf(b, sizeof b, "vertex %.9g %.9g %.9g\n", c[0] + ((i & 1) ? h[0] : -h[0]),
+                  c[1] + ((i & 2) ? h[1] : -h[1]), c[2] + ((i & 4) ? h[2] : -h[2]));
+    return std::string(b);
+  };
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& f : faces) {
+    const int tris[2][3] = {{f[0], f[1], f[2]}, {f[0], f[2], f[3]}};
+    for (const auto& t : tris) {
+      out += "facet normal 0 0 0\nouter loop\n" + corner(t[0]) + corner(t[1]) + corner(t[2]) + "endloop\nendfacet\n";
+    }
+  }
+  return out + "endsolid box\n";
 }
 
 }  // namespace
@@ -84,6 +104,18 @@ std::string writeA30Variant(const A30Variant& v, const std::string& tag) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("pronk_variant_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  if (v.mesh_base != A30Variant::MeshBase::kNo) {
+    // The file's box: centre c, half-sizes of 0.25 × 0.55 × 0.18 / 2 / 2 (x and y swapped for the
+    // URDF's turn); the origin puts the scaled, turned centre back at the base's origin.
+    const double c[3] = {0.005, -0.01, 0.015};
+    const double h[3] = {0.0625, 0.1375, 0.045};
+    if (v.mesh_base == A30Variant::MeshBase::kYes) std::ofstream(dir / "base.stl") << boxStl(c, h);
+    replaceAll(
+        urdf,
+        "<collision>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.55 0.25 0.18\"/>",
+        "<collision>\n      <origin xyz=\"-0.02 -0.01 -0.03\" rpy=\"0 0 1.5707963267948966\"/>\n      "
+        "<geometry><mesh filename=\"base.stl\" scale=\"2 2 2\"/>");
+  }
   std::ofstream(dir / "a30.urdf") << urdf;
   std::ofstream(dir / "robot.yaml") << cfg;
   return (dir / "robot.yaml").string();

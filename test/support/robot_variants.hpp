@@ -16,6 +16,9 @@ struct A30Variant {
   bool maker_leg_names = false;
   // Hind knees bending forward (knees in, as on ANYmal): their limits and stance mirrored.
   bool knees_in = false;
+  // The base's box collision as an STL mesh of the same solid: half its size, off-centre in the
+  // file, scaled 2 and turned 90° about z by the URDF (kMeshBaseMissing: a file that is not there).
+  enum class MeshBase { kNo, kYes, kMissing } mesh_base = MeshBase::kNo;
 };
 inline constexpr double kFootFrameRaise = 0.025;
 

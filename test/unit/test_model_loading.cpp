@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -243,7 +244,8 @@ TEST(UrdfLoading, EveryFaultyLinkIsNamed) {
 // Published quadruped URDFs load as their makers ship them (example-robot-data), with what was
 // changed reported: the model's mass is the file's (summed here from its <mass> elements, without
 // urdfdom) less exactly the links reported as massless; the ANYmal C's camera and hatch inertias
-// are repaired, named.
+// are repaired, named; every collision mesh (the Go2's, Solo's and HyQ's) is read and stands as
+// its bounding box, none left out.
 TEST(UrdfLoading, PublishedQuadrupedUrdfsLoadAsShipped) {
   struct Case {
     const char* path;
@@ -276,11 +278,16 @@ TEST(UrdfLoading, PublishedQuadrupedUrdfsLoadAsShipped) {
         dropped += std::stod(line.substr(line.find("': ") + 3));
       }
       repaired += line.find("repaired to the nearest physical") != std::string::npos;
-      if (line.find("mesh collision shapes left out") != std::string::npos) meshes = std::stoi(line);
+      if (line.find("mesh collision shapes stand as their bounding boxes") != std::string::npos)
+        meshes = std::stoi(line);
+      EXPECT_EQ(line.find("left out"), std::string::npos) << line;
     }
     EXPECT_EQ(massless, c.massless);
     EXPECT_EQ(repaired, c.repaired);
     EXPECT_EQ(meshes, c.meshes);
+    EXPECT_EQ(
+        std::count_if(m.collisions.begin(), m.collisions.end(), [](const Collision& k) { return !k.mesh.empty(); }),
+        c.meshes);
     EXPECT_NEAR(m.total_mass, file_mass - dropped, 1e-9 * file_mass);
   }
 }
@@ -456,6 +463,41 @@ TEST(RobotDescriptions, TheFootIsTheContactSpheresCentreAndLegsAreTheirRoles) {
       EXPECT_LT((d.h - d0.h).norm(), 1e-10);
     }
   }
+}
+
+// A collision mesh stands as its bounding box in its own frame: the a30's base box written as an
+// STL of half the size, off-centre in the file, scaled 2 and turned 90° by the URDF, is the same
+// solid (the box turned, its sides swapped); a mesh that is not there is left out, said so.
+TEST(RobotDescriptions, ACollisionMeshIsItsBoundingBox) {
+  const Robot a30 = loadRobot(test::robotConfigPath("a30"));
+  test::A30Variant v;
+  v.mesh_base = test::A30Variant::MeshBase::kYes;
+  const std::string path = test::writeA30Variant(v, "mesh_base");
+  const Robot r = loadRobot(path);
+  const Collision& box = r.model.collisions.front();
+  const Collision& original = a30.model.collisions.front();
+  ASSERT_EQ(box.body, 0);
+  ASSERT_EQ(original.body, 0);
+  EXPECT_EQ(box.shape, Collision::Shape::kBox);
+  EXPECT_EQ(box.mesh, std::filesystem::path(path).parent_path() / "base.stl");
+  // assimp reads vertices in single precision.
+  EXPECT_LT((box.size - Eigen::Vector3d(0.25, 0.55, 0.18)).norm(), 1e-6);
+  EXPECT_LT((box.p_BG - original.p_BG).norm(), 1e-6);
+  EXPECT_LT((box.R_BG - Eigen::Matrix3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))).norm(), 1e-12);
+  EXPECT_EQ(r.model.load_report.front().rfind("1 mesh collision shapes stand as their bounding boxes", 0), 0u)
+      << r.model.load_report.front();
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+
+  v.mesh_base = test::A30Variant::MeshBase::kMissing;
+  const std::string missing = test::writeA30Variant(v, "mesh_missing");
+  const Robot m = loadRobot(missing);
+  std::filesystem::remove_all(std::filesystem::path(missing).parent_path());
+  EXPECT_EQ(m.model.collisions.size(), a30.model.collisions.size() - 1);
+  EXPECT_EQ(m.model.skipped_mesh_collisions, 1);
+  EXPECT_NE(
+      m.model.load_report.front().find("1 mesh collision shapes left out, unreadable: base (base.stl: not found)"),
+      std::string::npos)
+      << m.model.load_report.front();
 }
 
 // A foot with no sphere is refused unless the config gives its contact sphere, and the message

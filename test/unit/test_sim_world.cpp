@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cstring>
+#include <filesystem>
 
 #include "core/model/algorithms.hpp"
 #include "core/model/robot_config.hpp"
 #include "sim/ode_world.hpp"
 #include "test/support/random_robot.hpp"
+#include "test/support/robot_variants.hpp"
 
 namespace pronk::sim {
 namespace {
@@ -133,6 +136,39 @@ TEST(OdeWorld, TorqueFreeFlightConservesEnergy) {
   const double e0 = world.kineticEnergy();
   for (int k = 0; k < 2000; ++k) world.step();
   EXPECT_NEAR(world.kineticEnergy(), e0, 0.002 * e0);
+}
+
+// The emulator collides a mesh as the loader's bounding box: the a30 with its base box given as an
+// STL mesh, dropped on its back, comes to rest as the a30 does; with the mesh missing (left out,
+// and said so) the base sinks to where its legs' shapes hold it, 3.5 cm lower.
+TEST(OdeWorld, AMeshCollidesAsItsBoundingBox) {
+  auto rest_height = [](const model::Robot& robot) {
+    std::vector<int> feet;
+    for (const auto& leg : robot.config.legs) feet.push_back(leg.foot_collision);
+    OdeWorld world(robot.model, flatWorld(), feet);
+    Eigen::VectorXd q = robot.nominalConfiguration();
+    q[2] = 0.4;
+    q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())).coeffs();
+    world.setState(q, Eigen::VectorXd::Zero(robot.model.nu));
+    world.setJointTorques(Eigen::VectorXd::Zero(robot.model.nj));
+    for (int k = 0; k < 1500; ++k) world.step();
+    Eigen::VectorXd qs, us;
+    world.getState(qs, us);
+    return qs[2];
+  };
+  const double a30 = rest_height(model::loadRobot(test::robotConfigPath("a30")));
+  test::A30Variant v;
+  v.mesh_base = test::A30Variant::MeshBase::kYes;
+  const std::string mesh = test::writeA30Variant(v, "ode_mesh");
+  const double with_mesh = rest_height(model::loadRobot(mesh));
+  v.mesh_base = test::A30Variant::MeshBase::kMissing;
+  const std::string missing = test::writeA30Variant(v, "ode_missing");
+  const double without = rest_height(model::loadRobot(missing));
+  std::filesystem::remove_all(std::filesystem::path(mesh).parent_path());
+  std::filesystem::remove_all(std::filesystem::path(missing).parent_path());
+  EXPECT_NEAR(a30, 0.09, 0.01) << "on its back: the base box's half height";
+  EXPECT_NEAR(with_mesh, a30, 0.002);
+  EXPECT_LT(without, a30 - 0.02);
 }
 
 // The same inputs give the same trajectory, bit for bit.
