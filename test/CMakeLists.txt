@@ -51,7 +51,9 @@ pronk_benchmark(bench_model SOURCES bench/bench_model.cpp LIBS pronk_test_suppor
 pronk_benchmark(bench_wbc SOURCES bench/bench_wbc.cpp LIBS pronk::wbc pronk_test_support)
 
 # The bundled URDFs pass urdfdom's own checker.
-find_program(CHECK_URDF check_urdf REQUIRED)
+# Debian's (liburdfdom-tools), not the copy under the pip prefix that Pinocchio's wheels bring,
+# whose libraries are not on the loader's path.
+find_program(CHECK_URDF check_urdf NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH REQUIRED)
 foreach(robot a30 m9)
   add_test(NAME check_urdf.${robot} COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/config/robots/${robot}.urdf)
   set_tests_properties(check_urdf.${robot} PROPERTIES LABELS unit)
