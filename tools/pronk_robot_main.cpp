@@ -382,13 +382,11 @@ Written infer(const std::string& urdf_path, const std::string& out_path, const s
   y << "  swing_kp: " << fmt(g.swing_kp) << "\n  swing_kd: " << fmt(g.swing_kd) << "\n  friction: " << fmt(g.friction)
     << "\n";
   w.text = y.str();
-  inf.said("legs found: " + [&] {
-    std::string s;
-    for (const Leg& l : cfg.legs)
-      s +=
-          (s.empty() ? "" : ", ") + l.name + " " + kRoleNames[static_cast<int>(l.role)] + " (foot " + l.foot_link + ")";
-    return s;
-  }());
+  std::string found_legs;
+  for (const Leg& l : cfg.legs)
+    found_legs += (found_legs.empty() ? "" : ", ") + l.name + " " + kRoleNames[static_cast<int>(l.role)] + " (foot " +
+                  l.foot_link + ")";
+  inf.said("legs found: " + found_legs);
   return w;
 }
 

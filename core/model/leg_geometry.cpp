@@ -100,13 +100,19 @@ double hipPitchWithFootUnderHip(const Robot& robot, int leg, const Eigen::Vector
     return footUnderHip(robot, leg, q);
   };
   double best = std::numeric_limits<double>::quiet_NaN();
+  // Without such a root inside the limits: the grid angle nearest to one, the foot below the hip.
+  double nearest = around, least = std::numeric_limits<double>::infinity();
   constexpr int kSteps = 360;
   double a0 = lo;
   Eigen::Vector3d f0 = offset(a0);
-  for (int i = 1; i <= kSteps; ++i) {
+  for (int i = 0; i <= kSteps; ++i) {
     const double a1 = lo + (hi - lo) * i / kSteps;
-    const Eigen::Vector3d f1 = offset(a1);
-    if ((f0.x() <= 0.0) != (f1.x() <= 0.0)) {
+    const Eigen::Vector3d f1 = i == 0 ? f0 : offset(a1);
+    if (f1.z() < 0.0 && std::abs(f1.x()) < least) {
+      least = std::abs(f1.x());
+      nearest = a1;
+    }
+    if (i > 0 && (f0.x() <= 0.0) != (f1.x() <= 0.0)) {
       double x0 = a0, x1 = a1, g0 = f0.x();
       for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (x0 + x1);
@@ -126,19 +132,7 @@ double hipPitchWithFootUnderHip(const Robot& robot, int leg, const Eigen::Vector
     a0 = a1;
     f0 = f1;
   }
-  // No such root inside the limits: as near to one as they allow.
-  if (std::isnan(best)) {
-    double least = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= kSteps; ++i) {
-      const double a = lo + (hi - lo) * i / kSteps;
-      const Eigen::Vector3d f = offset(a);
-      if (f.z() < 0.0 && std::abs(f.x()) < least) {
-        least = std::abs(f.x());
-        best = a;
-      }
-    }
-    if (std::isnan(best)) best = around;
-  }
+  if (std::isnan(best)) best = nearest;
   return best;
 }
 
