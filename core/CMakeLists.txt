@@ -54,7 +54,8 @@ add_library(pronk_planning
   planning/plan_telemetry.cpp
   planning/support_polygon.cpp
   planning/swing.cpp
-  planning/terrain.cpp)
+  planning/terrain.cpp
+  planning/turning.cpp)
 add_library(pronk::planning ALIAS pronk_planning)
 target_include_directories(pronk_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_planning PUBLIC pronk::model pronk::wbc pronk::lcm Eigen3::Eigen PRIVATE pronk::common eiquadprog::eiquadprog ${NLOPT_LIBRARIES} Threads::Threads)

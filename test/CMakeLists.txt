@@ -245,7 +245,7 @@ pronk_unit_test(test_wbc
 # core/planning
 pronk_unit_test(test_planning
   SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
-          unit/test_planner.cpp unit/test_terrain.cpp support/alloc_counter.cpp
+          unit/test_planner.cpp unit/test_terrain.cpp unit/test_turning.cpp support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support Ceres::ceres)
 pronk_unit_test(test_estimation
   SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
@@ -257,6 +257,9 @@ pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planni
 add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py
                                 $<TARGET_FILE:pronk-plan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plot_plan PROPERTIES LABELS unit)
+# The HIL metrics of smoothness against closed forms.
+add_test(NAME hil_metrics COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_hil_metrics.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(hil_metrics PROPERTIES LABELS unit)
 # tools/bench-compare on one build against itself (it runs bench_model briefly: label bench).
 add_test(NAME bench_compare COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench_compare.py
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

@@ -13,26 +13,12 @@
 
 #include "core/common/error.hpp"
 #include "core/planning/com_spline.hpp"
+#include "core/planning/turning.hpp"
 
 namespace pronk::planning {
 namespace {
 
 constexpr int kSeg = 18;  // coefficients per segment: 3 axes × 6
-
-// Quintic Hermite basis on s ∈ [0, 1] with zero end accelerations: value, and its first two
-// derivatives with respect to s, for the start value, start slope, end value, end slope.
-struct Hermite {
-  double h[4], dh[4], ddh[4];
-};
-Hermite hermite(double s) {
-  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
-  return {{1 - 10 * s3 + 15 * s4 - 6 * s5, s - 6 * s3 + 8 * s4 - 3 * s5, 10 * s3 - 15 * s4 + 6 * s5,
-           -4 * s3 + 7 * s4 - 3 * s5},
-          {-30 * s2 + 60 * s3 - 30 * s4, 1 - 18 * s2 + 32 * s3 - 15 * s4, 30 * s2 - 60 * s3 + 30 * s4,
-           -12 * s2 + 28 * s3 - 15 * s4},
-          {-60 * s + 180 * s2 - 120 * s3, -36 * s + 96 * s2 - 60 * s3, 60 * s - 180 * s2 + 120 * s3,
-           -24 * s + 84 * s2 - 60 * s3}};
-}
 
 ComState ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& g, double t) {
   return {p + v * t + 0.5 * g * t * t, v + g * t, g};
@@ -99,6 +85,7 @@ void setSegments(std::span<const ContactPhase> schedule, std::span<const std::ar
       ComSegmentSpec s = ph;
       s.duration = ph.duration / pieces;
       s.flight_before = k == 0 ? ph.flight_before : 0.0;
+      s.same_support = k > 0;
       problem.segments.push_back(std::move(s));
     }
   }
@@ -122,29 +109,6 @@ ComState ComPlan::at(double t) const {
   return segmentState(segments.back(), segments.back().duration);
 }
 
-double entryTime(const ComPlan& plan, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& w, double t_guess) {
-  const double t_max = plan.duration();
-  double t = std::clamp(t_guess, 0.0, t_max);
-  auto f = [&](double x) {
-    const Eigen::Vector3d e = plan.at(x).p - p_meas;
-    return e.dot(w.cwiseProduct(e));
-  };
-  for (int it = 0; it < 20; ++it) {
-    const ComState s = plan.at(t);
-    const Eigen::Vector3d e = s.p - p_meas;
-    const double d1 = 2 * s.v.dot(w.cwiseProduct(e));
-    const double d2 = 2 * (s.a.dot(w.cwiseProduct(e)) + s.v.dot(w.cwiseProduct(s.v)));
-    // Newton where the model is convex, else a gradient step; never further than 50 ms at once.
-    double step = d2 > 1e-9 ? -d1 / d2 : -0.01 * (d1 > 0 ? 1 : -1);
-    step = std::clamp(step, -0.05, 0.05);
-    double next = std::clamp(t + step, 0.0, t_max);
-    while (f(next) > f(t) && std::abs(next - t) > 1e-9) next = 0.5 * (t + next);
-    if (std::abs(next - t) < 1e-9) break;
-    t = next;
-  }
-  return t;
-}
-
 ComSolverKind comSolverKind(const std::string& name) {
   if (name == "sqp") return ComSolverKind::kSqpEiquadprog;
   if (name == "slsqp") return ComSolverKind::kSlsqpNlopt;
@@ -152,13 +116,8 @@ ComSolverKind comSolverKind(const std::string& name) {
 }
 
 Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) {
-  const double tau = std::max(pr.horizon(), 1e-3);
-  const double s = std::clamp(t / tau, 0.0, 1.0);
-  const Eigen::Vector2d x0 = pr.path_start, v0 = pr.v_ref;
-  const Eigen::Vector2d x1 = x0 + Eigen::Rotation2Dd(tau * pr.yaw_rate) * (tau * pr.v_ref);
-  const Eigen::Vector2d v1 = Eigen::Rotation2Dd(tau * pr.yaw_rate) * pr.v_ref;
-  const Hermite h = hermite(s);
-  const Eigen::Vector2d xy = h.h[0] * x0 + h.h[1] * tau * v0 + h.h[2] * x1 + h.h[3] * tau * v1;
+  const double s = std::clamp(t, 0.0, pr.horizon());
+  const Eigen::Vector2d xy = pr.path_start + arcDisplacement(pr.v_ref, pr.yaw_rate, s);
   return {xy.x(), xy.y(), pr.ground_height + pr.height};
 }
 
@@ -311,8 +270,10 @@ struct ComMotionOptimizer::Impl {
       for (int k = 0; k + 1 < n_seg; ++k) {
         const double tf = pr.segments[k + 1].flight_before;
         if (tf <= 0) {
-          for (int d = 0; d < (o.acceleration_continuity ? 3 : 2); ++d)
-            rows.emplace_back(row(k, 1, d, ax) - row(k + 1, 0, d, ax), 0.0);
+          const bool acc =
+              o.acceleration_continuity == AccelerationContinuity::kEverywhere ||
+              (o.acceleration_continuity == AccelerationContinuity::kWithinSupport && pr.segments[k + 1].same_support);
+          for (int d = 0; d < (acc ? 3 : 2); ++d) rows.emplace_back(row(k, 1, d, ax) - row(k + 1, 0, d, ax), 0.0);
         } else {  // ballistic flight between lift-off (end of k) and touch-down (start of k+1)
           rows.emplace_back(row(k, 1, 2, ax), g[ax]);
           rows.emplace_back(row(k + 1, 0, 2, ax), g[ax]);

@@ -25,7 +25,16 @@ struct ComSegmentSpec {
   double duration = 0.1;
   double flight_before = 0.0;
   SupportPolygon polygon;
+  bool same_support = false;  // a further piece of the previous segment's stance interval
 };
+
+// Where the CoM's acceleration is continuous, besides the position and velocity everywhere.
+// Within one support polygon nothing asks the ZMP to move at once, and a jump in the acceleration
+// there is a jump in the WBC's base feed-forward and in the contact forces; where the support
+// changes the ZMP has to move to the new polygon, which needs the jump. kWithinSupport is not the
+// default: on the 10 cm step down the a30 fell in one run of two with it (its joint limits) and
+// never in three without (docs/method.md §3).
+enum class AccelerationContinuity { kNone, kWithinSupport, kEverywhere };
 
 struct ComWeights {
   double acceleration = 1.0;
@@ -40,7 +49,7 @@ struct ComWeights {
 struct ComOptions {
   int samples_per_segment = 5;
   int soft_samples = 3;  // the first samples of the horizon whose ZMP rows have a slack
-  bool acceleration_continuity = false;
+  AccelerationContinuity acceleration_continuity = AccelerationContinuity::kNone;
   int max_iterations = 10;      // SQP iterations (SLSQP: 50× as many evaluations)
   double tolerance = 1e-7;      // on the step (SLSQP: on the variables), m
   double zmp_tolerance = 1e-4;  // SQP: stop when the linearized ZMP rows are this close, m of ZMP
@@ -53,8 +62,9 @@ struct ComProblem {
   Eigen::Vector3d v0 = Eigen::Vector3d::Zero();
   bool use_initial_acceleration = false;
   Eigen::Vector3d a0 = Eigen::Vector3d::Zero();
-  // Path regularizer π: from path_start at `height` above the ground, with velocity v_ref (world,
-  // horizontal), to path_start + R(τ ω) τ v_ref with the velocity turned by τ ω. The planner
+  // Path regularizer π: from path_start at `height` above the ground, the path of the command
+  // over the horizon τ: v_ref (world, horizontal) turning at yaw_rate, π(t) = path_start +
+  // ∫₀ᵗ R(ω s) v_ref ds (arcDisplacement), held at its end after τ. The planner
   // starts it at the CoM (planner.cpp says why).
   Eigen::Vector2d path_start = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
@@ -102,10 +112,6 @@ struct ComPlan {
   // (ending in flight) or at constant velocity.
   ComState at(double t) const;
 };
-
-// Plan switching (notes 2.1.3.3): t* = argmin ‖p(t) − p_meas‖²_W by Newton steps from t_guess
-// (the time the plan was solved for), kept within [0, duration].
-double entryTime(const ComPlan& plan, const Eigen::Vector3d& p_meas, const Eigen::Vector3d& w, double t_guess);
 
 enum class ComSolverKind { kSqpEiquadprog, kSlsqpNlopt };
 ComSolverKind comSolverKind(const std::string& name);  // "sqp" | "slsqp"; throws InputError

@@ -1,8 +1,9 @@
 // Foothold optimization (docs/method.md §4): one QP per re-plan over the next foothold (x, y) of every
 // leg. Cost: weighted squared distances to the default foothold (the hip projected on the
-// ground at touch-down, moved by the gait's stance offset), to the foothold the reference
+// ground at touch-down, moved by the gait's stance offset), to the foothold the hip's reference
 // velocity implies, to the previous solution, and to the inverted-pendulum stabilizer
-// p_default + k (v_hip − v_ref) √(h/g). Constraint: each foothold inside the leg's reachability
+// p_default + k (v_hip − v_ref) √(h/g), with v_hip and v_ref the hip's own (a turn moves every
+// hip differently). Constraint: each foothold inside the leg's reachability
 // polygon, n_p vertices on a circle of radius √(l_max² − h²) around the projected hip.
 #pragma once
 
@@ -30,15 +31,17 @@ struct FootholdLeg {
   Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();  // hip projected on the ground at touch-down
   // The default foothold from hip_xy (a bound's feet land inward); the reach stays about the hip.
   Eigen::Vector2d stance_offset = Eigen::Vector2d::Zero();
-  Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();  // of the hip, ground plane
-  double hip_height = 0.45;                                // above the ground
-  double stance_duration = 0.3;                            // s
-  std::optional<Eigen::Vector2d> previous;                 // the last plan's foothold, if any
+  // The hip's commanded velocity at touch-down (the CoM's, and the turn's ω × r), and its
+  // measured velocity turned with the heading to then: both ground plane.
+  Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();
+  double hip_height = 0.45;                 // above the ground
+  double stance_duration = 0.3;             // s
+  std::optional<Eigen::Vector2d> previous;  // the last plan's foothold, if any
 };
 
 struct FootholdProblem {
   std::array<FootholdLeg, model::kLegs> legs;
-  Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   double pendulum_gain = 1.0;    // k
   double max_leg_length = 0.58;  // l_max
   double gravity = 9.81;

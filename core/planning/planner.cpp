@@ -9,6 +9,7 @@
 #include "core/common/error.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/model/data.hpp"
+#include "core/planning/turning.hpp"
 
 namespace pronk::planning {
 namespace {
@@ -63,8 +64,10 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
   PlannerInput in;
   in.gait = &gait;
   in.p_com = model::centerOfMass(robot.model, data, q);
-  for (int leg = 0; leg < kLegs; ++leg)
-    in.feet[leg] = model::contactPoint(robot.config, data.p_WF[robot.config.legs[leg].foot_frame]);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const model::Leg& l = robot.config.legs[leg];
+    in.feet[leg] = model::contactPoint(robot.config, data.p_WF[l.foot_frame]);
+  }
   in.ground_feet = in.feet;
   return in;
 }
@@ -264,14 +267,17 @@ FootholdProblem Planner::footholdProblem() const {
 
 // The CoM predicted at the commanded velocity, and a hip on it, for the hips at touch-down.
 Eigen::Vector2d Planner::MotionCommand::comAt(double t) const {
-  Eigen::Vector2d c = p_com;
-  const int n = 10;
-  for (int i = 0; i < n; ++i) c += Eigen::Rotation2Dd(yaw0 + yaw_rate * (i + 0.5) * t / n) * v_ref * (t / n);
-  return c;
+  return p_com + Eigen::Rotation2Dd(yaw0) * arcDisplacement(v_ref, yaw_rate, t);
 }
 
 Eigen::Vector2d Planner::hipAt(const MotionCommand& c, int leg, double t) const {
   return c.comAt(t) + Eigen::Rotation2Dd(c.yaw0 + c.yaw_rate * t) * p_CN_[leg];
+}
+
+// d/dt hipAt: R(ψ₀ + ωt) (v_ref + ω × p_CN).
+Eigen::Vector2d Planner::hipVelocityAt(const MotionCommand& c, int leg, double t) const {
+  const Eigen::Vector2d& p = p_CN_[leg];
+  return Eigen::Rotation2Dd(c.yaw0 + c.yaw_rate * t) * (c.v_ref + c.yaw_rate * Eigen::Vector2d(-p.y(), p.x()));
 }
 
 // Per leg: lift-off and touch-down in the horizon, and the next footholds from the QP.
@@ -303,13 +309,18 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
     const Gait& lands_in = in.next != nullptr && lt.touch[leg] >= h.cycle_end - 1e-9 ? *in.next : gait;
     fl.stance_offset = Eigen::Rotation2Dd(in.yaw + c.yaw_rate * lt.touch[leg]) *
                        Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CN_[leg].x(), 0.0);
-    fl.hip_velocity = in.v_com.head<2>();
+    // The hip's own velocities: the CoM's and the turn's ω × r about it, commanded at touch-down,
+    // and measured, turned with the commanded heading to then (the error stays the same in the
+    // heading frame). The measured hip moves with the CoM's velocity and the commanded turn: the
+    // pendulum term answers the CoM's velocity error, not a yaw rate's wobble.
+    fl.v_ref = hipVelocityAt(c, leg, lt.touch[leg]);
+    fl.hip_velocity =
+        fl.v_ref + Eigen::Rotation2Dd(c.yaw_rate * lt.touch[leg]) * (in.v_com.head<2>() - out.v_ref_world);
     fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     if (previous != nullptr && previous->valid && previous->legs[leg].swings &&
         std::abs(previous->t0 + previous->legs[leg].swing.t_touch - (in.time + lt.touch[leg])) < 0.05)
       fl.previous = previous->legs[leg].foothold.head<2>();
   }
-  fp.v_ref = out.v_ref_world;
   for (int leg = 0; leg < kLegs; ++leg)
     if (!out.legs[leg].swings) fp.legs[leg].hip_xy = in.feet[leg].head<2>();
   footholds_.solve(fp);

@@ -178,6 +178,7 @@ class Planner {
   void jointTargetStage(const PlannerInput& in, Plan& out);
   FootholdProblem footholdProblem() const;
   Eigen::Vector2d hipAt(const MotionCommand& c, int leg, double t) const;
+  Eigen::Vector2d hipVelocityAt(const MotionCommand& c, int leg, double t) const;
 
   const model::Robot& robot_;
   PlannerConfig config_;

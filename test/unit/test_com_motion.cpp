@@ -229,7 +229,41 @@ TEST(ComMotion, AWarmStartFromThePlanInForceConvergesToTheSamePlan) {
   for (double t = 0; t < cold.duration(); t += 0.01) EXPECT_LT((cold.at(t).p - warm.at(t).p).norm(), 1e-4);
 }
 
-TEST(ComMotion, TheRegularizerStartsAtTheFootprintAndEndsWhereTheCommandLeads) {
+// With kWithinSupport the acceleration is continuous within one stance interval (the pieces
+// setSegments cuts it into); where the support changes it may jump. Without the rows the pieces'
+// junctions jump too, which is what the WBC's feed-forward and contact forces follow.
+TEST(ComMotion, AccelerationIsContinuousWithinASupportAndMayJumpWhereItChanges) {
+  for (const char* name : {"trot", "walking_trot", "static_walk"}) {
+    Case c = makeCase(name, 0.4, 2.0);
+    ComOptions none;
+    none.acceleration_continuity = AccelerationContinuity::kNone;
+    const ComPlan free = solve(c.problem, ComSolverKind::kSqpEiquadprog, nullptr, none);
+    ComOptions within_support;
+    within_support.acceleration_continuity = AccelerationContinuity::kWithinSupport;
+    const ComPlan plan = solve(c.problem, ComSolverKind::kSqpEiquadprog, nullptr, within_support);
+    int within = 0;
+    double free_jump = 0.0, change_jump = 0.0;
+    for (std::size_t k = 0; k + 1 < plan.segments.size(); ++k) {
+      const ComPlanSegment &a = plan.segments[k], &b = plan.segments[k + 1];
+      const Eigen::Vector3d jump = b.alpha * etaDdot(0.0) - a.alpha * etaDdot(a.duration);
+      const ComPlanSegment &fa = free.segments[k], &fb = free.segments[k + 1];
+      const double fj = (fb.alpha * etaDdot(0.0) - fa.alpha * etaDdot(fa.duration)).norm();
+      if (c.problem.segments[k + 1].same_support) {
+        ++within;
+        EXPECT_LT(jump.norm(), 1e-6) << name << " junction " << k;
+        free_jump = std::max(free_jump, fj);
+      } else {
+        change_jump = std::max(change_jump, jump.norm());
+      }
+    }
+    EXPECT_GT(within, 0) << name;
+    EXPECT_GT(free_jump, 0.01) << name << ": without the rows the pieces' junctions jump (m/s²)";
+    EXPECT_GT(change_jump, 0.05) << name << ": where the support changes the ZMP moves, and p̈ with it";
+    EXPECT_GT(worstZmpMargin(c.problem, plan, 0.05), -0.005) << name;
+  }
+}
+
+TEST(ComMotion, TheRegularizerIsThePathOfTheCommandFromItsStart) {
   ComProblem p;
   ComSegmentSpec s;
   s.duration = 0.5;
@@ -243,34 +277,25 @@ TEST(ComMotion, TheRegularizerStartsAtTheFootprintAndEndsWhereTheCommandLeads) {
   const Eigen::Vector3d start = ComMotionOptimizer::regularizer(p, 0.0);
   EXPECT_LT((start.head<2>() - p.path_start).norm(), 1e-12);
   EXPECT_NEAR(start.z(), 0.45, 1e-12);
-  EXPECT_LT(((ComMotionOptimizer::regularizer(p, h) - start).head<2>() / h - p.v_ref).norm(), 1e-5);
-  const Eigen::Rotation2Dd R(tau * p.yaw_rate);
-  const Eigen::Vector3d end = ComMotionOptimizer::regularizer(p, tau);
-  EXPECT_LT((end.head<2>() - (p.path_start + R * (tau * p.v_ref))).norm(), 1e-12);
-  const Eigen::Vector3d before = ComMotionOptimizer::regularizer(p, tau - h);
-  EXPECT_LT(((end - before).head<2>() / h - R * p.v_ref).norm(), 1e-5);
-}
-
-TEST(ComMotion, EntryTimeFindsTheClosestPointFromTheSolveTime) {
-  Case c = makeCase("trot", 0.5);
-  const ComPlan plan = solve(c.problem, ComSolverKind::kSqpEiquadprog);
-  const Eigen::Vector3d w(1, 1, 0.1);
-  for (double t_true : {0.05, 0.13, 0.31}) {
-    const Eigen::Vector3d meas = plan.at(t_true).p + Eigen::Vector3d(0, 0.002, 0.001);
-    const double t = entryTime(plan, meas, w, t_true - 0.03);
-    // Brute force over a fine grid near the guess, as the reference.
-    double best_t = 0, best = 1e9;
-    for (double x = t_true - 0.06; x < t_true + 0.06; x += 1e-5) {
-      const Eigen::Vector3d e = plan.at(x).p - meas;
-      const double f = e.dot(w.cwiseProduct(e));
-      if (f < best) best = f, best_t = x;
+  // Everywhere on it the velocity is the command turned by ω t, and its position the integral of
+  // that (the trapezoid rule on 20 000 steps, independent of the closed form).
+  Eigen::Vector2d x = p.path_start;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double t0 = tau * i / n, t1 = tau * (i + 1) / n;
+    x += 0.5 * (t1 - t0) *
+         (Eigen::Rotation2Dd(p.yaw_rate * t0) * p.v_ref + Eigen::Rotation2Dd(p.yaw_rate * t1) * p.v_ref);
+    if ((i + 1) % 5000 == 0) {
+      const Eigen::Vector3d r = ComMotionOptimizer::regularizer(p, t1);
+      EXPECT_LT((r.head<2>() - x).norm(), 1e-9) << t1;
+      const Eigen::Vector2d v = (r - ComMotionOptimizer::regularizer(p, t1 - h)).head<2>() / h;
+      EXPECT_LT((v - Eigen::Rotation2Dd(p.yaw_rate * t1) * p.v_ref).norm(), 1e-5) << t1;
     }
-    EXPECT_NEAR(t, best_t, 2e-4) << t_true;
   }
+  // After the horizon it stays at its end.
+  EXPECT_LT((ComMotionOptimizer::regularizer(p, 1.5) - ComMotionOptimizer::regularizer(p, tau)).norm(), 1e-15);
 }
 
-// A stance interval of a few ms is no segment of its own: the first joins the next, any other the
-// one before, with that one's polygon; never across a flight. The total time is kept.
 TEST(ComMotion, IntervalsOfAFewMillisecondsJoinANeighbour) {
   const std::array<Eigen::Vector2d, kLegs> f{Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.3, -0.2),
                                              Eigen::Vector2d(-0.3, 0.2), Eigen::Vector2d(-0.3, -0.2)};

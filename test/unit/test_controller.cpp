@@ -252,14 +252,10 @@ TEST(Controller, AWalkSubmitsEveryReplanIntervalAndTracksThePlansCom) {
   const planning::Plan& p = rig.plans.plan;
   const TickRecord& rec = rig.controller.record();
   const double t = rec.time - p.t0;
+  // The base reference puts the CoM on the plan, read at the time the plan was made for.
   const Eigen::Vector3d p_BC = planning::nominalComOffset(rig.robot);
   const Eigen::Vector3d p_ref(rec.p_ref[0], rec.p_ref[1], rec.p_ref[2]);
-  double best = 1e9;
-  for (double shift = -0.002; shift <= 0.002 + 1e-12; shift += 0.0005) {
-    const Eigen::Vector3d want = p.com.at(t + shift).p - p.baseOrientation(t) * p_BC;
-    best = std::min(best, (p_ref - want).norm());
-  }
-  EXPECT_LT(best, 1e-3);
+  EXPECT_LT((p_ref - (p.com.at(t).p - p.baseOrientation(t) * p_BC)).norm(), 1e-12);
   EXPECT_EQ(rec.gait, trot);
   EXPECT_GE(rec.plan_age, 0.0);
   EXPECT_LE(rec.plan_age, 0.05 + 1e-9);

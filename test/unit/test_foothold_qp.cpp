@@ -22,8 +22,10 @@ FootholdProblem standing() {
 // Within reach the optimum is the weighted mean of the references (a closed form).
 TEST(FootholdQp, InReachItIsTheWeightedMeanOfTheReferences) {
   FootholdProblem p = standing();
-  p.v_ref = {0.4, 0.1};
-  for (auto& l : p.legs) l.hip_velocity = {0.5, 0.0};
+  for (auto& l : p.legs) {
+    l.v_ref = {0.4, 0.1};
+    l.hip_velocity = {0.5, 0.0};
+  }
   p.legs[2].previous = Eigen::Vector2d(-0.30, 0.29);
   const FootholdWeights w;
   FootholdOptimizer opt(8, w);
@@ -48,8 +50,10 @@ TEST(FootholdQp, InReachItIsTheWeightedMeanOfTheReferences) {
 // A stance offset moves every reference by itself and leaves the reach polygon about the hip.
 TEST(FootholdQp, AStanceOffsetMovesTheReferencesNotTheReach) {
   FootholdProblem p = standing();
-  p.v_ref = {0.3, 0.0};
-  for (auto& l : p.legs) l.hip_velocity = {0.4, 0.05};
+  for (auto& l : p.legs) {
+    l.v_ref = {0.3, 0.0};
+    l.hip_velocity = {0.4, 0.05};
+  }
   FootholdProblem moved = p;
   for (int leg = 0; leg < 4; ++leg) moved.legs[leg].stance_offset = {leg < 2 ? -0.09 : 0.08, 0.0};
   FootholdOptimizer opt;
@@ -84,8 +88,11 @@ TEST(FootholdQp, BeyondReachGivesTheNearestReachableFoothold) {
   int projected = 0;
   for (int trial = 0; trial < 20; ++trial) {
     FootholdProblem p = standing();
-    p.v_ref = {4.0 * u(rng), 4.0 * u(rng)};  // m/s, and the hips even faster: no leg reaches
-    for (auto& l : p.legs) l.hip_velocity = 2.0 * p.v_ref + 0.1 * Eigen::Vector2d(u(rng), u(rng));
+    const Eigen::Vector2d v_ref(4.0 * u(rng), 4.0 * u(rng));  // m/s, and the hips even faster: no leg reaches
+    for (auto& l : p.legs) {
+      l.v_ref = v_ref;
+      l.hip_velocity = 2.0 * v_ref + 0.1 * Eigen::Vector2d(u(rng), u(rng));
+    }
     ASSERT_TRUE(opt.solve(p));
     for (int leg = 0; leg < 4; ++leg) {
       const Eigen::Vector2d x = opt.footholds()[leg];

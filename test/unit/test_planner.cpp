@@ -279,6 +279,43 @@ TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
   EXPECT_EQ(swings, 4);
 }
 
+// Turning while walking: every swing's foothold is the weighted mean of its references, computed
+// here independently on the exact arc (hips by quadrature of the turning velocity, each hip's
+// commanded velocity R(ωt)(v + ω × p_CN)). The robot turns as asked, so the pendulum term is the
+// default foothold.
+TEST(Planner, TurningFootholdsFollowTheHipsOnTheExactArc) {
+  Planner planner(robot());
+  const Gait& trot = gait("trot");
+  PlannerInput in = standingInput(robot(), trot);
+  const Eigen::Vector2d v(0.4, 0.05);
+  const double w = 1.0;
+  in.v_ref = v;
+  in.yaw_rate = w;
+  in.v_com = Eigen::Vector3d(v.x(), v.y(), 0.0);
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  const FootholdWeights& fw = planner.config().foothold_weights;
+  int checked = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!plan.legs[leg].swings) continue;
+    const double t = plan.legs[leg].swing.t_touch;
+    Eigen::Vector2d com = in.p_com.head<2>();
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) com += Eigen::Rotation2Dd(w * (i + 0.5) * t / n) * v * (t / n);
+    const Eigen::Vector2d p_CN = in.feet[leg].head<2>() - in.p_com.head<2>();
+    const Eigen::Rotation2Dd R(w * t);
+    const Eigen::Vector2d hip = com + R * p_CN;
+    const Eigen::Vector2d v_hip = R * (v + w * Eigen::Vector2d(-p_CN.y(), p_CN.x()));
+    const double stance = 0.5 * trot.cycle;
+    const Eigen::Vector2d expected =
+        hip + fw.velocity * 0.5 * stance * v_hip / (fw.default_foothold + fw.velocity + fw.pendulum);
+    EXPECT_LT((plan.legs[leg].foothold.head<2>() - expected).norm(), 1e-6) << robot().config.legs[leg].name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
 // Re-plans come at any phase (in real time always; in lockstep once the submission clock slips a
 // period). One a millisecond either side of a contact event cuts the horizon a millisecond past
 // the next event: that 1 ms quintic made the SQP diverge (ZMP violation 0.4-14 m, every bound

@@ -18,6 +18,7 @@ UNITS = {
     "deadline_misses": "count", "frames_clamped": "count", "compute_us_max": "µs", "compute_us_p50": "µs",
     "compute_us_p99": "µs", "rate_hz": "Hz", "estimator_velocity_rms": "m/s", "estimator_height_error": "m",
     "zmp_margin_min": "m (> 0 inside the support polygon)", "zmp_outside_fraction": "1 (of the samples in stance)",
+    "force_rate_rms": "N/s (stance feet, while walking)", "torque_rate_rms": "N·m/s (per joint, while walking)",
     "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
                                   "velocity_rms m/s, yaw_rate_rms rad/s",
     "controller_summary": "text",
@@ -255,6 +256,29 @@ def cost_of_transport(x, cmd, rec, facts):
     return {"cost_of_transport": energy / (facts["mass"] * 9.81 * dist_walk) if dist_walk > 0.5 else None}
 
 
+def smoothness_metrics(x, rec, judged):
+    """How smoothly the contact forces and joint torques change while walking: the RMS of their
+    rates (first differences over the sample interval). A jump in the plan's acceleration shows
+    here as one large difference; the feet's own impacts at touch-down are left out by taking
+    only feet in contact at both samples and, for the torques, only samples with no contact
+    change."""
+    t = x["t"]
+    if len(t) < 3 or not np.any(judged):
+        return {"force_rate_rms": None, "torque_rate_rms": None}
+    dt = np.diff(t)
+    force = np.array([np.array(g.foot_force).reshape(-1, 3) for g in rec.truth])
+    contact = np.array([list(g.foot_contact) for g in rec.truth], dtype=bool)
+    tau = np.array([g.tau for g in rec.truth])
+    both = judged[1:] & judged[:-1] & (dt > 0)
+    still = contact[1:] & contact[:-1]
+    df = np.linalg.norm(np.diff(force, axis=0), axis=2) / np.maximum(dt, 1e-9)[:, None]
+    f_sel = df[both[:, None] & still]
+    no_change = both & np.all(contact[1:] == contact[:-1], axis=1)
+    dtau = (np.diff(tau, axis=0) / np.maximum(dt, 1e-9)[:, None])[no_change]
+    return {"force_rate_rms": rms(f_sel) if f_sel.size else None,
+            "torque_rate_rms": rms(dtau.ravel()) if dtau.size else None}
+
+
 def controller_metrics(x, rec, summary, clock):
     """Deadline misses, compute time, the estimator's velocity against the truth (lockstep only:
     only there are both clocks the simulated time), the controller's exit summary."""
@@ -311,6 +335,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     m.update(fall_metrics(x, rec, facts))
     m.update(joint_metrics(s, rec, facts))
     m.update(cost_of_transport(x, cmd, rec, facts))
+    m.update(smoothness_metrics(x, rec, judged))
     r["transitions"], r["final_mode"] = modes(rec)
     m.update(controller_metrics(x, rec, summary, clock))
     m.update(zmp_metrics(rec))
