@@ -95,7 +95,11 @@ try:
 
     # Walk, then moves as separate commands: it walks, on the spot between them.
     out = pronkctl("walk")
-    assert "walk: accepted (mode LOCOMOTION, gait trot)" in out, out
+    # Taken at once, or (the stand still settling from the stand-up, as on a slow build) taken in
+    # STAND with the note that says so, pronkctl then waiting for LOCOMOTION.
+    assert "walk: accepted (mode LOCOMOTION, gait trot)" in out or (
+        "walk: accepted (mode STAND, gait trot)" in out and "the walk starts once the stand has settled" in out
+        and "walk: LOCOMOTION" in out), out
     pump(1.5)  # longer than the command timeout
     assert events[-1].to_mode == "LOCOMOTION", pair.transitions()
     assert states[-1].motion_timed_out and states[-1].mode == "LOCOMOTION", states[-1].mode
