@@ -32,7 +32,8 @@ struct FootholdLeg {
   // The default foothold from hip_xy (a bound's feet land inward); the reach stays about the hip.
   Eigen::Vector2d stance_offset = Eigen::Vector2d::Zero();
   // The hip's commanded velocity at touch-down (the CoM's, and the turn's ω × r), and its
-  // measured velocity turned with the heading to then: both ground plane.
+  // velocity as measured: that plus the CoM's velocity error, turned with the heading to then.
+  // Both ground plane.
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();
   double hip_height = 0.45;                 // above the ground

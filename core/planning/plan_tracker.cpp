@@ -6,8 +6,9 @@
 
 namespace pronk::planning {
 
-PlanTracker::PlanTracker(const model::Robot& robot, double load_ramp, double max_age, double dt)
-    : robot_(robot), load_ramp_(load_ramp), max_age_(max_age), dt_(dt) {
+PlanTracker::PlanTracker(const model::Robot& robot, const Eigen::Vector3d& p_BC, double load_ramp, double max_age,
+                         double dt)
+    : robot_(robot), p_BC_(p_BC), load_ramp_(load_ramp), max_age_(max_age), dt_(dt) {
   reset();
 }
 
@@ -16,16 +17,16 @@ void PlanTracker::reset() {
   touch_down_s_.fill(-1e9);
 }
 
-bool PlanTracker::track(const Plan* p, double now_s, const Eigen::Vector3d& r_BC, const Eigen::Vector3d& rdot_BC,
-                        wbc::WbcReference& ref) {
+bool PlanTracker::track(const Plan* p, double now_s, wbc::WbcReference& ref) {
   if (p == nullptr || now_s - p->t0 > max_age_) return false;
   const double t = now_s - p->t0;
   const ComState c = p->com.at(t);
   ref.yaw = p->yaw0 + p->yaw_rate * t;
   const Eigen::Matrix3d R = p->baseOrientation(t);
   const Eigen::Vector3d w(0, 0, p->yaw_rate);
+  const Eigen::Vector3d r_BC = R * p_BC_;
   ref.p_WB = c.p - r_BC;
-  ref.v_WB = c.v - rdot_BC;
+  ref.v_WB = c.v - w.cross(r_BC);
   ref.a_WB = c.a - w.cross(w.cross(r_BC));
   ref.q_WB = Eigen::Quaterniond(R);
   ref.w_WB = w;

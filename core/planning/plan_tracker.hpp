@@ -17,17 +17,16 @@ namespace pronk::planning {
 
 class PlanTracker {
  public:
+  // p_BC: the CoM in the base frame that the plan's CoM puts the base at (nominalComOffset);
   // load_ramp: s over which a foot is loaded after touch-down and unloaded before lift-off;
   // max_age: s after its start beyond which a plan is not tracked; dt: the control period.
-  PlanTracker(const model::Robot& robot, double load_ramp, double max_age, double dt);
+  PlanTracker(const model::Robot& robot, const Eigen::Vector3d& p_BC, double load_ramp, double max_age, double dt);
 
   // A walk starts: every foot down, no plan entered yet.
   void reset();
-  // The reference from `plan` (the newest, or nullptr) at controller time now_s; r_BC and
-  // rdot_BC: the CoM from the base origin, world axes, and its rate, so that the base reference
-  // puts that CoM on the plan. False when there is no plan fresh enough to track (ref untouched).
-  bool track(const Plan* plan, double now_s, const Eigen::Vector3d& r_BC, const Eigen::Vector3d& rdot_BC,
-             wbc::WbcReference& ref);
+  // The reference from `plan` (the newest, or nullptr) at controller time now_s. False when there
+  // is no plan fresh enough to track (ref untouched).
+  bool track(const Plan* plan, double now_s, wbc::WbcReference& ref);
   // The plan's joint targets for now and a period later (false if it has none).
   bool jointTargets(const Plan& plan, double now_s, Eigen::VectorXd& q, Eigen::VectorXd& q_next) const;
 
@@ -37,6 +36,7 @@ class PlanTracker {
 
  private:
   const model::Robot& robot_;
+  Eigen::Vector3d p_BC_;
   double load_ramp_, max_age_, dt_;
   std::array<bool, model::kLegs> planned_stance_{};
   std::array<double, model::kLegs> touch_down_s_{};

@@ -64,10 +64,8 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
   PlannerInput in;
   in.gait = &gait;
   in.p_com = model::centerOfMass(robot.model, data, q);
-  for (int leg = 0; leg < kLegs; ++leg) {
-    const model::Leg& l = robot.config.legs[leg];
-    in.feet[leg] = model::contactPoint(robot.config, data.p_WF[l.foot_frame]);
-  }
+  for (int leg = 0; leg < kLegs; ++leg)
+    in.feet[leg] = model::contactPoint(robot.config, data.p_WF[robot.config.legs[leg].foot_frame]);
   in.ground_feet = in.feet;
   return in;
 }

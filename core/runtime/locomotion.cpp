@@ -87,7 +87,7 @@ LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOption
       p_BC_(planning::nominalComOffset(robot)),
       scheduler_(gaits),
       shaper_(options, dt),
-      tracker_(robot, options.load_ramp, options.plan_max_age, dt),
+      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt),
       knot_q_(Eigen::VectorXd::Zero(robot.model.nj)),
       knot_q_next_(Eigen::VectorXd::Zero(robot.model.nj)) {}
 
@@ -116,12 +116,8 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();
-  // The base where the CoM, a point fixed to the base, is on the plan.
-  const Eigen::Vector3d r_BC =
-      (p != nullptr ? p->baseOrientation(s.time - p->t0) : Eigen::Matrix3d::Identity()) * p_BC_;
-  const Eigen::Vector3d rdot_BC = Eigen::Vector3d(0, 0, p != nullptr ? p->yaw_rate : 0.0).cross(r_BC);
   plan_age_ = p != nullptr ? s.time - p->t0 : -1.0;
-  if (!tracker_.track(p, s.time, r_BC, rdot_BC, ref)) {
+  if (!tracker_.track(p, s.time, ref)) {
     // No plan yet, or the planner has stopped delivering: hold the reference, feet where they are.
     ref.stance = {true, true, true, true};
     ref.load = {1.0, 1.0, 1.0, 1.0};
