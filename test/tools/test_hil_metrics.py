@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """tools/hil/metrics.py's smoothness metrics against closed forms: contact forces and joint torques
-that ramp at known rates, with a touch-down (a jump) that the force rate must leave out.
+that ramp at known rates, with a touch-down (a jump) that the force rate must leave out. And the
+stance centre: a base walking at a known speed and heading, its feet landing a known distance
+ahead of where they stand, gives the mean of a linear stance travel.
 
 usage: test_hil_metrics.py <source dir>
 """
@@ -39,6 +41,44 @@ if abs(m["torque_rate_rms"] - 5.0) > 1e-9:
 none = metrics.smoothness_metrics(x, rec, np.zeros(n, dtype=bool))
 if none["force_rate_rms"] is not None or none["torque_rate_rms"] is not None:
     failures.append(f"nothing judged gave {none}")
+
+# Stance centre. The base stands 1 s at the origin, then walks at v along its heading ψ = 0.6 rad
+# from t = 1 s. Foot 0 stands at a = (0.3, 0.2) from the base (heading frame); walking, it lands
+# d = 0.05 m ahead of that and stays T = 0.4 s, so relative to the base it slides back by v T:
+# its mean offset is d − v T / 2 forward, 0 lateral. Foot 1 is in the air while walking (left
+# out); the walk's first stance starts at the first walking sample.
+psi, v, T, d = 0.6, 0.5, 0.4, 0.05
+a = np.array([0.3, 0.2])
+R = np.array([[np.cos(psi), -np.sin(psi)], [np.sin(psi), np.cos(psi)]])
+t2 = np.arange(0.0, 1.0 + T, dt)
+truth2 = []
+for ti in t2:
+    walking = ti >= 1.0
+    base = R @ np.array([v * (ti - 1.0) if walking else 0.0, 0.0])
+    if walking:  # the foot fixed in the world from the first walking sample
+        foot0 = R @ (a + np.array([d, 0.0]))
+    else:
+        foot0 = base + R @ a
+    foot1 = base + R @ np.array([-0.3, -0.2])
+    truth2.append(types.SimpleNamespace(
+        quaternion=[0.0, 0.0, np.sin(psi / 2), np.cos(psi / 2)], position=[base[0], base[1], 0.45],
+        foot_position=[foot0[0], foot0[1], 0.0, foot1[0], foot1[1], 0.0], foot_contact=[True, not walking]))
+rec2 = types.SimpleNamespace(truth=truth2)
+x2 = {"t": t2}
+walking = t2 >= 1.0
+timeline = [(0.0, "stand", {}), (1.0, "walk", {})]
+centre = metrics.stance_centre(x2, rec2, walking, timeline)
+got = np.array(centre(np.ones(len(t2), dtype=bool)))
+# The samples' mean of d − v (t − 1): the sampled stance ends one dt short of T.
+n2 = int(np.sum(walking))
+want = np.array([d - v * dt * (n2 - 1) / 2, 0.0])
+if np.max(np.abs(got - want)) > 1e-4:
+    failures.append(f"stance centre {got}, want {want}")
+if abs(want[0] - (d - v * T / 2)) > 1e-3:
+    failures.append(f"the test's own closed form: {want[0]} against {d - v * T / 2}")
+# No stand before the walk: no figure.
+if metrics.stance_centre(x2, rec2, walking, [(0.0, "walk", {})])(walking) is not None:
+    failures.append("a walk from t = 0 gave a stance centre")
 
 for f in failures:
     print("FAIL:", f)

@@ -104,7 +104,7 @@ try:
     assert events[-1].to_mode == "LOCOMOTION", pair.transitions()
     assert states[-1].motion_timed_out and states[-1].mode == "LOCOMOTION", states[-1].mode
     assert "walking on the spot" in screen(), screen()
-    x0 = states[-1].position[0]
+    n_before_move = len(states)
     mover = subprocess.Popen([f"{tools}/pronkctl", "--lcm", URL, "move", "--vx", "0.4", "--for", "4"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     while mover.poll() is None:
@@ -112,9 +112,20 @@ try:
     out = mover.stdout.read()
     assert mover.returncode == 0 and "0 rejected, 0 refused; mode LOCOMOTION" in out, (mover.returncode, out)
     pump(0.2)
-    moved = states[-1].position[0] - x0
-    assert moved > 0.4, f"moved {moved:.2f} m forward in 4 s at 0.4 m/s"
-    assert max(heading_speed(s) for s in states[-20:]) > 0.2
+    # Judged on the controller's clock while the command was in force: in lockstep the simulation
+    # runs at whatever pace the controller computes (slower than the wall under a sanitizer), so
+    # the 4 s pronkctl sends for are fewer seconds of walking there (1.8-2.8 s under ASan, 6.3 s
+    # in release), the acceleration ramp a larger part of them. Release makes 0.39 m/s over the
+    # span, ASan 0.24-0.37: the bound asks for a clear walk forward (on the spot is about 0), the
+    # tracking is for the HIL scenarios to judge.
+    moving = [s for s in states[n_before_move:] if abs(s.command[0] - 0.4) < 1e-9]
+    assert len(moving) >= 2, f"{len(moving)} states with the move in force"
+    span = (moving[-1].utime - moving[0].utime) * 1e-6
+    moved = moving[-1].position[0] - moving[0].position[0]
+    assert span > 1.0, f"the move was in force {span:.2f} s of controller time"
+    print(f"the move: {moved:.2f} m in {span:.2f} s of controller time", flush=True)
+    assert moved / span > 0.15, f"moved {moved:.2f} m forward in {span:.2f} s at 0.4 m/s"
+    assert max(heading_speed(s) for s in moving[-20:]) > 0.2
     assert events[-1].to_mode == "LOCOMOTION", pair.transitions()
 
     # Clamped and rejected moves say so.

@@ -19,8 +19,10 @@ UNITS = {
     "compute_us_p99": "µs", "rate_hz": "Hz", "estimator_velocity_rms": "m/s", "estimator_height_error": "m",
     "zmp_margin_min": "m (> 0 inside the support polygon)", "zmp_outside_fraction": "1 (of the samples in stance)",
     "force_rate_rms": "N/s (stance feet, while walking)", "torque_rate_rms": "N·m/s (per joint, while walking)",
+    "stance_centre": "m, heading frame (forward, lateral): where the stance feet sit while walking, time-averaged, "
+                     "relative to where they stand before the walk; 0 is a stance centred under the hips",
     "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
-                                  "velocity_rms m/s, yaw_rate_rms rad/s",
+                                  "velocity_rms m/s, yaw_rate_rms rad/s, stance_centre m m",
     "controller_summary": "text",
 }
 
@@ -108,8 +110,9 @@ def command_in_force(timeline, t, settle):
     return cmd, judged
 
 
-def segment_metrics(x, cmd, judged, timeline):
-    """Tracking per command segment (from one timeline entry to the next), judged as the whole."""
+def segment_metrics(x, cmd, judged, timeline, centre):
+    """Tracking and the stance's centre per command segment (from one timeline entry to the next),
+    judged as the whole."""
     t, out = x["t"], []
     bounds = [at for at, _, _ in timeline] + [float(t[-1])]
     for k, (at, mode, motion) in enumerate(timeline):
@@ -122,8 +125,42 @@ def segment_metrics(x, cmd, judged, timeline):
         out.append({"t": [round(at, 3), round(bounds[k + 1], 3)], "gait": motion["gait"],
                     "command": [float(v) for v in c], "mean_velocity": [round(v, 4) for v in mean],
                     "velocity_rms": round(rms(np.linalg.norm(e_v, axis=1)), 4),
-                    "yaw_rate_rms": round(rms(x["yr_avg"][sel] - c[2]), 4)})
+                    "yaw_rate_rms": round(rms(x["yr_avg"][sel] - c[2]), 4), "stance_centre": centre(sel)})
     return out
+
+
+def feet_in_heading_frame(rec):
+    """Every foot relative to the base origin, in the heading frame (samples × feet × 2), and which
+    feet are in contact."""
+    yaw = np.array([yaw_of(g.quaternion) for g in rec.truth])
+    base = np.array([g.position[:2] for g in rec.truth])
+    feet = np.array([np.array(g.foot_position).reshape(-1, 3)[:, :2] for g in rec.truth]) - base[:, None, :]
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    rel = np.stack([c * feet[..., 0] + s * feet[..., 1], -s * feet[..., 0] + c * feet[..., 1]], axis=2)
+    return rel, np.array([list(g.foot_contact) for g in rec.truth], dtype=bool)
+
+
+def stance_centre(x, rec, judged, timeline, stand_window=0.5):
+    """Where the stance sits under the hips while walking: each stance foot's offset from where that
+    foot stood before the walk (its mean over the last `stand_window` s of the stand, hips above
+    it), averaged over the judged samples in stance. A stance centred under the hips gives 0: the
+    foot lands half a stance ahead of its hip and lifts off as far behind. Returns a function of a
+    sample mask (the run or one segment) giving (forward, lateral) in m, or None when the run has
+    no stand before its first walk."""
+    t = x["t"]
+    walks = [at for at, mode, _ in timeline if mode == "walk"]
+    if not walks or len(t) == 0:
+        return lambda sel: None
+    rel, contact = feet_in_heading_frame(rec)
+    stand = (t < walks[0]) & (t >= walks[0] - stand_window)
+    if not np.any(stand) or not np.all(contact[stand]):
+        return lambda sel: None
+    offset = rel - rel[stand].mean(axis=0)[None, :, :]
+
+    def over(sel):
+        down = (sel & judged)[:, None] & contact
+        return [round(float(v), 4) for v in offset[down].mean(axis=0)] if np.any(down) else None
+    return over
 
 
 def polygon_margin(p, poly):
@@ -331,7 +368,9 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     judged &= x["running"]
     m = r["metrics"]
     m.update(tracking_metrics(x, cmd, judged))
-    m["segments"] = segment_metrics(x, cmd, judged, timeline)
+    centre = stance_centre(x, rec, judged, timeline)
+    m["stance_centre"] = centre(judged)
+    m["segments"] = segment_metrics(x, cmd, judged, timeline, centre)
     m.update(fall_metrics(x, rec, facts))
     m.update(joint_metrics(s, rec, facts))
     m.update(cost_of_transport(x, cmd, rec, facts))

@@ -76,9 +76,14 @@ class Recorder:
                 d[1].append(d[0].decode(ev.data))
             except (ValueError, struct.error) as e:  # a truncated message is a struct.error
                 print(f"pronk-hil: skipped a malformed {ev.channel} message: {e}", file=sys.stderr)
-        for pl in self.plans:  # lcm-python gives boolean arrays as one-pass iterators
+        # lcm-python gives boolean arrays as one-pass iterators: lists, for every metric to read.
+        for pl in self.plans:
             pl.leg_swings = list(pl.leg_swings)
             pl.foothold = [list(f) for f in pl.foothold]
+        for g in self.truth:
+            g.foot_contact = list(g.foot_contact)
+        for st in self.state:
+            st.contact = list(st.contact)
 
 
 def spawn(argv, log_path):
