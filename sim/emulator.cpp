@@ -87,7 +87,6 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
       world_(robot.model, world, footCollisions(robot)),
       imu_(world.imu, world.faults.seed + 17),
       gt_data_(robot.model),
-      fault_rng_(world.faults.seed),
       frame_loss_(world.faults.frame_loss),
       extra_delay_(world.faults.extra_delay_s),
       sim_validator_(robot.model.joint_names, {}) {
@@ -110,6 +109,8 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
     s.torque_limit = m.limits[k].effort;
     s.speed_limit = m.limits[k].velocity;
     drivers_.emplace_back(s, world.drivers);
+    std::seed_seq seq{world.faults.seed, static_cast<unsigned>(k)};
+    loss_rng_.emplace_back(seq);
   }
   // One bus object per logical bus in use.
   auto slot = [&](int bus) {
@@ -151,9 +152,9 @@ bool Emulator::busUp(int bus) const {
   return std::find(unplugged_.begin(), unplugged_.end(), bus) == unplugged_.end();
 }
 
-bool Emulator::lost() {
+bool Emulator::lost(std::size_t driver) {
   if (frame_loss_ <= 0.0) return false;
-  return std::uniform_real_distribution<double>(0.0, 1.0)(fault_rng_) < frame_loss_;
+  return std::uniform_real_distribution<double>(0.0, 1.0)(loss_rng_[driver]) < frame_loss_;
 }
 
 void Emulator::onFrame(std::size_t slot, const can::CanFrame& f) {
@@ -163,7 +164,7 @@ void Emulator::onFrame(std::size_t slot, const can::CanFrame& f) {
     VirtualMotorDriver& d = drivers_[k];
     if (d.spec().bus != bus || d.spec().id != f.id) continue;
     ++stats_.frames_in;
-    if (lost()) {
+    if (lost(k)) {
       ++stats_.frames_lost;
       return;
     }
@@ -231,7 +232,7 @@ void Emulator::physics(double seconds) {
 
 void Emulator::sendReply(VirtualMotorDriver& d, std::size_t k) {
   const can::CanFrame f = d.reply(q_[7 + static_cast<int>(k)], u_[6 + static_cast<int>(k)]);
-  if (d.silent() || !busUp(d.spec().bus) || lost()) return;
+  if (d.silent() || !busUp(d.spec().bus) || lost(k)) return;
   if (buses_[driver_slot_[k]]->send(f)) ++stats_.replies;
 }
 

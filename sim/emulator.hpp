@@ -99,7 +99,7 @@ class Emulator {
   void publishGroundTruth();
   void applyScheduledFaults();
   bool busUp(int bus) const;
-  bool lost();
+  bool lost(std::size_t driver);
   void runLockstep(const std::atomic<bool>& stop);
   void runRealTime(const std::atomic<bool>& stop);
   void pollLcm();
@@ -120,7 +120,10 @@ class Emulator {
   std::uint64_t periods_ = 0;
   std::uint64_t frames_this_period_ = 0;
   EmulatorStats stats_;
-  std::mt19937 fault_rng_;
+  // Frame loss draws, one stream per driver: a driver's frames come in order on its bus, but the
+  // buses' frames interleave as the sockets deliver them, and one shared stream would hand a
+  // different frame each loss from run to run (a lockstep run must replay).
+  std::vector<std::mt19937> loss_rng_;
   double frame_loss_;
   double extra_delay_;
   bool imu_dropped_ = false;

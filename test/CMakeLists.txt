@@ -173,8 +173,16 @@ set_tests_properties(gamepad_uinput PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIM
 pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
 # The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario.
 pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
-# Operator commands end to end: pronkctl, LCM, the controller's safety and validation.
+# A lockstep scenario run twice gives the same ground truth and plans, bit for bit (label hil: two
+# scenario runs, about 20 s).
+pronk_process_test(hil_replay)
+set_tests_properties(hil_replay PROPERTIES LABELS hil)
+# Operator commands end to end: pronkctl, LCM, the controller's safety and validation. Its commands
+# go by the wall clock into a lockstep controller (pronkctl's `move --for 4`), so it judges a walk
+# only where the controller keeps up with the wall: label wallclock, left out of the sanitizer run
+# (there, beside lcm_spy and pronk_view, 4 s of the wall were 0.8-1.4 s of walking).
 pronk_process_test(operator_commands)
+set_tests_properties(operator_commands PROPERTIES LABELS "bus;wallclock")
 # pronk-robot init on the a30 and on published URDFs as shipped; two stand-ups on what it wrote.
 pronk_process_test(pronk_robot ${PRONK_EXAMPLE_ROBOT_DATA})
 

@@ -80,6 +80,10 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_flag("--stand", stand,
                "stand up from the first period, whether or not the joints are at rest (a harness's start; an "
                "operator's stand waits for them)");
+  bool scheduled = false;
+  app.add_flag("--scheduled-commands", scheduled,
+               "lockstep only: take a command that names its period (command_t.at_utime) in that period, so a "
+               "test harness's run replays period for period");
   bool allow_foreign = false;
   app.add_flag("--allow-foreign-commands", allow_foreign,
                "count command frames from another master on the robot's buses without going to DAMPING (a bench "
@@ -91,6 +95,9 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     if (!(rate >= 400 && rate <= 1000)) throw InputError("--rate", "must be 400..1000 Hz");
     if (decimation < 1) throw InputError("--decimation", "must be at least 1");
     const bool lockstep = clock == "lockstep";
+    if (scheduled && !lockstep)
+      throw InputError("--scheduled-commands",
+                       "needs --clock lockstep (in real time a period is not a test's to name)");
     const model::Robot robot = model::loadRobot(robot_path);
     const BusBudget budget = busBudget(robot.config, rate);
     if (!budget.ok) throw InputError(robot_path, budget.message);
@@ -131,7 +138,9 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
     }
     RobotIo io(robot, bus, lockstep);
     Controller controller(robot, io, opt, gaits.get(), planner_thread.get());
-    Telemetry telemetry(lcm_url, CommandLimits{}, gait_names, decimation);
+    CommandLimits limits;
+    limits.scheduled = scheduled;
+    Telemetry telemetry(lcm_url, limits, gait_names, decimation);
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

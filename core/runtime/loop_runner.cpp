@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -94,6 +95,8 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
   ReceivedCommand rc;
   // The commands taken this period, answered once it has run (the queue holds fewer than this).
   std::array<CommandAck, 32> acks;
+  // Commands that name a later period, until it comes (more stay in the telemetry's queue).
+  CommandSchedule schedule(static_cast<std::int64_t>(telemetry_.validator().limits().max_ahead * 1e6));
   clock_.start();
   for (std::int64_t k = 0;; ++k) {
     const std::int64_t wake = clock_.wait();
@@ -101,20 +104,29 @@ void LoopRunner::run(const std::atomic<bool>& stop) {
     timing_.jitter.add(jitter_us);
     const double now_s = clock_.now(wake);
     std::size_t n_acks = 0;
-    while (telemetry_.takeCommand(rc)) {
-      if (rc.accepted) controller_.command(rc.command, now_s);
-      if (rc.estop) controller_.estop();
-      if (n_acks == acks.size()) continue;
+    const auto take = [&](const ReceivedCommand& c) {
+      if (c.accepted) controller_.command(c.command, now_s);
+      if (c.estop) controller_.estop();  // after the command: a reset in the same message undoes nothing
+      if (n_acks == acks.size()) return;
       CommandAck& a = acks[n_acks++];
       a = CommandAck{};
-      a.sender = rc.sender;
-      a.sequence = rc.sequence;
-      a.accepted = rc.accepted;
-      a.rejection = rc.rejection;
-      a.clamped = rc.clamped;
-      a.taken = rc.command;
-      a.asked_motion = rc.accepted && (rc.command.v_x != 0 || rc.command.v_y != 0 || rc.command.yaw_rate != 0);
+      a.sender = c.sender;
+      a.sequence = c.sequence;
+      a.accepted = c.accepted;
+      a.rejection = c.rejection;
+      a.estop = c.estop;
+      a.clamped = c.clamped;
+      a.taken = c.command;
+      a.asked_motion = c.accepted && (c.command.v_x != 0 || c.command.v_y != 0 || c.command.yaw_rate != 0);
+    };
+    // Every command in arrival order, each in the period it names (CommandSchedule).
+    const auto now_us = static_cast<std::int64_t>(std::llround(now_s * 1e6));
+    bool estop_now = false;
+    while (!schedule.full() && telemetry_.takeCommand(rc)) {
+      schedule.add(rc, now_us, estop_now);
+      if (estop_now) controller_.estop();
     }
+    while (schedule.takeDue(now_us, rc)) take(rc);
     // Stop: damping for a while, then the loop ends (the caller takes the drivers out of motor mode).
     if ((stop || (duration_ > 0 && now_s >= duration_)) && stop_at < 0) {
       controller_.shutdown();

@@ -22,6 +22,11 @@ const char* rejectionName(Rejection r) {
       return "older than the last";
     case Rejection::kQueueFull:
       return "the controller's command queue is full";
+    case Rejection::kUnscheduled:
+      return "names a period (at_utime), but this controller takes commands on receipt (--scheduled-commands, "
+             "lockstep only)";
+    case Rejection::kTooFarAhead:
+      return "names a period too far ahead of the controller's clock";
     case Rejection::kCount:
       break;
   }
@@ -67,6 +72,9 @@ std::string CommandValidator::explainRejection(const pronk_lcm::command_t& m, st
       return buf;
     case Rejection::kReordered:
       return "older than the last from its sender (sequence not increasing)";
+    case Rejection::kUnscheduled:
+      if (limits_.scheduled) return "names a negative period (at_utime < 0)";
+      return rejectionName(last_rejection_);
     default:
       return rejectionName(last_rejection_);
   }
@@ -124,6 +132,7 @@ bool CommandValidator::validate(const pronk_lcm::command_t& m, std::int64_t rece
   if (!std::isfinite(m.v_x) || !std::isfinite(m.v_y) || !std::isfinite(m.yaw_rate) || !std::isfinite(m.body_height))
     return reject(Rejection::kNonFinite);
   if (m.mode < 0 || m.mode > 3) return reject(Rejection::kMode);
+  if (m.at_utime != 0 && (!limits_.scheduled || m.at_utime < 0)) return reject(Rejection::kUnscheduled);
   // In double: the difference of two arbitrary int64 values overflows.
   const double age = (static_cast<double>(receipt_us) - static_cast<double>(m.utime)) * 1e-6;
   if (age > limits_.max_age) return reject(Rejection::kStale);
@@ -177,11 +186,36 @@ CommandReceipt CommandReceiver::receive(const void* data, std::size_t size, std:
     rc.sequence = m.sequence;
     rc.rejection = validator_.lastRejection();
     rc.clamped = validator_.lastClamped();
+    rc.at_us = ok ? m.at_utime : 0;  // a rejected message's e-stop is taken at once
     // Full (the loop stopped taking them): dropped and counted by the ring, and answered here.
     receipt.queued = queue_.push(rc);
     if (!receipt.queued) receipt.rejection = Rejection::kQueueFull;
   });
   return receipt;
+}
+
+bool CommandSchedule::add(ReceivedCommand c, std::int64_t now_us, bool& estop_now) {
+  estop_now = false;
+  if (full()) return false;
+  if (c.accepted && c.at_us > now_us + max_ahead_us_) {
+    c.accepted = false;
+    c.rejection = Rejection::kTooFarAhead;
+  }
+  // A rejected one is answered at once, and an e-stop acts at once whether or not it waits.
+  estop_now = c.estop && c.accepted && c.at_us > now_us;
+  slots_[(head_ + n_) % slots_.size()] = c;
+  ++n_;
+  return true;
+}
+
+bool CommandSchedule::takeDue(std::int64_t now_us, ReceivedCommand& out) {
+  if (n_ == 0) return false;
+  const ReceivedCommand& c = slots_[head_];
+  if (c.accepted && c.at_us > now_us) return false;
+  out = c;
+  head_ = (head_ + 1) % slots_.size();
+  --n_;
+  return true;
 }
 
 }  // namespace pronk::runtime

@@ -27,6 +27,10 @@ struct CommandLimits {
   double height_min = 0.3, height_max = 0.55;   // m, when not 0 (nominal)
   double max_age = 0.25;                        // s between sending and receipt
   double max_future = 0.05;                     // s a sender's clock may run ahead
+  // Commands that name their period (command_t.at_utime): taken only when set (lockstep tests),
+  // and at most max_ahead s of controller time ahead.
+  bool scheduled = false;
+  double max_ahead = 5.0;
 };
 
 enum class CommandMode : std::uint8_t { kKeep = 0, kStand = 1, kWalk = 2, kReset = 3 };
@@ -38,7 +42,18 @@ struct OperatorCommand {
   int gait = -1;  // index into the gait names; −1 = keep
 };
 
-enum class Rejection : std::uint8_t { kNonFinite, kMode, kGait, kStale, kFuture, kReordered, kQueueFull, kCount };
+enum class Rejection : std::uint8_t {
+  kNonFinite,
+  kMode,
+  kGait,
+  kStale,
+  kFuture,
+  kReordered,
+  kQueueFull,
+  kUnscheduled,  // names a period, to a controller that takes commands on receipt
+  kTooFarAhead,  // names a period beyond max_ahead (judged by the loop, which knows the time)
+  kCount
+};
 const char* rejectionName(Rejection r);
 
 // The motion fields a validation clamped, as bits.
@@ -97,6 +112,7 @@ struct ReceivedCommand {
   std::int64_t sender = 0, sequence = 0;
   Rejection rejection = Rejection::kCount;  // when not accepted
   std::uint8_t clamped = 0;                 // ClampedField bits
+  std::int64_t at_us = 0;                   // the period it names (controller µs), 0 = on receipt
 };
 
 // What became of one datagram on the receiving side.
@@ -131,6 +147,29 @@ class CommandReceiver {
   // closely by a plain motion update must not be overwritten by it before the loop sees it.
   SpscRing<ReceivedCommand, 32> queue_;
   std::uint64_t serial_ = 0;
+};
+
+// The loop's side of commands that name their period (command_t.at_utime, lockstep tests): each
+// waits here for its period, in arrival order (one due behind one that waits waits too, so the
+// order the sender meant stays), and the loop takes the due ones each period. A command for
+// now or for no period (an operator's) passes at once unless one waits before it; one named
+// beyond max_ahead is rejected (kTooFarAhead) and passes at once, rejected. An e-stop never waits:
+// add() says to take it now, and the command still waits for its period. Fixed capacity, no
+// allocation.
+class CommandSchedule {
+ public:
+  explicit CommandSchedule(std::int64_t max_ahead_us) : max_ahead_us_(max_ahead_us) {}
+  // False if full (the command stays where it was). estop_now: take its e-stop this period.
+  bool add(ReceivedCommand c, std::int64_t now_us, bool& estop_now);
+  // The oldest command, if it is due at now_us.
+  bool takeDue(std::int64_t now_us, ReceivedCommand& out);
+  std::size_t waiting() const { return n_; }
+  bool full() const { return n_ == slots_.size(); }
+
+ private:
+  std::int64_t max_ahead_us_;
+  std::array<ReceivedCommand, 32> slots_{};
+  std::size_t head_ = 0, n_ = 0;
 };
 
 }  // namespace pronk::runtime

@@ -64,10 +64,10 @@ void Telemetry::publishAck(const CommandAck& k) {
   a.sequence = k.sequence;
   a.mode = modeName(k.mode);
   a.gait = gaitName(k.gait);
-  if (!k.accepted) {  // an e-stop from a message otherwise rejected
+  if (!k.accepted) {  // rejected by the loop, or an e-stop from a message otherwise rejected
     a.outcome = 2;
     a.reason = rejectionName(k.rejection);
-    a.note = "its e-stop was taken";
+    if (k.estop) a.note = "its e-stop was taken";
   } else {
     a.v_x = k.taken.v_x;
     a.v_y = k.taken.v_y;

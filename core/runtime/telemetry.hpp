@@ -27,7 +27,8 @@ namespace pronk::runtime {
 struct CommandAck {
   double time = 0.0;  // controller clock of that period
   std::int64_t sender = 0, sequence = 0;
-  bool accepted = false;                    // false: only the e-stop of a rejected message taken
+  bool accepted = false;                    // false: rejected (its e-stop, if any, taken)
+  bool estop = false;                       // it asked for an e-stop
   Rejection rejection = Rejection::kCount;  // when not accepted
   std::uint8_t clamped = 0;                 // ClampedField bits
   Refusal refusal;                          // its mode request, not taken

@@ -28,9 +28,9 @@ pronk_lcm::command_t stand(std::int64_t seq, const char* gait = "trot") {
 
 TEST(BadLcmCommand, TheDatagramThatKilledTheControllerIsCounted) {
   // A command_t with an empty gait whose length field says 0 instead of 1 (63 bytes before the
-  // sender id was added, 71 now); the length field stands 5 bytes before the end.
+  // sender id and the period it names were added, 79 now); the length field stands 5 bytes before the end.
   test::Bytes b = test::encode(stand(1, ""));
-  ASSERT_EQ(b.size(), 71u);
+  ASSERT_EQ(b.size(), 79u);
   test::putInt32(b, b.size() - 5, 0);
   CommandReceiver rx({}, {"trot"});
   rx.inbox().log_interval = 1e9;

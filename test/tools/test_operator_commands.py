@@ -100,10 +100,14 @@ try:
     assert "walk: accepted (mode LOCOMOTION, gait trot)" in out or (
         "walk: accepted (mode STAND, gait trot)" in out and "the walk starts once the stand has settled" in out
         and "walk: LOCOMOTION" in out), out
-    pump(1.5)  # longer than the command timeout
+    # Past the command timeout (0.5 s of controller time: in lockstep under a sanitizer, and
+    # beside other tests, that is more than a second of the wall).
+    end = time.time() + 15
+    while time.time() < end and not (states and states[-1].motion_timed_out):
+        pump(0.1)
     assert events[-1].to_mode == "LOCOMOTION", pair.transitions()
     assert states[-1].motion_timed_out and states[-1].mode == "LOCOMOTION", states[-1].mode
-    assert "walking on the spot" in screen(), screen()
+    assert screen_shows("walking on the spot"), screen()
     n_before_move = len(states)
     mover = subprocess.Popen([f"{tools}/pronkctl", "--lcm", URL, "move", "--vx", "0.4", "--for", "4"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -1,8 +1,12 @@
 // Operator command validation: each kind of bad message rejected and counted by its reason,
-// out-of-range motion clamped, the e-stop honoured whatever else is wrong.
+// out-of-range motion clamped, the e-stop honoured whatever else is wrong. Commands that name
+// their period: only where scheduling is on, each taken in its period in arrival order.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/runtime/operator_command.hpp"
 
@@ -98,6 +102,73 @@ TEST(OperatorCommand, AnEStopCountsEvenInARejectedMessage) {
   bool estop = false;
   EXPECT_FALSE(v.validate(m, kNow, out, estop));
   EXPECT_TRUE(estop);
+}
+
+// A command naming its period (at_utime) is for a controller that schedules (lockstep tests); any
+// other rejects it, and a negative period is rejected everywhere.
+TEST(OperatorCommand, APeriodNamedIsTakenOnlyWhereSchedulingIsOn) {
+  CommandValidator plain({}, {"trot"});
+  CommandLimits on;
+  on.scheduled = true;
+  CommandValidator scheduling(on, {"trot"});
+  OperatorCommand out;
+  bool estop = false;
+  pronk_lcm::command_t m = good(1);
+  m.at_utime = 2'000'000;
+  EXPECT_FALSE(plain.validate(m, kNow, out, estop));
+  EXPECT_EQ(plain.lastRejection(), Rejection::kUnscheduled);
+  EXPECT_NE(plain.explainRejection(m, kNow).find("--scheduled-commands"), std::string::npos);
+  EXPECT_TRUE(scheduling.validate(m, kNow, out, estop));
+  m = good(2);
+  m.at_utime = -5;
+  EXPECT_FALSE(scheduling.validate(m, kNow, out, estop));
+  EXPECT_EQ(scheduling.explainRejection(m, kNow), "names a negative period (at_utime < 0)");
+  m = good(3);  // no period: on receipt, either way
+  EXPECT_TRUE(plain.validate(m, kNow, out, estop));
+  EXPECT_TRUE(scheduling.validate(m, kNow, out, estop));
+}
+
+ReceivedCommand named(std::int64_t sequence, std::int64_t at_us, bool estop = false) {
+  ReceivedCommand c;
+  c.accepted = true;
+  c.sequence = sequence;
+  c.at_us = at_us;
+  c.estop = estop;
+  return c;
+}
+
+// Periods of 1 ms from t = 0: each command comes out in the first period at or after the one it
+// names, in arrival order (one due behind a waiting one waits), an e-stop is taken at once, and
+// a period too far ahead is rejected at once.
+TEST(CommandSchedule, EachCommandIsTakenInItsPeriodInArrivalOrder) {
+  CommandSchedule s(5'000'000);
+  bool estop_now = true;
+  ASSERT_TRUE(s.add(named(1, 0), 0, estop_now));  // an operator's: now
+  EXPECT_FALSE(estop_now);
+  ASSERT_TRUE(s.add(named(2, 3'000), 0, estop_now));
+  ASSERT_TRUE(s.add(named(3, 1'000), 0, estop_now));  // due earlier, but behind 2
+  ASSERT_TRUE(s.add(named(4, 3'000, true), 0, estop_now));
+  EXPECT_TRUE(estop_now);                                    // its e-stop now, the rest of it at 3 ms
+  ASSERT_TRUE(s.add(named(5, 9'000'000), 0, estop_now));     // beyond 5 s: rejected, but behind 4
+  std::vector<std::pair<std::int64_t, std::int64_t>> taken;  // (period, sequence)
+  ReceivedCommand out;
+  for (std::int64_t now = 0; now <= 10'000; now += 1'000)
+    while (s.takeDue(now, out)) {
+      taken.emplace_back(now, out.sequence);
+      if (out.sequence == 5) {
+        EXPECT_FALSE(out.accepted);
+        EXPECT_EQ(out.rejection, Rejection::kTooFarAhead);
+      }
+    }
+  const std::vector<std::pair<std::int64_t, std::int64_t>> want = {
+      {0, 1}, {3'000, 2}, {3'000, 3}, {3'000, 4}, {3'000, 5}};
+  EXPECT_EQ(taken, want);
+  EXPECT_EQ(s.waiting(), 0u);
+  // Full: the 33rd waits where it was.
+  for (int i = 0; i < 32; ++i) ASSERT_TRUE(s.add(named(10 + i, 1'000'000), 0, estop_now));
+  EXPECT_TRUE(s.full());
+  EXPECT_FALSE(s.add(named(99, 0), 0, estop_now));
+  EXPECT_EQ(s.waiting(), 32u);
 }
 
 }  // namespace

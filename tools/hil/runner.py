@@ -20,6 +20,24 @@ from hil.scenario import MODES, ROOT, ScenarioError, command_timeline, merged_wo
 
 # The controller's refusals that mean "not yet" (command_ack_t.reason).
 TRANSIENT_REFUSALS = ("a joint is still moving", "the stand-up is under way")
+# Lockstep: each command names its period and is sent this much simulated time ahead (about as
+# much wall time here: a loaded machine can starve this process for a while), a heartbeat keeps
+# the command timeout away, and a "not yet" is asked again this long after.
+SCHEDULE_LEAD, SCHEDULE_BEAT, SCHEDULE_RETRY = 2.0, 0.25, 0.5
+
+
+def command_schedule(timeline, duration):
+    """(at, timeline entry, whether it carries the entry's mode request) in time order: each entry
+    at its time, then a motion-only heartbeat every SCHEDULE_BEAT s until the next (or the end)."""
+    out = []
+    for k, (at, mode, _) in enumerate(timeline):
+        end = timeline[k + 1][0] if k + 1 < len(timeline) else duration
+        out.append((at, k, mode != "keep"))
+        beat = at + SCHEDULE_BEAT
+        while beat < end - 1e-9:
+            out.append((beat, k, False))
+            beat += SCHEDULE_BEAT
+    return out
 
 
 class Recorder:
@@ -37,6 +55,8 @@ class Recorder:
         self.sim_time = 0.0
         self.live_states = 0
         self.refused = []  # (sequence, reason) of the runner's commands the controller refused
+        self.taken_at = {}  # sequence → controller time (µs) of the period that answered it, live
+        self.acks = []      # every answer, from the log
         self.lc.subscribe("PRONK_STATE", self.on_state)
         self.lc.subscribe("PRONK_COMMAND_ACK", self.on_ack)
 
@@ -47,6 +67,7 @@ class Recorder:
             return
         if a.outcome == 3:
             self.refused.append((a.sequence, a.reason))
+        self.taken_at.setdefault(a.sequence, a.utime)
 
     def on_state(self, channel, data):
         try:
@@ -63,7 +84,8 @@ class Recorder:
         except subprocess.TimeoutExpired:
             self.logger.kill()
         decoders = {"PRONK_GROUND_TRUTH": (ground_truth_t, self.truth), "PRONK_STATE": (controller_state_t, self.state),
-                    "PRONK_SAFETY": (safety_event_t, self.events), "PRONK_PLAN": (plan_t, self.plans)}
+                    "PRONK_SAFETY": (safety_event_t, self.events), "PRONK_PLAN": (plan_t, self.plans),
+                    "PRONK_COMMAND_ACK": (command_ack_t, self.acks)}
         try:
             log = lcm.EventLog(self.log_path, "r")
         except OSError as e:
@@ -148,9 +170,12 @@ def run_one(s, robot, args, index):
     if timeline and timeline[0][0] <= 0.0 and timeline[0][1] == "stand":
         ctl_argv.append("--stand")  # from the first period, not when the first message arrives
     if args.clock == "lockstep":
-        # The commands come on the wall clock into a controller on the simulated one, which runs
-        # faster than real time here: a hiccup of this process must not read as a lost operator.
-        ctl_argv += ["--command-timeout", "2.0"]
+        # Every command names its period (sent SCHEDULE_LEAD s of simulated time ahead), so the run
+        # replays period for period; a command that arrives late is taken at once and counted.
+        # The timeout is a margin for that: a hiccup of this process must not read as a lost operator.
+        ctl_argv += ["--scheduled-commands", "--command-timeout", "2.0"]
+    scheduled = args.clock == "lockstep"
+    sent_at = {}  # sequence → the period (µs) each scheduled command named
     emu, emu_log = spawn(emu_argv, os.path.join(out_dir, "emulator.log"))
     ctl = None
     summary = ""
@@ -164,6 +189,31 @@ def run_one(s, robot, args, index):
         seq = 0
         sender = random.getrandbits(62)  # replay protection is per sender
         next_send = 0.0
+        # Lockstep: (at s, timeline entry, a mode request) in time order, a heartbeat every
+        # SCHEDULE_BEAT s within each entry.
+        schedule = command_schedule(timeline, float(s["duration"])) if scheduled else []
+        if "--stand" in ctl_argv:  # the first stand is the controller's own, from its first period
+            schedule = [e for e in schedule if not (e[1] == 0 and e[2])]
+
+        def send(k, with_mode, at=0.0):
+            nonlocal seq
+            mode, motion = timeline[k][1], timeline[k][2]
+            m = command_t()
+            m.utime = int(time.time() * 1e6)
+            seq += 1
+            m.sender = sender
+            m.sequence = seq
+            m.mode = MODES[mode] if with_mode else 0
+            m.estop = False
+            m.v_x, m.v_y, m.yaw_rate = motion["vx"], motion["vy"], motion["yaw_rate"]
+            m.body_height = motion["height"]
+            m.at_utime = max(1, int(round(at * 1e6))) if scheduled else 0
+            m.gait = motion["gait"]
+            rec.lc.publish("PRONK_COMMAND", m.encode())
+            if with_mode:
+                mode_sequences[seq] = k
+            if scheduled:
+                sent_at[seq] = m.at_utime
         wall_limit = args.wall_limit if args.wall_limit > 0 else 120 + 40 * s["duration"]
         while True:
             rec.lc.handle_timeout(5)
@@ -177,6 +227,18 @@ def run_one(s, robot, args, index):
             if not rec.live_states:
                 continue  # the controller is not up yet
             t = rec.sim_time
+            if scheduled:
+                # A mode request refused for now is asked again, a moment after the refusal.
+                while rec.refused:
+                    seq_refused, reason = rec.refused.pop(0)
+                    k = mode_sequences.get(seq_refused)
+                    if reason.startswith(TRANSIENT_REFUSALS) and k is not None and seq_refused in rec.taken_at:
+                        schedule.append((rec.taken_at[seq_refused] * 1e-6 + SCHEDULE_RETRY, k, True))
+                        schedule.sort(key=lambda e: e[0])
+                while schedule and schedule[0][0] <= t + SCHEDULE_LEAD:
+                    at, k, with_mode = schedule.pop(0)
+                    send(k, with_mode, at)
+                continue
             current = None
             for k, (at, mode, motion) in enumerate(timeline):
                 if at > t:
@@ -194,20 +256,9 @@ def run_one(s, robot, args, index):
             now = time.monotonic()
             fresh_mode = mode != "keep" and k not in sent_modes
             if fresh_mode or now >= next_send:
-                m = command_t()
-                m.utime = int(time.time() * 1e6)
-                seq += 1
-                m.sender = sender
-                m.sequence = seq
-                m.mode = MODES[mode] if fresh_mode else 0
-                m.estop = False
-                m.v_x, m.v_y, m.yaw_rate = motion["vx"], motion["vy"], motion["yaw_rate"]
-                m.body_height = motion["height"]
-                m.gait = motion["gait"]
-                rec.lc.publish("PRONK_COMMAND", m.encode())
+                send(k, fresh_mode)
                 if fresh_mode:
                     sent_modes.add(k)
-                    mode_sequences[seq] = k
                 next_send = now + 0.03
     finally:
         for p in (ctl, emu):
@@ -224,6 +275,15 @@ def run_one(s, robot, args, index):
                 f.write(summary)
     wall = time.monotonic() - wall0
     report = judge(s, evaluate(s, robot, facts, rec, summary, timeline, args.clock))
+    if scheduled:
+        # Not taken in the period it named (late, never answered, or early from a controller that
+        # does not hold them): the run may not replay.
+        taken = {}
+        for a in rec.acks:
+            taken.setdefault(a.sequence, a.utime)
+        off = [q for q, at in sent_at.items() if not at - 1000 < taken.get(q, -10**12) < at + 1000]
+        report["metrics"]["off_period_commands"] = len(off)
+        report["units"]["off_period_commands"] = "count (lockstep: commands not taken in the period they named)"
     report.update(wall_seconds=round(wall, 1), bus=args.bus, clock=args.clock,
                   log=os.path.join(out_dir, "log.lcm"), world=world)
     with open(os.path.join(out_dir, "report.json"), "w") as f:
