@@ -201,8 +201,9 @@ bool CommandSchedule::add(ReceivedCommand c, std::int64_t now_us, bool& estop_no
     c.accepted = false;
     c.rejection = Rejection::kTooFarAhead;
   }
-  // A rejected one is answered at once, and an e-stop acts at once whether or not it waits.
-  estop_now = c.estop && c.accepted && c.at_us > now_us;
+  // An e-stop acts now whenever its command is not taken now: it waits, or others wait before it.
+  const bool due = !c.accepted || c.at_us <= now_us;
+  estop_now = c.estop && (n_ > 0 || !due);
   slots_[(head_ + n_) % slots_.size()] = c;
   ++n_;
   return true;

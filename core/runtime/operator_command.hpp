@@ -153,8 +153,8 @@ class CommandReceiver {
 // waits here for its period, in arrival order (one due behind one that waits waits too, so the
 // order the sender meant stays), and the loop takes the due ones each period. A command for
 // now or for no period (an operator's) passes at once unless one waits before it; one named
-// beyond max_ahead is rejected (kTooFarAhead) and passes at once, rejected. An e-stop never waits:
-// add() says to take it now, and the command still waits for its period. Fixed capacity, no
+// beyond max_ahead is rejected (kTooFarAhead), to be answered in its turn. An e-stop never waits:
+// when its command is not taken at once, add() says to take the e-stop now. Fixed capacity, no
 // allocation.
 class CommandSchedule {
  public:

@@ -164,6 +164,19 @@ TEST(CommandSchedule, EachCommandIsTakenInItsPeriodInArrivalOrder) {
       {0, 1}, {3'000, 2}, {3'000, 3}, {3'000, 4}, {3'000, 5}};
   EXPECT_EQ(taken, want);
   EXPECT_EQ(s.waiting(), 0u);
+  // An e-stop acts at once: in a command due now behind one that waits, and in one rejected as
+  // too far ahead; not when its command is itself taken now (the loop takes it with the command).
+  ASSERT_TRUE(s.add(named(6, 0, true), 0, estop_now));
+  EXPECT_FALSE(estop_now);
+  ASSERT_TRUE(s.takeDue(0, out));
+  ASSERT_TRUE(s.add(named(7, 2'000), 0, estop_now));
+  ASSERT_TRUE(s.add(named(8, 0, true), 0, estop_now));
+  EXPECT_TRUE(estop_now);
+  ASSERT_TRUE(s.add(named(9, 9'000'000, true), 0, estop_now));
+  EXPECT_TRUE(estop_now);
+  while (s.takeDue(2'000, out)) {
+  }
+  EXPECT_EQ(s.waiting(), 0u);
   // Full: the 33rd waits where it was.
   for (int i = 0; i < 32; ++i) ASSERT_TRUE(s.add(named(10 + i, 1'000'000), 0, estop_now));
   EXPECT_TRUE(s.full());

@@ -277,8 +277,9 @@ def run_one(s, robot, args, index):
     report = judge(s, evaluate(s, robot, facts, rec, summary, timeline, args.clock))
     if scheduled:
         # Not taken in the period it named (late, never answered, or early from a controller that
-        # does not hold them): the run may not replay.
-        taken = {}
+        # does not hold them): the run may not replay. The answers as heard live and as logged
+        # (on a loaded machine either can miss a datagram).
+        taken = dict(rec.taken_at)
         for a in rec.acks:
             taken.setdefault(a.sequence, a.utime)
         off = [q for q, at in sent_at.items() if not at - 1000 < taken.get(q, -10**12) < at + 1000]
