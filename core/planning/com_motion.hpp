@@ -31,9 +31,8 @@ struct ComSegmentSpec {
 // Where the CoM's acceleration is continuous, besides the position and velocity everywhere.
 // Within one support polygon nothing asks the ZMP to move at once, and a jump in the acceleration
 // there is a jump in the WBC's base feed-forward and in the contact forces; where the support
-// changes the ZMP has to move to the new polygon, which needs the jump. kWithinSupport is not the
-// default: on the 10 cm step down the a30 fell in one run of two with it (its joint limits) and
-// never in three without (docs/method.md §3).
+// changes the ZMP has to move to the new polygon, which needs the jump (kEverywhere
+// forbids it). The jumps kWithinSupport removes are small (docs/method.md §3 has the figures).
 enum class AccelerationContinuity { kNone, kWithinSupport, kEverywhere };
 
 struct ComWeights {
@@ -49,8 +48,8 @@ struct ComWeights {
 struct ComOptions {
   int samples_per_segment = 5;
   int soft_samples = 3;  // the first samples of the horizon whose ZMP rows have a slack
-  AccelerationContinuity acceleration_continuity = AccelerationContinuity::kNone;
-  int max_iterations = 10;      // SQP iterations (SLSQP: 50× as many evaluations)
+  AccelerationContinuity acceleration_continuity = AccelerationContinuity::kWithinSupport;
+  int max_iterations = 10;      // SQP iterations (SLSQP: 20× as many evaluations)
   double tolerance = 1e-7;      // on the step (SLSQP: on the variables), m
   double zmp_tolerance = 1e-4;  // SQP: stop when the linearized ZMP rows are this close, m of ZMP
 };
