@@ -14,7 +14,7 @@ FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
   // Symmetric about the default over the stance: the foot lands half a stance ahead.
   r.velocity = r.default_foothold + 0.5 * l.stance_duration * l.v_ref;
   // Capture-point style: faster than asked, step further.
-  r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - l.v_ref) * std::sqrt(l.hip_height / p.gravity);
+  r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - l.v_ref) * std::sqrt(l.pendulum_height / p.gravity);
   return r;
 }
 

@@ -36,7 +36,8 @@ struct FootholdLeg {
   // Both ground plane.
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();
-  double hip_height = 0.45;                 // above the ground
+  double hip_height = 0.45;                 // above the ground: the reach √(l² − h²)
+  double pendulum_height = 0.45;            // h of the pendulum term's √(h / g)
   double stance_duration = 0.3;             // s
   std::optional<Eigen::Vector2d> previous;  // the last plan's foothold, if any
 };

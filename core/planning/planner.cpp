@@ -67,7 +67,15 @@ PlannerInput standingInput(const model::Robot& robot, const Gait& gait) {
   for (int leg = 0; leg < kLegs; ++leg)
     in.feet[leg] = model::contactPoint(robot.config, data.p_WF[robot.config.legs[leg].foot_frame]);
   in.ground_feet = in.feet;
+  in.p_WH = hipPitchJoints(robot, data);
   return in;
+}
+
+std::array<Eigen::Vector3d, kLegs> hipPitchJoints(const model::Robot& robot, const model::Data& data) {
+  std::array<Eigen::Vector3d, kLegs> p_WH;
+  for (int leg = 0; leg < kLegs; ++leg)
+    p_WH[leg] = data.p_WA + data.p_AB[robot.model.joint_body[robot.config.legs[leg].joints[1]]];
+  return p_WH;
 }
 
 void advanceGaitClock(PlannerInput& in, double dt) {
@@ -100,7 +108,9 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
   next.p_com = s.p;
   next.v_com = s.v;
   next.yaw = plan.yaw0 + plan.yaw_rate * tau;
+  const Eigen::Matrix3d R_turn(Eigen::AngleAxisd(next.yaw - in.yaw, Eigen::Vector3d::UnitZ()));
   for (int leg = 0; leg < kLegs; ++leg) {
+    next.p_WH[leg] = next.p_com + R_turn * (in.p_WH[leg] - in.p_com);
     next.feet[leg] = plan.foot(leg, tau, in.feet).p;
     if (plan.inStance(leg, tau)) next.ground_feet[leg] = next.feet[leg];
   }
@@ -180,7 +190,7 @@ bool Planner::acceptsInput(const PlannerInput& in) const {
       !std::isfinite(in.stance_lead))
     return false;
   for (int leg = 0; leg < kLegs; ++leg)
-    if (!in.feet[leg].allFinite() || !in.ground_feet[leg].allFinite()) return false;
+    if (!in.feet[leg].allFinite() || !in.ground_feet[leg].allFinite() || !in.p_WH[leg].allFinite()) return false;
   return true;
 }
 
@@ -238,10 +248,17 @@ Planner::MotionCommand Planner::commandStage(const PlannerInput& in, const Footh
                            : nominal_height_;
   double v_max = 0.0;
   bool any_swing = false;
+  // The cap from the hips' mean height: a bound's pitch raises one pair as it lowers the other,
+  // and near the stretched leg the reach changes 2.3 cm per cm of height; the highest hip capped
+  // the a30's speed off the 10 cm step from plan to plan (0.124 m/s RMS against 0.069 m/s).
+  FootholdProblem level = fp;
+  double h_mean = 0.0;
+  for (const FootholdLeg& l : fp.legs) h_mean += l.hip_height / kLegs;
+  for (FootholdLeg& l : level.legs) l.hip_height = h_mean;
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!gait.swings[leg]) continue;
     const double stance = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
-    const double v = 2 * FootholdOptimizer::reachRadius(fp, leg) / std::max(stance, 1e-3);
+    const double v = 2 * FootholdOptimizer::reachRadius(level, leg) / std::max(stance, 1e-3);
     v_max = any_swing ? std::min(v_max, v) : v;
     any_swing = true;
   }
@@ -255,11 +272,23 @@ Planner::MotionCommand Planner::commandStage(const PlannerInput& in, const Footh
   return c;
 }
 
-FootholdProblem Planner::footholdProblem() const {
+// Each foothold's reach from its hip's measured height above the ground under it, which without
+// a map is where that leg's foot last stood: crouched, a foot reaches further. (Not the terrain
+// plane: across a step it is level at the stance feet's mean height, 5 cm below the legs still on
+// top, whose hips would then sit beyond their reach.)
+FootholdProblem Planner::footholdProblem(const PlannerInput& in, Plan& out) const {
   FootholdProblem fp;
   fp.max_leg_length = reach_length_;
   fp.pendulum_gain = config_.pendulum_gain;
-  for (FootholdLeg& l : fp.legs) l.hip_height = hip_height_;
+  const double foot_centre = model::footCentreHeight(robot_.config);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    // Never below 5 cm: a hip that low is a robot lying down.
+    out.hip_heights[leg] = std::max(0.05, in.p_WH[leg].z() - in.ground_feet[leg].z() - foot_centre);
+    fp.legs[leg].hip_height = out.hip_heights[leg];
+    // The pendulum's time constant stays at the nominal hip: with the measured one the a30's
+    // bound tracked its velocity at 0.147 m/s RMS instead of 0.083 (pendulum_gain is tuned there).
+    fp.legs[leg].pendulum_height = hip_height_;
+  }
   return fp;
 }
 
@@ -455,7 +484,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   out.yaw0 = in.yaw;
   const Horizon horizon = contactStage(in, out);
   const double ground = groundStage(in, previous, out);
-  FootholdProblem fp = footholdProblem();
+  FootholdProblem fp = footholdProblem(in, out);
   const MotionCommand command = commandStage(in, fp, out);
   const LegTimes times = footholdStage(in, previous, horizon, command, fp, out);
   swingStage(in, previous, times, out);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/model/data.hpp"
 #include "core/model/robot_config.hpp"
 #include "core/planning/com_motion.hpp"
 #include "core/planning/foothold_qp.hpp"
@@ -60,6 +61,9 @@ struct PlannerInput {
   Eigen::Vector3d p_com = Eigen::Vector3d::Zero(), v_com = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   std::array<Eigen::Vector3d, kLegs> feet = model::zeroPerLeg();  // measured foot contact points (sphere bottoms)
+  // Measured hip pitch joints: each one's height above where its foot last stood sets that
+  // foothold's reach and its pendulum term (docs/method.md §4).
+  std::array<Eigen::Vector3d, kLegs> p_WH = model::zeroPerLeg();
   // Where each foot last stood (its contact point then): the terrain plane goes through these.
   std::array<Eigen::Vector3d, kLegs> ground_feet = model::zeroPerLeg();
   const Gait* gait = nullptr;
@@ -96,6 +100,9 @@ struct Plan {
   // The terrain's gradient through the low-pass (terrain_filter): the base is tilted to it.
   Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
+  // Each hip pitch joint above its foot's centre standing where the foot last stood, as measured
+  // when the plan was made: what the footholds' reach and pendulum terms used.
+  std::array<double, kLegs> hip_heights{};
   std::vector<JointKnot> knots;
 
   double duration() const { return com.duration(); }
@@ -114,12 +121,15 @@ struct Plan {
 // running `gait` from phase 0: where offline plans, tests and benchmarks start.
 PlannerInput standingInput(const model::Robot& robot, const Gait& gait);
 
+// Each leg's hip pitch joint (its second joint) in W, from a kinematics pass: PlannerInput::p_WH.
+std::array<Eigen::Vector3d, kLegs> hipPitchJoints(const model::Robot& robot, const model::Data& data);
+
 // The gait clock of an input moved on by dt: a transition's full stance first, then the phase;
 // at the cycle's end the requested gait (if any) takes over after the transition pause.
 void advanceGaitClock(PlannerInput& in, double dt);
 
 // The input a robot that tracks `plan` perfectly gives `tau` later: state from the CoM plan,
-// feet from the foot targets, the gait phase advanced, and at the cycle's end the requested
+// feet from the foot targets, hips carried with the CoM and the heading, the gait phase advanced, and at the cycle's end the requested
 // gait (if any) taken over. For offline plans, tools and benchmarks.
 PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double tau);
 
@@ -176,7 +186,7 @@ class Planner {
   bool comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,
                 const std::vector<PhaseFeet>& feet, Plan& out);
   void jointTargetStage(const PlannerInput& in, Plan& out);
-  FootholdProblem footholdProblem() const;
+  FootholdProblem footholdProblem(const PlannerInput& in, Plan& out) const;
   Eigen::Vector2d hipAt(const MotionCommand& c, int leg, double t) const;
   Eigen::Vector2d hipVelocityAt(const MotionCommand& c, int leg, double t) const;
 

@@ -154,6 +154,7 @@ void LocomotionMode::submit(const RobotState& s, const OperatorMotion& op, bool 
   in.p_com = s.q.head<3>() + q_WB * p_BC_;
   in.v_com = s.u.head<3>();
   in.yaw = headingOf(q_WB);
+  in.p_WH = planning::hipPitchJoints(robot_, *s.kin);
   for (int f = 0; f < model::kLegs; ++f) {
     in.feet[f] = model::contactPoint(robot_.config, s.p_WF[f]);
     // A foot down (planned and felt) marks the ground.

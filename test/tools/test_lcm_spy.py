@@ -62,6 +62,18 @@ def read_screen(display, png):
     return out.stdout
 
 
+def wait_listening(display, png, timeout=30.0):
+    """Until the spy's window lists PRONK_STATE (published every period): its JVM is up and
+    subscribed, so what drive() sends next reaches it. A fixed sleep was too short for the JVM
+    beside a browser test, and the one safety event of the walk went by unseen."""
+    end = time.time() + timeout
+    while time.time() < end:
+        if letters("PRONK_STATE") in letters(read_screen(display, png)):
+            return
+        time.sleep(0.5)
+    raise AssertionError(f"lcm-spy listed nothing within {timeout} s")
+
+
 def decoded(text):
     """The channels whose row shows their type, and no undecodable message (the last column)."""
     found = set()
@@ -129,7 +141,7 @@ try:
     classpath = subprocess.run([f"{src}/tools/lcm-spy", "--classpath"], capture_output=True, text=True, check=True,
                                env=dict(os.environ, PRONK_BUILD_DIR=build)).stdout.strip()
     bare = spy(display, ":".join(p for p in classpath.split(":") if not p.endswith("pronk_lcm.jar")))
-    time.sleep(3)  # the JVM and its window
+    wait_listening(display, shot.replace(".png", "_without_types.png"))
     drive(pair, 4)
     text = read_screen(display, shot.replace(".png", "_without_types.png"))
     assert bare.poll() is None, stop(bare)
@@ -139,7 +151,7 @@ try:
 
     # tools/lcm-spy: every channel listed and decoded.
     s = spy(display, None)
-    time.sleep(3)
+    wait_listening(display, shot)
     drive(pair, 4)
     text = read_screen(display, shot)
     assert s.poll() is None, f"lcm-spy exited: {stop(s)}"

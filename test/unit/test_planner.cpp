@@ -369,6 +369,49 @@ TEST(Planner, ACoMFarBelowItsHeightStillGetsAPlanBackUp) {
   EXPECT_LT(plan.com.at(plan.duration()).p.z(), nominal + 0.02);
 }
 
+// The reach and the pendulum use each hip's measured height above where its foot last stood: a
+// crouched robot, hips 8 cm lower over the same feet, reaches further, a leg whose ground is 3 cm
+// lower less far, and the speed cap follows the closed form sqrt(l² − h²) of the reach circle at
+// the hips' mean height. The leg length l is the hip pitch joint to the foot's centre with every joint
+// at zero (the a30's legs hang straight down there).
+TEST(Planner, TheHipsMeasuredHeightsSetTheReachAndSoTheSpeedCap) {
+  const model::Model& m = robot().model;
+  model::Data zero(m);
+  Eigen::VectorXd q = robot().nominalConfiguration();
+  q.tail(m.nj).setZero();
+  model::forwardKinematics(m, zero, q);
+  double l = 1e9;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const model::Leg& g = robot().config.legs[leg];
+    l = std::min(l, zero.p_AB[m.joint_body[g.joints[1]]].z() - (zero.p_WF[g.foot_frame].z() - zero.p_WA.z()));
+  }
+  l *= PlannerConfig{}.reach_fraction;
+  const Gait& trot = gait("trot");
+  const double stance = (1.0 - std::fmod(trot.touch_down[0] - trot.lift_off[0] + 1.0, 1.0)) * trot.cycle;
+  const double r_foot = model::footCentreHeight(robot().config);
+
+  Planner planner(robot());
+  for (const auto& [crouch, step] : {std::pair{0.0, 0.0}, std::pair{0.08, 0.0}, std::pair{0.0, 0.03}}) {
+    PlannerInput in = standingInput(robot(), trot);
+    in.p_com.z() -= crouch;
+    for (Eigen::Vector3d& p : in.p_WH) p.z() -= crouch;
+    in.feet[0].z() -= step;  // the left front stands 3 cm lower
+    in.ground_feet[0].z() -= step;
+    in.v_ref = Eigen::Vector2d(10.0, 0.0);  // beyond reach: the cap is what the plan keeps
+    Plan plan;
+    planner.plan(in, nullptr, plan);
+    ASSERT_TRUE(plan.valid) << crouch << " " << step;
+    double h_mean = 0.0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const double h = in.p_WH[leg].z() - in.ground_feet[leg].z() - r_foot;
+      EXPECT_NEAR(plan.hip_heights[leg], h, 1e-9) << leg;
+      h_mean += h / kLegs;
+    }
+    const double cap = PlannerConfig{}.speed_margin * 2.0 * std::sqrt(l * l - h_mean * h_mean) / stance;
+    EXPECT_NEAR(plan.v_ref_world.norm(), cap, 1e-9) << crouch << " " << step;
+  }
+}
+
 // The knots' joint angles put the feet where the plan says, for the base where the plan says.
 // The largest distance between a plan's foot targets and where its joint targets put the feet
 // through the model's forward kinematics, with the base where the plan puts it (its CoM through
