@@ -271,6 +271,12 @@ void Emulator::publishGroundTruth() {
   }
   g.kinetic_energy = world_.kineticEnergy();
   g.potential_energy = world_.potentialEnergy();
+  Eigen::Vector3d c, v_c;
+  world_.centreOfMass(c, v_c);
+  for (int i = 0; i < 3; ++i) {
+    g.com[i] = c[i];
+    g.com_velocity[i] = v_c[i];
+  }
   g.drivers_enabled = static_cast<int>(
       std::count_if(drivers_.begin(), drivers_.end(), [](const VirtualMotorDriver& d) { return d.enabled(); }));
   g.periods = static_cast<std::int64_t>(periods_);

@@ -351,4 +351,20 @@ double OdeWorld::potentialEnergy() const {
   return V;
 }
 
+// ODE puts each body's origin at its centre of mass.
+void OdeWorld::centreOfMass(Vector3d& p, Vector3d& v) const {
+  double mass = 0.0;
+  p.setZero();
+  v.setZero();
+  for (const dBodyID b : impl_->bodies) {
+    dMass m;
+    dBodyGetMass(b, &m);
+    mass += m.mass;
+    p += m.mass * vec(dBodyGetPosition(b));
+    v += m.mass * vec(dBodyGetLinearVel(b));
+  }
+  p /= mass;
+  v /= mass;
+}
+
 }  // namespace pronk::sim

@@ -47,6 +47,9 @@ class OdeWorld {
   // Kinetic and potential energy (potential relative to z = 0).
   double kineticEnergy() const;
   double potentialEnergy() const;
+  // Centre of mass of all bodies and its velocity (world), from ODE's bodies: the truth the
+  // controller's model-based CoM is judged against.
+  void centreOfMass(Eigen::Vector3d& p, Eigen::Vector3d& v) const;
   // Deepest penetration of any robot geometry into the terrain in the last step (m).
   double maxPenetration() const { return max_penetration_; }
   // Linear acceleration of the base origin over the last step (world), for the IMU.

@@ -229,6 +229,15 @@ TEST(Emulator, GroundTruthOnLcm) {
   Eigen::VectorXd q, u;
   run.emulator.world().getState(q, u);
   EXPECT_NEAR(g.position[2], q[2], 1e-12);
+  // The CoM of ODE's bodies is the model's at the world's state (its velocity: J_CoM u), within
+  // what ODE's joints give (their constraints hold to about a micrometre).
+  model::Data data(robot.model);
+  model::computeAll(robot.model, data, q, u);
+  const Eigen::Vector3d v_com = data.J_CoM * u;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(g.com[i], data.p_WCoM[i], 1e-6);
+    EXPECT_NEAR(g.com_velocity[i], v_com[i], 1e-5);
+  }
   for (int f = 0; f < g.num_feet; ++f) {
     EXPECT_EQ(g.foot_contact[f], run.emulator.world().feet()[f].in_contact);
     EXPECT_NEAR(g.foot_force[f][2], run.emulator.world().feet()[f].force_W.z(), 1e-9);

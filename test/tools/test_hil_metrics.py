@@ -2,7 +2,9 @@
 """tools/hil/metrics.py's smoothness metrics against closed forms: contact forces and joint torques
 that ramp at known rates, with a touch-down (a jump) that the force rate must leave out. And the
 stance centre: a base walking at a known speed and heading, its feet landing a known distance
-ahead of where they stand, gives the mean of a linear stance travel.
+ahead of where they stand, gives the mean of a linear stance travel. And the CoM against its
+plans: a CoM on a straight line seen through a drifted base estimate, a plan 1 cm off it and the
+next on it.
 
 usage: test_hil_metrics.py <source dir>
 """
@@ -79,6 +81,36 @@ if abs(want[0] - (d - v * T / 2)) > 1e-3:
 # No stand before the walk: no figure.
 if metrics.stance_centre(x2, rec2, walking, [(0.0, "walk", {})])(walking) is not None:
     failures.append("a walk from t = 0 gave a stance centre")
+
+# CoM. The true CoM moves at 0.5 m/s along x for 0.4 s, 5 cm ahead of the true base; the
+# controller's base estimate has drifted 0.3 m ahead of the truth, so it sees the CoM 0.3 m further
+# on. The first plan (from 0 s) has the CoM 1 cm to the side of that and starts with the
+# estimate 1 cm off too; the second (from 0.1 s) has it on the line and its estimate 2 mm below.
+# A plan's samples are 10 ms apart on a straight line, so the interpolation is exact: the error
+# is 1 cm for the 100 states before 0.1 s and 0 for the 300 after.
+t3 = np.arange(400) * dt
+truth3 = [types.SimpleNamespace(com=[0.5 * ti + 0.05, 0.0, 0.45]) for ti in t3]
+states3 = [types.SimpleNamespace(utime=int(round(ti * 1e6)), position=[0.5 * ti + 0.3, 0.0, 0.42]) for ti in t3]
+x3 = {"t": t3, "p": np.array([[0.5 * ti, 0.0, 0.42] for ti in t3])}
+
+
+def plan(t0, offset, start_offset):
+    ts = np.arange(0.0, 0.5, 0.01)
+    com = [[0.5 * (t0 + ti) + 0.35 + offset[0], offset[1], 0.45 + offset[2]] for ti in ts]
+    est = [0.5 * t0 + 0.35 + start_offset[0], start_offset[1], 0.45 + start_offset[2]]
+    return types.SimpleNamespace(utime=int(round(t0 * 1e6)), num_samples=len(ts), t=list(ts), com=com,
+                                 com_estimate=est)
+
+
+rec3 = types.SimpleNamespace(truth=truth3, state=states3, plans=[plan(0.0, (0, 0.01, 0), (0, 0.01, 0)),
+                                                                 plan(0.1, (0, 0, 0), (0, 0, -0.002))])
+c = metrics.com_metrics(x3, rec3, np.ones(len(t3), dtype=bool))
+want_plan = np.sqrt(100 * 0.01**2 / 400)
+if c["com_plan_error_rms"] is None or abs(c["com_plan_error_rms"] - want_plan) > 1e-9:
+    failures.append(f"CoM plan error {c['com_plan_error_rms']}, want {want_plan}")
+want_start = np.sqrt((0.01**2 + 0.002**2) / 2)
+if c["com_start_error_rms"] is None or abs(c["com_start_error_rms"] - want_start) > 1e-9:
+    failures.append(f"CoM start error {c['com_start_error_rms']}, want {want_start}")
 
 for f in failures:
     print("FAIL:", f)

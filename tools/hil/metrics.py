@@ -19,6 +19,8 @@ UNITS = {
     "compute_us_p99": "µs", "rate_hz": "Hz", "estimator_velocity_rms": "m/s", "estimator_height_error": "m",
     "zmp_margin_min": "m (> 0 inside the support polygon)", "zmp_outside_fraction": "1 (of the samples in stance)",
     "force_rate_rms": "N/s (stance feet, while walking)", "torque_rate_rms": "N·m/s (per joint, while walking)",
+    "com_plan_error_rms": "m (true CoM from the plan in force, while walking, in the controller's frame)",
+    "com_start_error_rms": "m (each plan's start, the controller's CoM, against the true CoM then)",
     "stance_centre": "m, heading frame (forward, lateral): where the stance feet sit while walking, time-averaged, "
                      "relative to where they stand before the walk; 0 is a stance centred under the hips",
     "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
@@ -316,6 +318,43 @@ def smoothness_metrics(x, rec, judged):
             "torque_rate_rms": rms(dtau.ravel()) if dtau.size else None}
 
 
+def com_metrics(x, rec, judged):
+    """The true CoM (all of the emulator's bodies) against the plans while walking, in the
+    controller's frame: its base estimate drifts in x and y, so the true CoM is taken as the
+    controller would see it, its true offset from the base added to the estimated base. How far
+    each plan starts from it (com_start_error_rms: the controller's CoM, the plan's start) and
+    how far it is from the plan in force (com_plan_error_rms: the plan's CoM at each controller
+    state, interpolated between the plan's samples)."""
+    t = x["t"]
+    plans = [pl for pl in rec.plans if pl.num_samples > 1]
+    if len(t) < 2 or not plans or not rec.state or not np.any(judged):
+        return {"com_plan_error_rms": None, "com_start_error_rms": None}
+    st_t = np.array([st.utime * 1e-6 for st in rec.state])
+    hi = np.clip(np.searchsorted(t, st_t), 1, len(t) - 1)
+    idx = np.where(np.abs(t[hi] - st_t) < np.abs(t[hi - 1] - st_t), hi, hi - 1)
+    ok = (np.abs(t[idx] - st_t) <= 1.5e-3) & judged[idx]
+    com = np.array([g.com for g in rec.truth])
+    seen = com[idx] - x["p"][idx] + np.array([st.position for st in rec.state])
+    starts = np.array([pl.utime * 1e-6 for pl in plans])
+    errors = []
+    for k in np.flatnonzero(ok & (st_t >= starts[0])):
+        pl = plans[int(np.searchsorted(starts, st_t[k], side="right")) - 1]
+        tau = st_t[k] - pl.utime * 1e-6
+        ts = np.array(pl.t[:pl.num_samples])
+        if tau > ts[-1]:
+            continue
+        c = np.array(pl.com[:pl.num_samples])
+        planned = np.array([np.interp(tau, ts, c[:, i]) for i in range(3)])
+        errors.append(np.linalg.norm(planned - seen[k]))
+    start_errors = []
+    for pl, t0 in zip(plans, starts):
+        k = int(np.argmin(np.abs(st_t - t0)))
+        if abs(st_t[k] - t0) <= 1.5e-3 and ok[k]:
+            start_errors.append(np.linalg.norm(np.array(pl.com_estimate) - seen[k]))
+    return {"com_plan_error_rms": rms(errors) if errors else None,
+            "com_start_error_rms": rms(start_errors) if start_errors else None}
+
+
 def controller_metrics(x, rec, summary, clock):
     """Deadline misses, compute time, the estimator's velocity against the truth (lockstep only:
     only there are both clocks the simulated time), the controller's exit summary."""
@@ -375,6 +414,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     m.update(joint_metrics(s, rec, facts))
     m.update(cost_of_transport(x, cmd, rec, facts))
     m.update(smoothness_metrics(x, rec, judged))
+    m.update(com_metrics(x, rec, judged))
     r["transitions"], r["final_mode"] = modes(rec)
     m.update(controller_metrics(x, rec, summary, clock))
     m.update(zmp_metrics(rec))
