@@ -124,6 +124,14 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot) {
   return model::centerOfMass(robot.model, data, q) - q.head<3>();
 }
 
+void baseFixedCom(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::Vector3d& p_BC,
+                  Eigen::Vector3d& p_WC, Eigen::Vector3d& v_WC) {
+  const Eigen::Quaterniond q_WB(q.segment<4>(3));
+  const Eigen::Vector3d r_BC = q_WB * p_BC;
+  p_WC = q.head<3>() + r_BC;
+  v_WC = u.head<3>() + (q_WB * u.segment<3>(3)).cross(r_BC);
+}
+
 PlannerConfig PlannerConfig::forRobot(const model::Robot& robot) {
   PlannerConfig c;
   c.swing_height = robot.config.gains.swing_height;

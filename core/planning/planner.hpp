@@ -136,6 +136,12 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
 // The CoM in the base frame at the robot's nominal stance: where a plan's CoM puts the base.
 Eigen::Vector3d nominalComOffset(const model::Robot& robot);
 
+// The CoM the plans start from at the state (q, u): the point p_BC fixed to the base, at
+// p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u). Not the model's CoM:
+// docs/method.md §3 says why.
+void baseFixedCom(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::Vector3d& p_BC,
+                  Eigen::Vector3d& p_WC, Eigen::Vector3d& v_WC);
+
 class Planner {
  public:
   // With the robot config's gains (PlannerConfig::forRobot).

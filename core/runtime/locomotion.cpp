@@ -151,8 +151,7 @@ void LocomotionMode::submit(const RobotState& s, const OperatorMotion& op, bool 
   planning::PlannerInput& in = scheduler_.input();
   const Eigen::Quaterniond q_WB(s.q.segment<4>(3));
   in.time = s.time;
-  in.p_com = s.q.head<3>() + q_WB * p_BC_;
-  in.v_com = s.u.head<3>();
+  planning::baseFixedCom(s.q, s.u, p_BC_, in.p_com, in.v_com);
   in.yaw = headingOf(q_WB);
   in.p_WH = planning::hipPitchJoints(robot_, *s.kin);
   for (int f = 0; f < model::kLegs; ++f) {

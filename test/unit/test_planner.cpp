@@ -13,6 +13,7 @@
 
 #include "core/common/min_jerk.hpp"
 #include "core/model/algorithms.hpp"
+#include "core/model/configuration.hpp"
 #include "core/model/data.hpp"
 #include "core/planning/planner_thread.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -257,6 +258,30 @@ double worstZmp(const Plan& plan) {
     }
   }
   return worst;
+}
+
+// The CoM the plans start from, at random states (the base turning): the point fixed to the base
+// at p_BC, its velocity by central differences of that point along u; with the base turning it is
+// not the base origin's velocity.
+TEST(Planner, TheBaseFixedComMovesWithTheBase) {
+  const model::Model& m = robot().model;
+  const Eigen::Vector3d p_BC = nominalComOffset(robot());
+  std::mt19937 rng(11);
+  Eigen::VectorXd q_plus(m.nq), q_minus(m.nq);
+  const auto point = [&](const Eigen::VectorXd& q) {
+    return Eigen::Vector3d(q.head<3>() + Eigen::Quaterniond(q.segment<4>(3)) * p_BC);
+  };
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(m, rng), u = test::randomVelocity(m, rng);
+    Eigen::Vector3d p, v;
+    baseFixedCom(q, u, p_BC, p, v);
+    EXPECT_LT((p - point(q)).norm(), 1e-15) << trial;
+    const double h = 1e-6;
+    model::integrate(m, q, u, h, q_plus);
+    model::integrate(m, q, u, -h, q_minus);
+    EXPECT_LT((v - (point(q_plus) - point(q_minus)) / (2 * h)).norm(), 1e-8) << trial;
+    EXPECT_GT((v - u.head<3>()).norm(), 1e-3) << trial;
+  }
 }
 
 TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
