@@ -14,7 +14,7 @@ FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
   // Symmetric about the default over the stance: the foot lands half a stance ahead.
   r.velocity = r.default_foothold + 0.5 * l.stance_duration * l.v_ref;
   // Capture-point style: faster than asked, step further.
-  r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - l.v_ref) * std::sqrt(l.pendulum_height / p.gravity);
+  r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - l.v_ref) * std::sqrt(p.pendulum_height / p.gravity);
   return r;
 }
 
@@ -36,7 +36,10 @@ FootholdOptimizer::FootholdOptimizer(int polygon_vertices, const FootholdWeights
 FootholdOptimizer::~FootholdOptimizer() = default;
 
 double FootholdOptimizer::reachRadius(const FootholdProblem& p, int leg) {
-  const double h = p.legs[leg].hip_height, l = p.max_leg_length;
+  return reachRadius(p.max_leg_length, p.legs[leg].hip_height);
+}
+
+double FootholdOptimizer::reachRadius(double l, double h) {
   return std::max(0.01, std::sqrt(std::max(0.0, l * l - h * h)));
 }
 

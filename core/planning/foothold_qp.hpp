@@ -37,14 +37,14 @@ struct FootholdLeg {
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d hip_velocity = Eigen::Vector2d::Zero();
   double hip_height = 0.45;                 // above the ground: the reach √(l² − h²)
-  double pendulum_height = 0.45;            // h of the pendulum term's √(h / g)
   double stance_duration = 0.3;             // s
   std::optional<Eigen::Vector2d> previous;  // the last plan's foothold, if any
 };
 
 struct FootholdProblem {
   std::array<FootholdLeg, model::kLegs> legs;
-  double pendulum_gain = 1.0;    // k
+  double pendulum_gain = 1.0;     // k
+  double pendulum_height = 0.45;  // h of the pendulum term's √(h / g)
   double max_leg_length = 0.58;  // l_max
   double gravity = 9.81;
 };
@@ -67,6 +67,7 @@ class FootholdOptimizer {
   const std::array<Eigen::Vector2d, model::kLegs>& footholds() const { return footholds_; }
   // Reachability radius of a leg: √(l_max² − h²), at least 1 cm (a leg at full stretch).
   static double reachRadius(const FootholdProblem& p, int leg);
+  static double reachRadius(double max_leg_length, double hip_height);
   // Inscribed-polygon margin of a point for a leg (positive inside).
   double reachMargin(const FootholdProblem& p, int leg, const Eigen::Vector2d& x) const;
 

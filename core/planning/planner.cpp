@@ -259,14 +259,13 @@ Planner::MotionCommand Planner::commandStage(const PlannerInput& in, const Footh
   // The cap from the hips' mean height: a bound's pitch raises one pair as it lowers the other,
   // and near the stretched leg the reach changes 2.3 cm per cm of height; the highest hip capped
   // the a30's speed off the 10 cm step from plan to plan (0.124 m/s RMS against 0.069 m/s).
-  FootholdProblem level = fp;
   double h_mean = 0.0;
   for (const FootholdLeg& l : fp.legs) h_mean += l.hip_height / kLegs;
-  for (FootholdLeg& l : level.legs) l.hip_height = h_mean;
+  const double reach = FootholdOptimizer::reachRadius(fp.max_leg_length, h_mean);
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!gait.swings[leg]) continue;
     const double stance = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
-    const double v = 2 * FootholdOptimizer::reachRadius(level, leg) / std::max(stance, 1e-3);
+    const double v = 2 * reach / std::max(stance, 1e-3);
     v_max = any_swing ? std::min(v_max, v) : v;
     any_swing = true;
   }
@@ -288,14 +287,14 @@ FootholdProblem Planner::footholdProblem(const PlannerInput& in, Plan& out) cons
   FootholdProblem fp;
   fp.max_leg_length = reach_length_;
   fp.pendulum_gain = config_.pendulum_gain;
+  // The pendulum's time constant stays at the nominal hip: with the measured one the a30's bound
+  // tracked its velocity at 0.147 m/s RMS instead of 0.083 (pendulum_gain is tuned there).
+  fp.pendulum_height = hip_height_;
   const double foot_centre = model::footCentreHeight(robot_.config);
   for (int leg = 0; leg < kLegs; ++leg) {
     // Never below 5 cm: a hip that low is a robot lying down.
     out.hip_heights[leg] = std::max(0.05, in.p_WH[leg].z() - in.ground_feet[leg].z() - foot_centre);
     fp.legs[leg].hip_height = out.hip_heights[leg];
-    // The pendulum's time constant stays at the nominal hip: with the measured one the a30's
-    // bound tracked its velocity at 0.147 m/s RMS instead of 0.083 (pendulum_gain is tuned there).
-    fp.legs[leg].pendulum_height = hip_height_;
   }
   return fp;
 }

@@ -62,7 +62,7 @@ struct PlannerInput {
   double yaw = 0.0;
   std::array<Eigen::Vector3d, kLegs> feet = model::zeroPerLeg();  // measured foot contact points (sphere bottoms)
   // Measured hip pitch joints: each one's height above where its foot last stood sets that
-  // foothold's reach and its pendulum term (docs/method.md §4).
+  // foothold's reach (docs/method.md §4).
   std::array<Eigen::Vector3d, kLegs> p_WH = model::zeroPerLeg();
   // Where each foot last stood (its contact point then): the terrain plane goes through these.
   std::array<Eigen::Vector3d, kLegs> ground_feet = model::zeroPerLeg();
@@ -101,7 +101,7 @@ struct Plan {
   Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
   // Each hip pitch joint above its foot's centre standing where the foot last stood, as measured
-  // when the plan was made: what the footholds' reach and pendulum terms used.
+  // when the plan was made: what the footholds' reach used.
   std::array<double, kLegs> hip_heights{};
   std::vector<JointKnot> knots;
 

@@ -394,7 +394,7 @@ TEST(Planner, ACoMFarBelowItsHeightStillGetsAPlanBackUp) {
   EXPECT_LT(plan.com.at(plan.duration()).p.z(), nominal + 0.02);
 }
 
-// The reach and the pendulum use each hip's measured height above where its foot last stood: a
+// The reach uses each hip's measured height above where its foot last stood: a
 // crouched robot, hips 8 cm lower over the same feet, reaches further, a leg whose ground is 3 cm
 // lower less far, and the speed cap follows the closed form sqrt(l² − h²) of the reach circle at
 // the hips' mean height. The leg length l is the hip pitch joint to the foot's centre with every joint

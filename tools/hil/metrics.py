@@ -336,14 +336,14 @@ def com_metrics(x, rec, judged):
     com = np.array([g.com for g in rec.truth])
     seen = com[idx] - x["p"][idx] + np.array([st.position for st in rec.state])
     starts = np.array([pl.utime * 1e-6 for pl in plans])
+    samples = [(np.array(pl.t[:pl.num_samples]), np.array(pl.com[:pl.num_samples])) for pl in plans]
     errors = []
     for k in np.flatnonzero(ok & (st_t >= starts[0])):
-        pl = plans[int(np.searchsorted(starts, st_t[k], side="right")) - 1]
-        tau = st_t[k] - pl.utime * 1e-6
-        ts = np.array(pl.t[:pl.num_samples])
+        j = int(np.searchsorted(starts, st_t[k], side="right")) - 1
+        ts, c = samples[j]
+        tau = st_t[k] - starts[j]
         if tau > ts[-1]:
             continue
-        c = np.array(pl.com[:pl.num_samples])
         planned = np.array([np.interp(tau, ts, c[:, i]) for i in range(3)])
         errors.append(np.linalg.norm(planned - seen[k]))
     start_errors = []
