@@ -27,52 +27,62 @@ std::vector<int> footCollisions(const model::Robot& robot) {
   return f;
 }
 
-// The terrain's height at (x, y): the highest patch there (planes everywhere, boxes over their
-// footprint).
-double terrainHeight(const WorldConfig& w, double x, double y) {
-  double h = -1e9;
+// The terrain at (x, y): the highest patch there (planes everywhere, boxes over their
+// footprint), its height and its slope about y (rising towards +x; a box's top is level).
+struct TerrainUnder {
+  double height = 0.0, slope = 0.0;
+};
+TerrainUnder terrainUnder(const WorldConfig& w, double x, double y) {
+  TerrainUnder t{-1e9, 0.0};
   for (const TerrainPatch& p : w.terrain) {
     if (p.kind == TerrainPatch::Kind::kPlane) {
-      h = std::max(h, std::tan(p.slope_rad) * x);
+      if (std::tan(p.slope_rad) * x > t.height) t = {std::tan(p.slope_rad) * x, p.slope_rad};
     } else if (std::abs(x - p.center.x()) <= 0.5 * p.size.x() && std::abs(y - p.center.y()) <= 0.5 * p.size.y()) {
-      h = std::max(h, p.center.z() + 0.5 * p.size.z());
+      if (p.center.z() + 0.5 * p.size.z() > t.height) t = {p.center.z() + 0.5 * p.size.z(), 0.0};
     }
   }
-  return h > -1e9 ? h : 0.0;
+  return t.height > -1e9 ? t : TerrainUnder{};
 }
 
 // The start pose: the robot's nominal stance at the world's start position (z < 0: the nominal
-// height above the terrain there), or lying: knees folded the way each bends, feet under the hips
-// (model::foldedJoints), hips level, resting 1 cm above the ground.
+// height above the terrain there, along its normal), or lying: knees folded the way each bends,
+// feet under the hips (model::foldedJoints), resting 1 cm above the ground. On a slope the base is
+// tilted with the ground, so that the feet stand on it (a level base put the a30's front feet
+// 8 cm into a 15° slope, and the contacts threw it over).
 Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig& w) {
   const model::Model& m = robot.model;
   Eigen::VectorXd q = robot.nominalConfiguration();
   q.head<2>() = w.start_position.head<2>();
-  q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(w.start_yaw, Eigen::Vector3d::UnitZ())).coeffs();
+  const TerrainUnder ground = terrainUnder(w, q[0], q[1]);
+  const Eigen::Vector3d n(-std::sin(ground.slope), 0.0, std::cos(ground.slope));
+  // Heading first, then the ground's pitch about the world's y axis: its normal becomes the base's z.
+  q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(-ground.slope, Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(w.start_yaw, Eigen::Vector3d::UnitZ()))
+                        .coeffs();
   if (w.start_lying) {
     q.tail(m.nj) = model::foldedJoints(robot);
-    q[2] = 0.0;
+    q[2] = ground.height;
     model::Data data(m);
     model::forwardKinematics(m, data, q);
-    double lowest = 1e9;
+    const Eigen::Vector3d p_ground(q[0], q[1], ground.height);
+    double lowest = 1e9;  // the shapes' least distance above the ground, along its normal
     for (const model::Collision& c : m.collisions) {
       const Eigen::Vector3d p = data.p_WA + data.p_AB[c.body] + data.R_WB[c.body] * c.p_BG;
       // How far the shape reaches below its centre: exact for each shape (a bound such as the
       // box's half-diagonal would start the robot in the air, and it would drop).
-      const Eigen::Matrix3d R_WG = data.R_WB[c.body] * c.R_BG;
+      const Eigen::Vector3d n_G = (data.R_WB[c.body] * c.R_BG).transpose() * n;
       double reach = c.size.x();
       if (c.shape == model::Collision::Shape::kBox) {
-        reach = 0.5 * (std::abs(R_WG(2, 0)) * c.size.x() + std::abs(R_WG(2, 1)) * c.size.y() +
-                       std::abs(R_WG(2, 2)) * c.size.z());
+        reach = 0.5 * n_G.cwiseAbs().dot(c.size);
       } else if (c.shape == model::Collision::Shape::kCylinder) {
-        const double cz = std::abs(R_WG(2, 2));
+        const double cz = std::abs(n_G.z());
         reach = 0.5 * c.size.y() * cz + c.size.x() * std::sqrt(std::max(0.0, 1.0 - cz * cz));
       }
-      lowest = std::min(lowest, p.z() - reach);
+      lowest = std::min(lowest, n.dot(p - p_ground) - reach);
     }
-    q[2] = 0.01 - lowest;
+    q[2] += (0.01 - lowest) / n.z();
   } else {
-    q[2] = w.start_position.z() < 0 ? terrainHeight(w, q[0], q[1]) + robot.config.nominal_base_height + 0.002
+    q[2] = w.start_position.z() < 0 ? ground.height + (robot.config.nominal_base_height + 0.002) / n.z()
                                     : w.start_position.z();
   }
   return q;

@@ -13,6 +13,7 @@
 
 #include "core/common/error.hpp"
 #include "core/planning/com_spline.hpp"
+#include "core/planning/terrain.hpp"
 #include "core/planning/turning.hpp"
 
 namespace pronk::planning {
@@ -117,8 +118,8 @@ ComSolverKind comSolverKind(const std::string& name) {
 
 Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) {
   const double s = std::clamp(t, 0.0, pr.horizon());
-  const Eigen::Vector2d xy = pr.path_start + arcDisplacement(pr.v_ref, pr.yaw_rate, s);
-  return {xy.x(), xy.y(), pr.ground_height + pr.height};
+  const Eigen::Vector2d d = arcDisplacement(pr.v_ref, pr.yaw_rate, s), xy = pr.path_start + d;
+  return {xy.x(), xy.y(), pr.ground_height + pr.ground_gradient.dot(d) + pr.height};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -140,7 +141,7 @@ struct ComMotionOptimizer::Impl {
   std::vector<Sample> samples;
   int zmp_rows = 0;
   const ComProblem* problem = nullptr;
-  Eigen::Vector3d g, ground;
+  Eigen::Vector3d g, ground, normal;  // gravity; a point of the ground and its normal
 
   Eigen::MatrixXd H;  // nv × nv, ½ξᵀHξ + cᵀξ
   Eigen::VectorXd c;
@@ -167,7 +168,9 @@ struct ComMotionOptimizer::Impl {
   void build(const ComProblem& pr, const ComOptions& o) {
     problem = &pr;
     g = {0, 0, -pr.gravity};
-    ground = {0, 0, pr.ground_height};
+    // The ground at xy = 0: the ZMP rows' polygons are in world xy.
+    ground = {0.0, 0.0, pr.ground_height - pr.ground_gradient.dot(pr.path_start)};
+    normal = terrainNormal(pr.ground_gradient);
     buildSamples(pr, o);
     buildCost(pr);
     buildEqualities(pr, o);
@@ -389,7 +392,7 @@ struct ComMotionOptimizer::Impl {
   // Every ZMP row, evaluated at ξ, in order (sample by sample, edge by edge).
   template <typename F>
   void forEachZmpRow(const Eigen::VectorXd& xi, F&& f) const {
-    const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d& n = normal;
     ZmpRow r;
     for (std::size_t j = 0; j < samples.size(); ++j) {
       const Sample& s = samples[j];
@@ -458,7 +461,7 @@ struct ComMotionOptimizer::Impl {
     CI.topRows(n_lin) = CI_lin;
     ci0.head(n_lin) = ci0_lin;
     CI.bottomRows(zmp_rows).setZero();
-    const Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d& nrm = normal;
     int r = n_lin;
     for (std::size_t j = 0; j < samples.size(); ++j) {
       const Sample& s = samples[j];

@@ -63,13 +63,16 @@ struct ComProblem {
   Eigen::Vector3d a0 = Eigen::Vector3d::Zero();
   // Path regularizer π: from path_start at `height` above the ground, the path of the command
   // over the horizon τ: v_ref (world, horizontal) turning at yaw_rate, π(t) = path_start +
-  // ∫₀ᵗ R(ω s) v_ref ds (arcDisplacement), held at its end after τ. The planner
-  // starts it at the CoM (planner.cpp says why).
+  // ∫₀ᵗ R(ω s) v_ref ds (arcDisplacement), held at its end after τ, its z `height` above the
+  // ground under it. The planner starts it at the CoM (planner.cpp says why).
   Eigen::Vector2d path_start = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   double yaw_rate = 0.0;
-  double height = 0.45;        // nominal CoM height above the ground
-  double ground_height = 0.0;  // flat ground, normal +z
+  double height = 0.45;  // nominal CoM height above the ground
+  // The ground, a plane: z = ground_height + ground_gradient · (xy − path_start). The ZMP rows
+  // put the ZMP on it (about its normal: docs/method.md §3).
+  double ground_height = 0.0;
+  Eigen::Vector2d ground_gradient = Eigen::Vector2d::Zero();
   double gravity = 9.81;
   // Stability margin: polygons shrink by this much, or by a third of their inradius when that
   // is less (a line or point polygon keeps its width).

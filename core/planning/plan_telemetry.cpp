@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/planning/com_spline.hpp"
+
 namespace pronk::planning {
 
 namespace {
@@ -21,7 +23,10 @@ pronk_lcm::plan_t planMessage(const Plan& plan, const PlannerInput& from, double
     m.com_estimate[i] = from.p_com[i];
     m.com_velocity_estimate[i] = from.v_com[i];
   }
-  const double ground = plan.legs[0].swings ? plan.legs[0].foothold.z() : from.feet[0].z();
+  // The ZMP on the ground as the plan's ZMP rows have it: through the terrain under the CoM at
+  // the start, about the plan's ground normal.
+  const Eigen::Vector3d o(from.p_com.x(), from.p_com.y(), plan.terrain.heightAt(from.p_com.head<2>()));
+  const Eigen::Vector3d n_W = plan.groundNormal();
   const int n = plan.duration() > 0 ? static_cast<int>(std::floor(plan.duration() / dt)) + 1 : 0;
   m.num_samples = n;
   m.t.resize(n);
@@ -33,12 +38,11 @@ pronk_lcm::plan_t planMessage(const Plan& plan, const PlannerInput& from, double
     m.t[k] = t;
     for (int i = 0; i < 3; ++i) m.com[k][i] = s.p[i];
     // In flight (or at free fall) the ZMP is undefined: NaN, which plots leave out.
-    const double denom = -plan.com.g.z() + s.a.z();
-    const double h = s.p.z() - ground;
-    const bool defined =
-        denom > 0.5 && plan.inStance(0, t) + plan.inStance(1, t) + plan.inStance(2, t) + plan.inStance(3, t) > 0;
-    m.zmp[k][0] = defined ? s.p.x() - h * s.a.x() / denom : std::nan("");
-    m.zmp[k][1] = defined ? s.p.y() - h * s.a.y() / denom : std::nan("");
+    const bool defined = n_W.dot(s.a - plan.com.g) > 0.5 &&
+                         plan.inStance(0, t) + plan.inStance(1, t) + plan.inStance(2, t) + plan.inStance(3, t) > 0;
+    const Eigen::Vector3d z = o + zmp(s.p - o, s.a, n_W, plan.com.g);
+    m.zmp[k][0] = defined ? z.x() : std::nan("");
+    m.zmp[k][1] = defined ? z.y() : std::nan("");
   }
   m.num_phases = static_cast<int32_t>(plan.schedule.size());
   for (std::size_t i = 0; i < plan.schedule.size(); ++i) {

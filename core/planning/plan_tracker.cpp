@@ -22,6 +22,7 @@ bool PlanTracker::track(const Plan* p, double now_s, wbc::WbcReference& ref) {
   const double t = now_s - p->t0;
   const ComState c = p->com.at(t);
   ref.yaw = p->yaw0 + p->yaw_rate * t;
+  ref.terrain_normal = p->groundNormal();
   const Eigen::Matrix3d R = p->baseOrientation(t);
   const Eigen::Vector3d w(0, 0, p->yaw_rate);
   const Eigen::Vector3d r_BC = R * p_BC_;

@@ -447,6 +447,7 @@ bool Planner::comStage(const PlannerInput& in, const Plan* previous, const Motio
   cp.yaw_rate = c.yaw_rate;
   cp.height = c.height;
   cp.ground_height = ground;
+  cp.ground_gradient = out.base_slope;
   cp.weights = config_.weights;
   cp.zmp_margin = config_.zmp_margin;
   const bool warm = previous != nullptr && previous->valid;

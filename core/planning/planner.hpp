@@ -50,7 +50,7 @@ struct PlannerConfig {
   double terrain_filter = 1.0;
   // Feet further than this (RMS, m) from the plane through them do not stand on one plane (a
   // step, some feet up and some down): the ground is then level at the stance feet's mean height.
-  double terrain_max_residual = 0.015;
+  double terrain_max_residual = kOnePlaneResidual;
   // These defaults with the robot config's `gains:` in place of theirs.
   static PlannerConfig forRobot(const model::Robot& robot);
 };
@@ -97,7 +97,9 @@ struct Plan {
   std::array<LegPlan, kLegs> legs{};
   double yaw0 = 0.0, yaw_rate = 0.0;
   TerrainPlane terrain;  // the footholds are on it
-  // The terrain's gradient through the low-pass (terrain_filter): the base is tilted to it.
+  // The terrain's gradient through the low-pass (terrain_filter): the base is tilted to it, and
+  // its normal is the ZMP rows' and the WBC's friction pyramids' and control frame's (across a
+  // step the plane through the feet tilts for a cycle; the contacts do not).
   Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
   // Each hip pitch joint above its foot's centre standing where the foot last stood, as measured
@@ -108,6 +110,7 @@ struct Plan {
   double duration() const { return com.duration(); }
   // The base's orientation to track at plan time t: the heading, tilted to the terrain.
   Eigen::Matrix3d baseOrientation(double t) const { return baseOnSlope(base_slope, yaw0 + yaw_rate * t); }
+  Eigen::Vector3d groundNormal() const { return terrainNormal(base_slope); }
   // Foot target of a leg at plan time t: in swing on its trajectory, else at rest.
   FootState foot(int leg, double t, const std::array<Eigen::Vector3d, kLegs>& measured) const;
   bool inStance(int leg, double t) const;

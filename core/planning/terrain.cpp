@@ -4,18 +4,12 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/wbc/tasks.hpp"
+
 namespace pronk::planning {
 
 Eigen::Matrix3d baseOnSlope(const Eigen::Vector2d& gradient, double yaw) {
-  const Eigen::Vector2d fwd(std::cos(yaw), std::sin(yaw)), left(-std::sin(yaw), std::cos(yaw));
-  // Rising ahead: nose up (negative pitch about y); rising to the left: left side up (positive
-  // roll about x). Roll is taken about the pitched x axis, so it sees the slope across the heading
-  // scaled by cos(pitch).
-  const double pitch = -std::atan(gradient.dot(fwd));
-  const double roll = std::atan(gradient.dot(left) * std::cos(pitch));
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return wbc::controlFrame(terrainNormal(gradient), yaw);
 }
 
 TerrainPlane fitTerrain(const std::array<Eigen::Vector3d, model::kLegs>& points, double max_slope) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/common/min_jerk.hpp"
+#include "core/planning/terrain.hpp"
 
 namespace pronk::runtime {
 
@@ -63,12 +64,15 @@ wbc::QpStatus BodyTracking::track(const RobotState& s, std::vector<JointCommand>
 void StandMode::enter(const RobotState& s) {
   wbc::WbcReference& ref = body_.reference();
   ref = wbc::WbcReference{};
+  std::array<Eigen::Vector3d, model::kLegs> contacts;
+  for (int f = 0; f < model::kLegs; ++f) contacts[f] = model::contactPoint(robot_.config, s.p_WF[f]);
+  planning::TerrainPlane plane = planning::fitTerrain(contacts);  // its height: the contacts' mean
+  if (plane.residual > planning::kOnePlaneResidual) plane.gradient.setZero();
   ref.p_WB = s.estimate->p_WB;
-  double ground = 0.0;
-  for (int f = 0; f < model::kLegs; ++f) ground += model::contactPoint(robot_.config, s.p_WF[f]).z() / model::kLegs;
-  ref.p_WB.z() = ground + robot_.config.nominal_base_height;
+  ref.p_WB.z() = plane.height + robot_.config.nominal_base_height;
   ref.yaw = headingOf(s.q_WB_imu);
-  ref.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(ref.yaw, Eigen::Vector3d::UnitZ()));
+  ref.q_WB = Eigen::Quaterniond(planning::baseOnSlope(plane.gradient, ref.yaw));
+  ref.terrain_normal = plane.normal();
 }
 
 }  // namespace pronk::runtime

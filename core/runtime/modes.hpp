@@ -93,9 +93,11 @@ class BodyTracking {
   int status_ = -1;
 };
 
-// STAND: on entry (not from LOCOMOTION) the base is held where the stand-up left it, level, at
-// the nominal height above the feet (their mean contact height: on a slope the ground under the
-// hind feet is not the ground under the front ones), at the heading it has.
+// STAND: on entry (not from LOCOMOTION) the base is held where the stand-up left it, at the
+// nominal height above the feet (their mean contact height: on a slope the ground under the hind
+// feet is not the ground under the front ones), at the heading it has, tilted to the plane through
+// the feet as the planner tilts it (level when they stand on no one plane), the friction pyramids
+// about that plane's normal.
 class StandMode final : public ControlMode {
  public:
   StandMode(const model::Robot& robot, BodyTracking& body) : robot_(robot), body_(body) {}

@@ -19,12 +19,21 @@ void tangents(const Vector3d& n, Vector3d& t1, Vector3d& t2) {
   t2 = n.cross(t1);
 }
 
-// The control frame's axes as rows: heading-aligned.
-Matrix3d controlFrameT(const WbcReference& ref) {
-  return Eigen::AngleAxisd(ref.yaw, Vector3d::UnitZ()).toRotationMatrix().transpose();
-}
+// The control frame's axes as rows.
+Matrix3d controlFrameT(const WbcReference& ref) { return controlFrame(ref.terrain_normal, ref.yaw).transpose(); }
 
 }  // namespace
+
+Matrix3d controlFrame(const Vector3d& n, double yaw) {
+  const Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  // The one direction perpendicular to n in the plane of h and e_z, pointing along h.
+  const Vector3d x = (n.z() * h - h.dot(n) * Vector3d::UnitZ()).normalized();
+  Matrix3d C;
+  C.col(0) = x;
+  C.col(1) = n.cross(x);
+  C.col(2) = n;
+  return C;
+}
 
 void EquationsOfMotion::fill(const TaskInputs& in, TaskRows rows) const {
   const int nu = in.model->nu;

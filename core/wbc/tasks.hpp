@@ -19,6 +19,11 @@ namespace pronk::wbc {
 struct WbcGains;
 struct WbcReference;
 
+// The control frame C of the base's motion tasks: z along the terrain normal n (unit, n_z > 0),
+// x in the vertical plane of the heading yaw, y = z × x; on level ground the heading frame. The
+// planner tilts the base's reference to the same frame (planning::baseOnSlope).
+Eigen::Matrix3d controlFrame(const Eigen::Vector3d& n, double yaw);
+
 // What every task reads in a tick: the model at the state, the reference, the gains, and the
 // stance feet's Jacobians, computed once per tick by the controller.
 struct TaskInputs {
@@ -91,7 +96,7 @@ class TorqueLimits final : public Task {
   void fill(const TaskInputs& in, TaskRows rows) const override;
 };
 
-// The base's position (PD plus feed-forward), in the control frame: heading-aligned axes.
+// The base's position (PD plus feed-forward), in the control frame (controlFrame).
 class BaseLinearMotion final : public Task {
  public:
   const char* name() const override { return "base linear motion"; }

@@ -5,7 +5,7 @@
 //   kContacts  stance feet still                   [J_s  0] ξ = −J̇_s u
 //   kLimits    friction pyramids and normal-force bounds per stance foot (ramped with the foot's
 //              load, so forces rise and fall smoothly at touch-down and lift-off); joint torques
-//   kMotion    base linear and angular motion in the control frame (heading-aligned), swing
+//   kMotion    base linear and angular motion in the control frame (the heading on the terrain), swing
 //              feet: PD plus feed-forward
 //   kForces    least contact forces                [0  I] ξ = 0
 // Torques τ = [M_j  −J_s,jᵀ] ξ + h_j, and per joint an MIT-mode command with τ as feed-forward
@@ -53,6 +53,7 @@ struct WbcReference {
   Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();   // angular velocity, world
   Eigen::Vector3d dw_WB = Eigen::Vector3d::Zero();  // angular acceleration, world
   double yaw = 0.0;                                 // heading of the control frame
+  // Unit, world: the friction pyramids' axis and the control frame's z (the ground the feet stand on).
   Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
   std::array<bool, model::kLegs> stance{true, true, true, true};
   std::array<double, model::kLegs> load{1.0, 1.0, 1.0, 1.0};  // stance feet: 0..1 of the force bounds

@@ -105,6 +105,44 @@ TEST(Emulator, HoldsTheStanceAndAnswersEveryPeriod) {
   }
 }
 
+// On a slope the robot starts tilted with the ground, its feet on it (a level start put the a30's
+// front feet 8 cm into a 15° slope and the contacts threw it over).
+TEST(Emulator, StartsStandingOnASlope) {
+  int offset = 20;  // port ranges no other test uses
+  for (const char* name : {"a30", "m9"}) {
+    for (const double deg : {15.0, -15.0}) {
+      SCOPED_TRACE(std::string(name) + " " + std::to_string(deg));
+      const model::Robot robot = model::loadRobot(test::robotConfigPath(name));
+      WorldConfig w = flatWorld();
+      w.terrain[0].slope_rad = deg * M_PI / 180.0;
+      w.start_position = {0.3, 0.0, -1.0};
+      const Eigen::Vector3d n(-std::sin(w.terrain[0].slope_rad), 0.0, std::cos(w.terrain[0].slope_rad));
+      EmulatorOptions o = options(offset++);
+      Running run(robot, w, o);
+      Eigen::VectorXd q, u;
+      run.emulator.world().getState(q, u);
+      model::Data data(robot.model);
+      model::forwardKinematics(robot.model, data, q);
+      for (const model::Leg& l : robot.config.legs) {
+        // The foot sphere's distance from the plane z = x tan(slope), along its normal.
+        const double gap = n.dot(data.p_WF[l.foot_frame]) - robot.config.foot_radius;
+        EXPECT_GT(gap, 0.0);
+        EXPECT_LT(gap, 0.01);
+      }
+      test::LockstepClient client(robot, o.bus);
+      ASSERT_TRUE(client.enterMotorMode());
+      // The contacts settle without throwing it (joint PD alone does not hold a robot on a slope
+      // for long: that is the controller's job).
+      ASSERT_TRUE(hold(client, robot, 300));
+      run.halt();
+      run.emulator.world().getState(q, u);
+      const Eigen::Quaterniond q_WB(q[6], q[3], q[4], q[5]);
+      EXPECT_GT((q_WB * Eigen::Vector3d::UnitZ()).dot(n), std::cos(0.05)) << "the base stays tilted with the ground";
+      EXPECT_LT(u.head<6>().norm(), 0.5) << "the base's twist";
+    }
+  }
+}
+
 TEST(Emulator, NoTorqueBeforeMotorMode) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   EmulatorOptions o = options(2);

@@ -112,6 +112,26 @@ want_start = np.sqrt((0.01**2 + 0.002**2) / 2)
 if c["com_start_error_rms"] is None or abs(c["com_start_error_rms"] - want_start) > 1e-9:
     failures.append(f"CoM start error {c['com_start_error_rms']}, want {want_start}")
 
+# Friction use on a 20° slope (rising towards +x): a foot pushing 10° from the vertical towards +x
+# is 30° from the normal (10° from the vertical: a metric about e_z gets it wrong); one pushing
+# along the normal uses none; a foot with 1 % of its share of the weight, or not in contact, is
+# left out. The 99th percentile of half the samples at tan 30° and half at 0 is tan 30°.
+th = np.radians(20.0)
+normal = metrics.ground_normal({"terrain": [{"plane": {"slope_deg": 20.0}, "friction": 0.8}]})
+if normal is None or np.linalg.norm(normal - [-np.sin(th), 0.0, np.cos(th)]) > 1e-12:
+    failures.append(f"ground normal {normal}")
+weight = 300.0
+lean = list(60.0 * np.array([np.sin(np.radians(10.0)), 0.0, np.cos(np.radians(10.0))]))
+along = list(60.0 * np.array([-np.sin(th), 0.0, np.cos(th)]))
+truth4 = [types.SimpleNamespace(foot_force=lean + along + [0.0, 0.0, 0.5] + lean,
+                                foot_contact=[True, True, True, False]) for _ in range(100)]
+f4 = metrics.friction_metrics({"t": np.arange(100) * dt}, types.SimpleNamespace(truth=truth4),
+                              np.ones(100, dtype=bool), normal, weight)
+if f4["friction_use_p99"] is None or abs(f4["friction_use_p99"] - np.tan(np.radians(30.0))) > 1e-9:
+    failures.append(f"friction use {f4['friction_use_p99']}, want {np.tan(np.radians(30.0))}")
+if metrics.ground_normal({"terrain": [{"rough": {"cell": 0.2}}, {"plane": {}}]}) is not None:
+    failures.append("rough ground has no one normal")
+
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)

@@ -198,9 +198,52 @@ INSTANTIATE_TEST_SUITE_P(ComMotion, BothSolvers,
 // scaling and the equality elimination) against central differences, on every gait.
 TEST(ComMotion, ZmpRowGradientsMatchFiniteDifferences) {
   for (const char* name : {"static_walk", "trot", "flying_trot", "bound", "pronk"}) {
-    Case c = makeCase(name, 0.3);
-    ComMotionOptimizer opt;
-    EXPECT_LT(opt.zmpGradientError(c.problem), 1e-6) << name;
+    for (const Eigen::Vector2d& gradient : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.3, -0.2)}) {
+      Case c = makeCase(name, 0.3);
+      c.problem.ground_gradient = gradient;
+      ComMotionOptimizer opt;
+      EXPECT_LT(opt.zmpGradientError(c.problem), 1e-6) << name << " on ground rising " << gradient.transpose();
+    }
+  }
+}
+
+// On a slope the ZMP rows stand on the ground: where the line of the gravito-inertial force
+// through the CoM meets the plane (solved here as a line and a plane, independent of the rows'
+// algebra) lies inside each support polygon's projection. The 20° slope rises along x and the
+// trot's CoM moves along it: rows about e_z at the start's height put this ZMP 7.5 mm outside
+// the trot's line band.
+TEST_P(BothSolvers, OnASlopeTheZmpOnTheGroundStaysInside) {
+  const Eigen::Vector2d gradient(std::tan(20.0 * M_PI / 180.0), 0.05);
+  for (const char* name : {"static_walk", "trot"}) {
+    SCOPED_TRACE(name);
+    Case c = makeCase(name, name[0] == 's' ? 0.1 : 0.5);
+    c.problem.ground_gradient = gradient;
+    c.problem.ground_height = 0.02;
+    c.problem.p0.z() = 0.02 + 0.45;
+    ComOptions options;
+    if (GetParam() == ComSolverKind::kSlsqpNlopt) options.acceleration_continuity = AccelerationContinuity::kNone;
+    const ComPlan plan = solve(c.problem, GetParam(), nullptr, options);
+    const Eigen::Vector3d n = Eigen::Vector3d(-gradient.x(), -gradient.y(), 1.0).normalized();
+    const Eigen::Vector3d o(0.0, 0.0, 0.02);  // on the ground: the path starts at xy = 0
+    double worst = 1e9, worst_level = 1e9;
+    for (const ComPlanSegment& sg : plan.segments) {
+      for (int i = 0; i <= 100; ++i) {
+        const double t = sg.start + sg.duration * i / 100.0;
+        const ComState st = plan.at(t);
+        const Eigen::Vector3d d = kG - st.a;  // along the gravito-inertial force
+        if (n.dot(-d) < 0.5) continue;
+        const Eigen::Vector3d z = st.p + d * (n.dot(o - st.p) / n.dot(d));
+        worst = std::min(worst, polygonAt(c.problem, plan, t)->margin(z.head<2>()));
+        const Eigen::Vector3d z_level = st.p + d * ((o.z() - st.p.z()) / d.z());
+        worst_level = std::min(worst_level, polygonAt(c.problem, plan, t)->margin(z_level.head<2>()));
+      }
+    }
+    EXPECT_GT(worst, name[0] == 's' ? 0.01 : -0.005);
+    RecordProperty(std::string(name) + "_level_plane_margin_mm", std::to_string(1e3 * worst_level));
+    // The CoM climbs with the ground under it: the regularizer's height follows the slope.
+    const double T = plan.duration();
+    const ComState end = plan.at(T);
+    EXPECT_NEAR(end.p.z() - (0.02 + gradient.dot(end.p.head<2>())), 0.45, 0.03);
   }
 }
 

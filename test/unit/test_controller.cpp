@@ -18,6 +18,7 @@
 #include "core/planning/gait.hpp"
 #include "core/planning/planner.hpp"
 #include "core/runtime/controller.hpp"
+#include "core/runtime/modes.hpp"
 #include "test/support/random_robot.hpp"
 #include "test/support/robot_variants.hpp"
 
@@ -194,6 +195,44 @@ TEST(Controller, TheStandUpFollowsTheMinimumJerkPathFromWhereTheJointsWere) {
   for (int k = 0; k < 150; ++k) rig.tick();
   EXPECT_EQ(rig.mode(), Mode::kStand);
   EXPECT_EQ(rig.controller.safety().transition(0).reason, std::string("stand-up done"));
+}
+
+// STAND on a slope holds the base tilted to the plane through the feet, the planner's way, with
+// the friction pyramids about its normal; feet on no one plane (one down a step) give level.
+TEST(Controller, AStandOnASlopeTiltsTheBaseAndThePyramidsToTheFeet) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  BodyTracking body(robot, wbc::WbcGains{}, 10.0, 1.0);
+  StandMode stand(robot, body);
+  estimation::BaseEstimate estimate;
+  estimate.p_WB = Eigen::Vector3d(0.1, 0.2, 0.5);
+  RobotState s;
+  s.estimate = &estimate;
+  const double yaw = 0.4;
+  s.q_WB_imu = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()));
+  const Eigen::Vector2d g(0.25, -0.1);  // 14° up ahead, 6° down to the left
+  const std::array<Eigen::Vector2d, 4> xy{Eigen::Vector2d(0.4, 0.35), Eigen::Vector2d(0.5, 0.0),
+                                          Eigen::Vector2d(-0.2, 0.3), Eigen::Vector2d(-0.1, -0.05)};
+  for (int f = 0; f < 4; ++f)
+    s.p_WF[f] = model::footCentre(robot.config, Eigen::Vector3d(xy[f].x(), xy[f].y(), 0.03 + g.dot(xy[f])));
+  stand.enter(s);
+  const wbc::WbcReference& ref = body.reference();
+  const Eigen::Vector3d n = Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
+  EXPECT_LT((ref.terrain_normal - n).norm(), 1e-5);  // the plane fit's ridge of 1 mm²
+  const Eigen::Matrix3d R = ref.q_WB.toRotationMatrix();
+  EXPECT_LT((R.col(2) - n).norm(), 1e-5);
+  EXPECT_NEAR(R.col(0).dot(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0.0)), 0.0, 1e-9) << "x along the heading";
+  EXPECT_NEAR(ref.yaw, yaw, 1e-9);
+  double mean = 0.0;
+  for (int f = 0; f < 4; ++f) mean += (0.03 + g.dot(xy[f])) / 4;
+  EXPECT_NEAR(ref.p_WB.z(), mean + robot.config.nominal_base_height, 1e-9);
+  EXPECT_LT((ref.p_WB.head<2>() - estimate.p_WB.head<2>()).norm(), 1e-12);
+
+  s.p_WF[0].z() -= 0.1;  // down a step
+  stand.enter(s);
+  EXPECT_LT((body.reference().terrain_normal - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LT((body.reference().q_WB.toRotationMatrix() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(),
+            1e-12);
 }
 
 TEST(Controller, AMotorSilentForEightPeriodsIsAFaultWithItsJoint) {

@@ -15,6 +15,7 @@
 #include "core/model/algorithms.hpp"
 #include "core/model/configuration.hpp"
 #include "core/model/data.hpp"
+#include "core/planning/plan_tracker.hpp"
 #include "core/planning/planner_thread.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/support/random_robot.hpp"
@@ -499,6 +500,11 @@ TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
   }
   EXPECT_EQ(swings, 4);
   EXPECT_LT(worstKnotError(plan, in), 1e-4);
+  // The WBC's friction pyramids and control frame stand on the same ground.
+  PlanTracker tracker(robot(), Eigen::Vector3d::Zero(), 0.02, 1.0, 0.0025);
+  wbc::WbcReference ref;
+  ASSERT_TRUE(tracker.track(&plan, plan.t0 + 0.01, ref));
+  EXPECT_LT((ref.terrain_normal - Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized()).norm(), 1e-4);
 
   // A foot that stepped 10 cm down: the feet are on no plane, and the ground is level at the
   // stance feet's mean height, as the planner has no better guess.

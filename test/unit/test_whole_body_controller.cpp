@@ -4,6 +4,8 @@
 
 #include <eiquadprog/eiquadprog-fast.hpp>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "core/model/algorithms.hpp"
@@ -205,6 +207,51 @@ TEST(WholeBodyController, LoadRampBoundsTheNormalForce) {
   const double weight = s.robot.model.total_mass * 9.81;
   EXPECT_LE(out.force[0].z(), 0.05 * WbcGains{}.max_normal_force_factor * weight + 1e-6);
   EXPECT_GE(out.force[0].z(), 0.05 * WbcGains{}.min_normal_force - 1e-6);
+}
+
+// The control frame: the terrain normal as z, x in the vertical plane of the heading, pointing
+// along it; on level ground the heading frame.
+TEST(WholeBodyController, TheControlFrameIsTheHeadingOnTheTerrain) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d n = Eigen::Vector3d(0.5 * u(rng), 0.5 * u(rng), 1.0).normalized();
+    const double yaw = 3.0 * u(rng);
+    const Eigen::Matrix3d C = controlFrame(n, yaw);
+    EXPECT_LT((C.transpose() * C - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(C.determinant(), 1.0, 1e-12);
+    EXPECT_LT((C.col(2) - n).norm(), 1e-12);
+    EXPECT_NEAR(C.col(0).dot(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0.0)), 0.0, 1e-12);
+    EXPECT_GT(C.col(0).dot(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0)), 0.0);
+  }
+  EXPECT_LT((controlFrame(Eigen::Vector3d::UnitZ(), 0.7) - Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix())
+                .norm(),
+            1e-12);
+}
+
+// The friction pyramids stand on the terrain normal: on ground tilted 45° no vertical force is
+// inside them (tan 45° = 1 > μ√2, the pyramid's widest), so the feet push along the ground's
+// rise and the base accelerates down the slope instead of holding still on forces that would slip.
+TEST(WholeBodyController, TheFrictionPyramidsAreAboutTheTerrainNormal) {
+  Rig s("a30");
+  const Eigen::VectorXd q = s.robot.nominalConfiguration();
+  WbcReference ref = s.holdStill(q);
+  const double tilt = M_PI / 4;
+  ref.terrain_normal = Eigen::Vector3d(-std::sin(tilt), 0.0, std::cos(tilt));  // rising towards +x
+  const WbcOutput& out = s.wbc.update(q, Eigen::VectorXd::Zero(s.robot.model.nu), ref);
+  ASSERT_NE(out.status, QpStatus::kFailed);
+  const double mu = WbcGains{}.friction, cone = std::atan(mu * std::sqrt(2.0));
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (int f = 0; f < 4; ++f) {
+    const double fn = out.force[f].dot(ref.terrain_normal);
+    ASSERT_GT(fn, 0.0) << f;
+    const double angle = std::acos(std::min(1.0, fn / out.force[f].norm()));
+    EXPECT_LE(angle, cone + 1e-6) << "foot " << f << " outside the cone about the normal";
+    F += out.force[f];
+  }
+  // Their sum leans uphill at least by the part of the tilt the pyramids do not cover.
+  EXPECT_GT(-F.x() / F.z(), 0.99 * std::tan(tilt - cone));
+  EXPECT_LT(out.u_dot[0], -0.5) << "the base gives way down the slope";
 }
 
 TEST(WholeBodyController, UpdateAllocatesNothing) {

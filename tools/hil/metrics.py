@@ -21,6 +21,8 @@ UNITS = {
     "force_rate_rms": "N/s (stance feet, while walking)", "torque_rate_rms": "N·m/s (per joint, while walking)",
     "com_plan_error_rms": "m (true CoM from the plan in force, while walking, in the controller's frame)",
     "com_start_error_rms": "m (each plan's start, the controller's CoM, against the true CoM then)",
+    "friction_use_p99": "1 (|tangential| / normal force of the loaded stance feet about the ground's normal, "
+                        "while walking, 99th percentile; the world's friction caps it)",
     "stance_centre": "m, heading frame (forward, lateral): where the stance feet sit while walking, time-averaged, "
                      "relative to where they stand before the walk; 0 is a stance centred under the hips",
     "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
@@ -318,6 +320,34 @@ def smoothness_metrics(x, rec, judged):
             "torque_rate_rms": rms(dtau.ravel()) if dtau.size else None}
 
 
+def ground_normal(world):
+    """The ground's normal where the whole ground is one plane (the bundled slopes), or a level
+    plane with boxes on it (their tops are level too); None elsewhere (rough cells, a slope with
+    boxes)."""
+    terrain = (world or {}).get("terrain") or []
+    planes = [p["plane"] or {} for p in terrain if "plane" in p]
+    if len(planes) != 1 or any("rough" in p for p in terrain):
+        return None
+    th = math.radians(float(planes[0].get("slope_deg", 0.0)))
+    if th != 0.0 and len(terrain) > 1:
+        return None
+    return np.array([-math.sin(th), 0.0, math.cos(th)])  # a plane rising towards +x
+
+
+def friction_metrics(x, rec, judged, normal, weight):
+    """How much of the ground's friction the stance feet use while walking: |f_t| / f_n about the
+    ground's normal (the emulator's true contact forces), over the feet in contact carrying at
+    least 5 % of a quarter of the weight (lighter ones touch down or lift off)."""
+    if normal is None or not np.any(judged):
+        return {"friction_use_p99": None}
+    force = np.array([np.array(g.foot_force).reshape(-1, 3) for g in rec.truth])[judged]
+    contact = np.array([list(g.foot_contact) for g in rec.truth], dtype=bool)[judged]
+    fn = force @ normal
+    ft = np.linalg.norm(force - fn[..., None] * normal, axis=2)
+    loaded = contact & (fn > 0.05 * weight / 4)
+    return {"friction_use_p99": float(np.percentile(ft[loaded] / fn[loaded], 99)) if np.any(loaded) else None}
+
+
 def com_metrics(x, rec, judged):
     """The true CoM (all of the emulator's bodies) against the plans while walking, in the
     controller's frame: its base estimate drifts in x and y, so the true CoM is taken as the
@@ -395,8 +425,9 @@ def modes(rec):
     return transitions, before_stop[-1].mode if before_stop else None
 
 
-def evaluate(s, robot, facts, rec, summary, timeline, clock):
-    """The report of a run without its checks (hil.criteria.judge adds them)."""
+def evaluate(s, robot, facts, rec, summary, timeline, clock, world=None):
+    """The report of a run without its checks (hil.criteria.judge adds them); world: the world
+    file as read, for the ground's normal."""
     r = {"scenario": s["name"], "robot": robot, "description": s.get("description", "").strip(),
          "duration": s["duration"], "checks": {}, "metrics": {}, "units": UNITS}
     if len(rec.truth) < 10:
@@ -415,6 +446,7 @@ def evaluate(s, robot, facts, rec, summary, timeline, clock):
     m.update(cost_of_transport(x, cmd, rec, facts))
     m.update(smoothness_metrics(x, rec, judged))
     m.update(com_metrics(x, rec, judged))
+    m.update(friction_metrics(x, rec, judged, ground_normal(world), facts["mass"] * 9.81))
     r["transitions"], r["final_mode"] = modes(rec)
     m.update(controller_metrics(x, rec, summary, clock))
     m.update(zmp_metrics(rec))

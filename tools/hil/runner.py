@@ -10,6 +10,7 @@ import sys
 import time
 
 import lcm
+import yaml
 from pronk_lcm import command_ack_t, command_t, controller_state_t, ground_truth_t, plan_t, safety_event_t
 
 from hil.criteria import judge
@@ -274,7 +275,9 @@ def run_one(s, robot, args, index):
             with open(os.path.join(out_dir, "controller.log"), "a") as f:
                 f.write(summary)
     wall = time.monotonic() - wall0
-    report = judge(s, evaluate(s, robot, facts, rec, summary, timeline, args.clock))
+    with open(world) as f:
+        world_read = yaml.safe_load(f)
+    report = judge(s, evaluate(s, robot, facts, rec, summary, timeline, args.clock, world_read))
     if scheduled:
         # Not taken in the period it named (late, never answered, or early from a controller that
         # does not hold them): the run may not replay. The answers as heard live and as logged
