@@ -177,6 +177,11 @@ pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
 # scenario runs, about 20 s).
 pronk_process_test(hil_replay)
 set_tests_properties(hil_replay PROPERTIES LABELS hil)
+# tools/pronk-sweep: a small sweep on this machine and on a Dask cluster the test starts on
+# loopback; the table, the plots, resuming after a Ctrl-C, a failed point not retried (label hil:
+# nine lockstep runs of a short trot, too slow under the sanitizers).
+pronk_process_test(sweep)
+set_tests_properties(sweep PROPERTIES LABELS hil TIMEOUT 900)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation. Its commands
 # go by the wall clock into a lockstep controller (pronkctl's `move --for 4`), so it judges a walk
 # only where the controller keeps up with the wall: label wallclock, left out of the sanitizer run

@@ -56,7 +56,9 @@ def command_timeline(s):
     return out
 
 
-def merged_world(s, out_dir):
+def world_of(s):
+    """The scenario's world file as read, its world_overrides applied (a section's keys one by one),
+    and the file's path."""
     base = s["world"]
     path = base if base.endswith(".yaml") else os.path.join(ROOT, "config", "worlds", base + ".yaml")
     with open(path) as f:
@@ -66,6 +68,11 @@ def merged_world(s, out_dir):
             w[k].update(v)
         else:
             w[k] = v
+    return w, path
+
+
+def merged_world(s, out_dir):
+    w, path = world_of(s)
     w["description"] = f"{s['name']}: {w.get('description', '')} (written by pronk-hil from {os.path.relpath(path, ROOT)})"
     dst = os.path.join(out_dir, "world.yaml")
     with open(dst, "w") as f:
