@@ -80,7 +80,8 @@ def screenshot_with_robot(pg, png, seconds=30):
     end = time.time() + seconds
     last = -1
     while True:
-        pg.screenshot(path=png)
+        # A software renderer beside a loaded CI run took over the default 30 s for one.
+        pg.screenshot(path=png, timeout=120000)
         n = len(orange(png)[0])
         if (n > 300 and n == last) or time.time() > end:
             return
@@ -174,6 +175,7 @@ try:
         cx1 = check_pose(os.path.join(out, "view_end.png"), 1.5)
         want = project([1.5, 0, BASE_Z])[0] - project([0, 0, BASE_Z])[0]
         assert abs((cx1 - cx0) - want) < 0.2 * want, f"moved {cx1 - cx0:.0f} px, the log says {want:.0f}"
+        pg.close()  # one page drawing at a time: the renderer has the machine's cores to itself
 
         # Live.
         live = page(8732)
