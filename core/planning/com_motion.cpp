@@ -392,7 +392,6 @@ struct ComMotionOptimizer::Impl {
   // Every ZMP row, evaluated at ξ, in order (sample by sample, edge by edge).
   template <typename F>
   void forEachZmpRow(const Eigen::VectorXd& xi, F&& f) const {
-    const Eigen::Vector3d& n = normal;
     ZmpRow r;
     for (std::size_t j = 0; j < samples.size(); ++j) {
       const Sample& s = samples[j];
@@ -401,8 +400,8 @@ struct ComMotionOptimizer::Impl {
       r.sample = j;
       r.s = &s;
       for (const PolygonEdge& e : s.polygon->edges) {
-        r.value = zmpConstraint(p - ground, a, edge3(e), e.r - s.shrink, n, g);
-        zmpConstraintGradient(p - ground, a, edge3(e), e.r - s.shrink, n, g, r.grad_p, r.grad_a);
+        r.value = zmpConstraint(p - ground, a, edge3(e), e.r - s.shrink, normal, g);
+        zmpConstraintGradient(p - ground, a, edge3(e), e.r - s.shrink, normal, g, r.grad_p, r.grad_a);
         r.row = r.value - xi[s.slack];
         f(static_cast<const ZmpRow&>(r));
       }
@@ -461,14 +460,13 @@ struct ComMotionOptimizer::Impl {
     CI.topRows(n_lin) = CI_lin;
     ci0.head(n_lin) = ci0_lin;
     CI.bottomRows(zmp_rows).setZero();
-    const Eigen::Vector3d& nrm = normal;
     int r = n_lin;
     for (std::size_t j = 0; j < samples.size(); ++j) {
       const Sample& s = samples[j];
       for (const PolygonEdge& e : s.polygon->edges) {
-        const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, nrm, g);
+        const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, normal, g);
         Eigen::Vector3d gp, ga;
-        zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, nrm, g, gp, ga);
+        zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, normal, g, gp, ga);
         // c0 + gpᵀ(p − p_lin) + gaᵀ(a − a_lin) − slack ≤ 0, p = Pp + PZ y, a = Ap + AZ y.
         CI.row(r).head(nz) = -(gp.transpose() * PZ[j] + ga.transpose() * AZ[j]);
         CI(r, s.slack - nb + nz) = 1.0;

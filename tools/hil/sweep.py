@@ -136,13 +136,11 @@ def load_sweep(path):
     except ValidationError as e:
         first = e.errors()[0]
         raise ScenarioError(f"{path}: {'.'.join(str(p) for p in first['loc'])}: {first['msg']}")
-    scenarios = []
-    for n in spec.scenarios:
-        s = load_scenario(n if n.endswith(".yaml") else os.path.join(SCENARIOS, n + ".yaml"))
-        for r in spec.robots:
-            if r not in s["robots"] and not os.path.exists(os.path.join(ROOT, "config", "robots", r + ".yaml")):
-                raise ScenarioError(f"{path}: robots: '{r}' is not in config/robots")
-        scenarios.append(s)
+    for r in spec.robots:
+        if not os.path.exists(os.path.join(ROOT, "config", "robots", r + ".yaml")):
+            raise ScenarioError(f"{path}: robots: '{r}' is not in config/robots")
+    scenarios = [load_scenario(n if n.endswith(".yaml") else os.path.join(SCENARIOS, n + ".yaml"))
+                 for n in spec.scenarios]
     values = {k: (v.values() if isinstance(v, Range) else list(v)) for k, v in spec.parameters.items()}
     seeds = [int(s) for s in (spec.seeds.values() if isinstance(spec.seeds, Range) else spec.seeds)]
     return spec, scenarios, values, seeds
