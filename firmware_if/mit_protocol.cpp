@@ -10,24 +10,26 @@ namespace {
 // Where each number comes from:
 // - mini-cheetah: Katz's motor-controller firmware for the Mini Cheetah actuator (bgkatz
 //   motorcontrol, its CAN command limits): p ±12.5 rad, v ±65 rad/s, kp 0..500, kd 0..5, t ±18 N·m,
-//   all at the 6:1 planetary's output.
+//   all at the 6:1 planetary's output (gearbox 6).
 // - mini-cheetah-knee: the same driver behind the knee's belt. Cheetah-Software (rt_spi.cpp)
 //   converts the knee with knee_side_sign = 0.6429: q_driver = q / 0.6429, τ_driver = τ · 0.6429,
 //   and passes kp and kd through unchanged, so the joint there sees 1/0.6429² ≈ 2.42 times the
 //   commanded kp and kd. Here the table is the driver's behind r = 1/0.6429 (≈ 14:9), kp and kd
 //   included, so a joint-side gain is the joint's stiffness.
-// - ak80-9, ak70-10: CubeMars' AK-series manual, MIT-mode limits of each motor.
-// - pronk-d40: the a30's drive (40 N·m peak, 12 rad/s), with headroom: ours, no firmware to follow.
+// - ak80-9, ak70-10: CubeMars' AK-series manual, MIT-mode limits of each motor; gearboxes 9:1 and
+//   10:1 (their names).
+// - pronk-d40: the a30's drive (40 N·m peak, 12 rad/s), with headroom: ours, no firmware to follow;
+//   a 10:1 planetary like the AK70-10's.
 constexpr ActuatorRanges kMiniCheetah{"mini-cheetah", {-12.5, 12.5}, {-65.0, 65.0}, {0.0, 500.0},
-                                      {0.0, 5.0},     {-18.0, 18.0}, "mini-cheetah"};
+                                      {0.0, 5.0},     {-18.0, 18.0}, "mini-cheetah", 1.0, 6.0};
 constexpr double kKneeBelt = 1.0 / 0.6429;
 
 constexpr std::array<ActuatorRanges, 5> kTable{{
     kMiniCheetah,
     behindTransmission(kMiniCheetah, "mini-cheetah-knee", kKneeBelt),
-    {"ak80-9", {-12.5, 12.5}, {-50.0, 50.0}, {0.0, 500.0}, {0.0, 5.0}, {-18.0, 18.0}, "ak80-9"},
-    {"ak70-10", {-12.5, 12.5}, {-50.0, 50.0}, {0.0, 500.0}, {0.0, 5.0}, {-25.0, 25.0}, "ak70-10"},
-    {"pronk-d40", {-12.5, 12.5}, {-25.0, 25.0}, {0.0, 500.0}, {0.0, 10.0}, {-60.0, 60.0}, "pronk-d40"},
+    {"ak80-9", {-12.5, 12.5}, {-50.0, 50.0}, {0.0, 500.0}, {0.0, 5.0}, {-18.0, 18.0}, "ak80-9", 1.0, 9.0},
+    {"ak70-10", {-12.5, 12.5}, {-50.0, 50.0}, {0.0, 500.0}, {0.0, 5.0}, {-25.0, 25.0}, "ak70-10", 1.0, 10.0},
+    {"pronk-d40", {-12.5, 12.5}, {-25.0, 25.0}, {0.0, 500.0}, {0.0, 10.0}, {-60.0, 60.0}, "pronk-d40", 1.0, 10.0},
 }};
 
 bool finite(const Command& c) {

@@ -39,6 +39,11 @@ struct ActuatorRanges {
   Range t;                  // N·m
   std::string_view driver;  // the firmware's table these are derived from (the model itself if r = 1)
   double ratio = 1.0;       // r: driver output turns per joint turn
+  // The actuator's own gearbox: rotor turns per driver output turn. The firmware's encoder is a
+  // single-turn one on the rotor, so at power-up it knows the output's angle only to within
+  // 2π / gearbox: a joint powered up more than π / gearbox (at the output) from its zero reads off
+  // by whole rotor turns.
+  double gearbox = 1.0;
 };
 
 // The joint-side ranges of `driver` behind a transmission of ratio r.
@@ -50,7 +55,8 @@ constexpr ActuatorRanges behindTransmission(const ActuatorRanges& driver, std::s
           {driver.kd.min * r * r, driver.kd.max * r * r},
           {driver.t.min * r, driver.t.max * r},
           driver.model,
-          r};
+          r,
+          driver.gearbox};
 }
 
 // nullptr for an unknown model. Known: mini-cheetah, mini-cheetah-knee, ak80-9, ak70-10, pronk-d40.

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/model/algorithms.hpp"
+#include "core/common/error.hpp"
 #include "core/model/leg_geometry.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/lcm_subscribe.hpp"
@@ -88,6 +89,39 @@ Eigen::VectorXd startConfiguration(const model::Robot& robot, const WorldConfig&
   return q;
 }
 
+// The drivers a badly set-up robot has (world.setup) in place of the config's: each error as the
+// controller, decoding with the config, sees it. Returns the joints whose driver is missing.
+std::vector<int> misconfigure(const model::Robot& robot, const WorldConfig& w, std::vector<DriverSpec>& specs) {
+  const RobotSetup& setup = w.setup;
+  const std::string source = w.path.empty() ? std::string("world") : w.path;
+  std::vector<int> missing;
+  std::mt19937 rng(setup.seed);
+  for (const DriverSetupError& e : setup.joints) {
+    const int k = robot.model.jointIndex(e.joint);
+    DriverSpec& s = specs[static_cast<std::size_t>(k)];
+    const int d = robot.config.motors[k].direction;  // the config's: its decoding sets the signs
+    if (e.actuator.size() > 0) s.ranges = can::mit::findActuator(can::mit::findActuator(e.actuator)->driver);
+    if (e.reversed) s.direction = -s.direction;
+    // Reading = config's decoding of θ = r (direction · q + zero_offset): an offset of d · x reads x more.
+    s.zero_offset += d * e.zero_error;
+    s.zero_offset += d * e.turns * 2.0 * M_PI / (s.ranges->gearbox * s.ratio);
+    if (e.random_power_up) s.zero_offset += std::uniform_real_distribution<double>(-M_PI, M_PI)(rng) / s.ratio;
+    if (e.missing) missing.push_back(k);
+  }
+  for (const auto& [a, b] : setup.swapped_ids) {
+    DriverSpec& sa = specs[static_cast<std::size_t>(robot.model.jointIndex(a))];
+    DriverSpec& sb = specs[static_cast<std::size_t>(robot.model.jointIndex(b))];
+    if (sa.bus != sb.bus) {
+      throw InputError(source, "setup.swapped_ids: " + a + " (bus " + std::to_string(sa.bus) + ") and " + b +
+                                   " (bus " + std::to_string(sb.bus) +
+                                   ") are on different buses; a swap is two drivers of one bus with each "
+                                   "other's ids");
+    }
+    std::swap(sa.id, sb.id);
+  }
+  return missing;
+}
+
 }  // namespace
 
 Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const EmulatorOptions& options)
@@ -104,7 +138,11 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
   if (!(options.control_period >= 1e-3 - 1e-12 && options.control_period <= 2.5e-3 + 1e-12)) {
     throw std::invalid_argument("control period must be 1..2.5 ms (400 Hz to 1 kHz)");
   }
-  // Drivers, from the motor map and the joints' limits.
+  // Drivers, from the motor map and the joints' limits, then as badly set up as the world says.
+  std::vector<int> buses{robot.config.imu_bus};
+  for (const model::MotorMapEntry& e : robot.config.motors) buses.push_back(e.bus);
+  checkWorldAgainstRobot(world, m.joint_names, buses);
+  std::vector<DriverSpec> specs;
   for (int k = 0; k < m.nj; ++k) {
     const model::MotorMapEntry& e = robot.config.motors[k];
     DriverSpec s;
@@ -118,7 +156,12 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
     s.zero_offset = e.zero_offset;
     s.torque_limit = m.limits[k].effort;
     s.speed_limit = m.limits[k].velocity;
-    drivers_.emplace_back(s, world.drivers);
+    specs.push_back(s);
+  }
+  const std::vector<int> missing = misconfigure(robot, world, specs);
+  for (int k = 0; k < m.nj; ++k) {
+    drivers_.emplace_back(specs[static_cast<std::size_t>(k)], world.drivers);
+    if (std::count(missing.begin(), missing.end(), k)) drivers_.back().setSilent(true);
     std::seed_seq seq{world.faults.seed, static_cast<unsigned>(k)};
     loss_rng_.emplace_back(seq);
   }
@@ -134,7 +177,6 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
   imu_slot_ = slot(robot.config.imu_bus);
   for (const auto& b : buses_) bus_fds_.push_back({b->fd(), POLLIN, 0});
   sim_validator_ = SimCommandValidator(m.joint_names, bus_index_);
-  checkWorldAgainstRobot(world, m.joint_names, bus_index_);
 
   for (const Disturbance& d : world.disturbances) {
     pushes_.push_back({d.start_s, d.start_s + d.duration_s, d.force_W, d.torque_W});
@@ -339,6 +381,9 @@ void Emulator::apply(const SimCommand& c) {
       break;
     case A::kRest:
       drivers_[static_cast<std::size_t>(c.joint)].rest();
+      break;
+    case A::kPowerCycle:
+      drivers_[static_cast<std::size_t>(c.joint)].powerCycle(q_[7 + c.joint]);
       break;
     case A::kImuDropout:
       imu_dropped_ = true;

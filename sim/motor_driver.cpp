@@ -71,6 +71,15 @@ double VirtualMotorDriver::jointTorque(double q, double qd, double t) {
   return spec_.direction * (r * tau - friction);
 }
 
+void VirtualMotorDriver::powerCycle(double q) {
+  rest();
+  const double r = spec_.ratio;
+  const double rotor_turn = 2.0 * M_PI / spec_.ranges->gearbox;  // at the driver's output
+  const double theta = r * (spec_.direction * q + spec_.zero_offset);
+  // The rotor's angle within its turn, nearest the zero, is all the encoder has.
+  spec_.zero_offset += (std::remainder(theta, rotor_turn) - theta) / r;
+}
+
 can::CanFrame VirtualMotorDriver::reply(double q, double qd) {
   reply_due_ = false;
   can::CanFrame f;

@@ -2,7 +2,8 @@
 // firmware. Limp at power-up; a reply to every frame addressed to it; enter/exit motor mode and
 // set zero; in motor mode τ = kp(p_des − θ) + kd(v_des − ω) + t_ff evaluated at the physics rate,
 // then the torque limit and the torque–speed limit; Coulomb and viscous friction always; encoder
-// resolution; direction and zero offset; a watchdog that goes limp without valid commands.
+// resolution; direction and zero offset; a watchdog that goes limp without valid commands; the
+// single-turn rotor encoder's ambiguity after a power cycle.
 // As in the firmware (bgkatz/motorcontrol): every frame gets a reply in every state, its torque
 // from the motor's current, so a driver in rest mode answers with zero torque whatever it is
 // asked; enter motor mode acts only from rest; the watchdog zeroes the commands but stays in
@@ -60,6 +61,11 @@ class VirtualMotorDriver {
     enabled_ = false;
     cmd_ = {};
   }
+  // Power lost and back at joint angle q: rest mode, and the position read again from the
+  // single-turn rotor encoder, which knows the output's angle only to within 2π / gearbox. A joint
+  // more than π / gearbox (at the output) from the driver's zero reads off by whole rotor turns
+  // from then on, as a real one does.
+  void powerCycle(double q);
 
  private:
   DriverSpec spec_;

@@ -44,7 +44,8 @@ bool SimCommandValidator::validate(const pronk_lcm::sim_command_t& m, SimCommand
   static constexpr std::pair<const char*, A> kActions[] = {
       {"silence", A::kSilence},        {"garbage", A::kGarbage},        {"revive", A::kRevive}, {"rest", A::kRest},
       {"imu_dropout", A::kImuDropout}, {"imu_restore", A::kImuRestore}, {"unplug", A::kUnplug}, {"replug", A::kReplug},
-      {"frame_loss", A::kFrameLoss},   {"extra_delay", A::kExtraDelay}, {"push", A::kPush}};
+      {"frame_loss", A::kFrameLoss},   {"extra_delay", A::kExtraDelay}, {"push", A::kPush},
+      {"power_cycle", A::kPowerCycle}};
   const auto* action =
       std::find_if(std::begin(kActions), std::end(kActions), [&](const auto& a) { return m.action == a.first; });
   if (action == std::end(kActions)) return reject(SimRejection::kAction);
@@ -54,7 +55,8 @@ bool SimCommandValidator::validate(const pronk_lcm::sim_command_t& m, SimCommand
     case A::kSilence:
     case A::kGarbage:
     case A::kRevive:
-    case A::kRest: {
+    case A::kRest:
+    case A::kPowerCycle: {
       const auto it = std::find(joints_.begin(), joints_.end(), m.joint);
       if (it == joints_.end()) return reject(SimRejection::kJoint);
       c.joint = static_cast<int>(it - joints_.begin());

@@ -34,10 +34,11 @@ struct SimCommand {
     kReplug,
     kFrameLoss,
     kExtraDelay,
-    kPush
+    kPush,
+    kPowerCycle
   };
   Action action = Action::kRevive;
-  int joint = -1;      // silence, garbage, revive, rest: index into the robot's joints
+  int joint = -1;      // silence, garbage, revive, rest, power_cycle: index into the robot's joints
   int bus = -1;        // unplug, replug: a logical bus in use
   double value = 0.0;  // frame_loss: probability; extra_delay: s
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero(), torque_W = Eigen::Vector3d::Zero();

@@ -6,6 +6,7 @@
 
 #include "core/common/config_reader.hpp"
 #include "core/common/error.hpp"
+#include "firmware_if/mit_protocol.hpp"
 #include "sim/sim_command.hpp"
 
 namespace pronk::sim {
@@ -56,13 +57,70 @@ void addRough(const ConfigReader& r, const YAML::Node& n, const std::string& whe
   }
 }
 
+// `setup: {joints: {NAME: {zero_error, turns, reversed, actuator, random_power_up, missing}},
+// swapped_ids: [[A, B]], seed}`.
+RobotSetup readSetup(const ConfigReader& r, const YAML::Node& n) {
+  r.onlyKeys(n, "setup", {"joints", "swapped_ids", "seed"});
+  RobotSetup s;
+  s.seed = static_cast<unsigned>(r.optional(n, "seed", "setup", 1, [&](const YAML::Node& v, const std::string& w) {
+    return static_cast<int>(r.inRange(v, w, 0, 1e9));
+  }));
+  if (const YAML::Node js = n["joints"]) {
+    if (!js.IsMap()) r.fail("setup.joints", "must map joint names to their driver's errors");
+    for (const auto& kv : js) {
+      DriverSetupError e;
+      e.joint = r.as<std::string>(kv.first, "setup.joints");
+      const std::string where = "setup.joints." + e.joint;
+      const YAML::Node j = kv.second;
+      r.onlyKeys(j, where, {"zero_error", "turns", "reversed", "actuator", "random_power_up", "missing"});
+      auto flag = [&](const YAML::Node& v, const std::string& wh) { return r.as<bool>(v, wh); };
+      // Two turns of the output either way cover every mistake a zero can be off by.
+      e.zero_error = r.optional(j, "zero_error", where, 0.0, [&](const YAML::Node& v, const std::string& wh) {
+        return r.inRange(v, wh, -4 * M_PI, 4 * M_PI);
+      });
+      e.turns = r.optional(j, "turns", where, 0, [&](const YAML::Node& v, const std::string& wh) {
+        const int t = r.as<int>(v, wh);
+        if (t < -20 || t > 20) r.fail(wh, "must be -20..20 rotor turns");
+        return t;
+      });
+      e.reversed = r.optional(j, "reversed", where, false, flag);
+      e.random_power_up = r.optional(j, "random_power_up", where, false, flag);
+      e.missing = r.optional(j, "missing", where, false, flag);
+      if (const YAML::Node a = j["actuator"]) {
+        e.actuator = r.as<std::string>(a, where + ".actuator");
+        if (can::mit::findActuator(e.actuator) == nullptr) {
+          std::string known;
+          for (const auto& t : can::mit::actuatorTable()) known += (known.empty() ? "" : ", ") + std::string(t.model);
+          r.fail(where + ".actuator", "'" + e.actuator + "' is not an actuator model (" + known + ")");
+        }
+      }
+      s.joints.push_back(e);
+    }
+  }
+  if (const YAML::Node sw = n["swapped_ids"]) {
+    if (!sw.IsSequence()) r.fail("setup.swapped_ids", "must be a list of joint pairs");
+    for (const auto& pair : sw) {
+      if (!pair.IsSequence() || pair.size() != 2) r.fail("setup.swapped_ids", "each entry must be [JOINT_A, JOINT_B]");
+      const std::string a = r.as<std::string>(pair[0], "setup.swapped_ids"),
+                        b = r.as<std::string>(pair[1], "setup.swapped_ids");
+      if (a == b) r.fail("setup.swapped_ids", "'" + a + "' swapped with itself");
+      for (const auto& [x, y] : s.swapped_ids) {
+        if (x == a || x == b || y == a || y == b) r.fail("setup.swapped_ids", "a joint in two swaps");
+      }
+      s.swapped_ids.emplace_back(a, b);
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 WorldConfig loadWorldConfig(const std::string& path) {
   const ConfigReader r(path);
   const YAML::Node root = r.load("world file");
   r.onlyKeys(root, "",
-             {"description", "physics", "contact", "terrain", "start", "drivers", "imu", "faults", "disturbances"});
+             {"description", "physics", "contact", "terrain", "start", "drivers", "imu", "faults", "setup",
+              "disturbances"});
   WorldConfig w;
   w.path = path;
   auto num = [&](const YAML::Node& v, const std::string& where) { return r.finite(v, where); };
@@ -180,6 +238,7 @@ WorldConfig loadWorldConfig(const std::string& path) {
     w.faults.unplugged_after_s = r.optional(f, "unplugged_after", "faults", 0.0, nonneg);
     w.faults.seed = static_cast<unsigned>(r.optional(f, "seed", "faults", 1.0, nonneg));
   }
+  if (const YAML::Node st = root["setup"]) w.setup = readSetup(r, st);
   if (const YAML::Node ds = root["disturbances"]) {
     if (!ds.IsSequence()) r.fail("disturbances", "must be a list");
     for (std::size_t i = 0; i < ds.size(); ++i) {
@@ -204,19 +263,21 @@ WorldConfig loadWorldConfig(const std::string& path) {
 void checkWorldAgainstRobot(const WorldConfig& w, const std::vector<std::string>& joints,
                             const std::vector<int>& buses) {
   const std::string source = w.path.empty() ? std::string("world") : w.path;
-  auto known = [&](const std::vector<std::string>& names, const char* key) {
+  auto known = [&](const std::vector<std::string>& names, const std::string& key) {
     for (const std::string& n : names) {
       if (std::find(joints.begin(), joints.end(), n) == joints.end()) {
         std::string all;
         for (const std::string& j : joints) all += (all.empty() ? "" : ", ") + j;
         throw InputError(source,
-                         std::string("faults.") + key + ": '" + n + "' is not a joint of the robot (" + all + ")");
+                         key + ": '" + n + "' is not a joint of the robot (" + all + ")");
       }
     }
   };
-  known(w.faults.silent_joints, "silent_joints");
-  known(w.faults.garbage_joints, "garbage_joints");
-  known(w.faults.rest_joints, "rest_joints");
+  known(w.faults.silent_joints, "faults.silent_joints");
+  known(w.faults.garbage_joints, "faults.garbage_joints");
+  known(w.faults.rest_joints, "faults.rest_joints");
+  for (const DriverSetupError& e : w.setup.joints) known({e.joint}, "setup.joints");
+  for (const auto& [a, b] : w.setup.swapped_ids) known({a, b}, "setup.swapped_ids");
   for (int b : w.faults.unplugged_buses)
     if (std::find(buses.begin(), buses.end(), b) == buses.end())
       throw InputError(source, "faults.unplugged_buses: the robot has no bus " + std::to_string(b));

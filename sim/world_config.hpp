@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pronk::sim {
@@ -58,6 +59,26 @@ struct Faults {
   unsigned seed = 1;
 };
 
+// A badly set-up robot: how one joint's driver differs from what the robot's config says, the
+// mistakes a bring-up finds (config/worlds/README.md, `setup`). Each as the controller sees it,
+// decoding with the config: a zero error of e reads e rad more than the joint stands.
+struct DriverSetupError {
+  std::string joint;
+  double zero_error = 0.0;       // rad, joint side: the driver's zero is not the config's
+  int turns = 0;                 // the position reads whole rotor turns off: turns · 2π / (gearbox · r)
+  bool reversed = false;         // the driver's direction is the opposite of the config's
+  std::string actuator;          // the driver is this model (its firmware's ranges); empty: the config's
+  bool random_power_up = false;  // reads an arbitrary angle at power-up: zero error uniform in ±π / r
+  bool missing = false;          // no driver answers the joint's id; the joint hangs limp
+};
+
+struct RobotSetup {
+  std::vector<DriverSetupError> joints;
+  std::vector<std::pair<std::string, std::string>> swapped_ids;  // two drivers of one bus, each with the other's id
+  unsigned seed = 1;                                             // random_power_up's angles
+  bool empty() const { return joints.empty() && swapped_ids.empty(); }
+};
+
 struct Disturbance {
   double start_s = 0.0;
   double duration_s = 0.0;
@@ -74,6 +95,7 @@ struct WorldConfig {
   DriverModel drivers;
   ImuModel imu;
   Faults faults;
+  RobotSetup setup;  // empty: every driver as the robot's config says
   std::vector<Disturbance> disturbances;
   // Where the robot starts: base position, yaw; joints from the robot's nominal stance, or lying
   // (`pose: lying`: knees folded, base low) for stand-up tests.

@@ -63,6 +63,11 @@ pushes: PRONK_SIM_COMMAND (firmware_if/lcm/sim_command_t.lcm).)");
     std::signal(SIGTERM, onSignal);
     std::printf("pronk-emulator: ready: %s on %s, %s at %.0f Hz\n", robot.config.name.c_str(), bus.c_str(),
                 clock.c_str(), rate);
+    if (!world.setup.empty()) {
+      // A world that plays a badly set-up robot says so: nobody should mistake it for the robot's.
+      std::printf("pronk-emulator: this robot is badly set up on purpose (%s, setup: %zu joints, %zu id swaps)\n",
+                  world.path.c_str(), world.setup.joints.size(), world.setup.swapped_ids.size());
+    }
     std::fflush(stdout);
     emulator.run(g_stop);
     const auto& s = emulator.stats();

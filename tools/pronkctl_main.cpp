@@ -469,9 +469,9 @@ Exit codes: 0 taken, 1 rejected or refused (the reason is printed), 2 bad argume
   double value = 0, duration = 0;
   std::vector<double> force{0, 0, 0}, torque{0, 0, 0};
   sim->add_option("action", action,
-                  "silence | garbage | revive | rest (--joint), unplug | replug (--bus), frame_loss (--value, "
-                  "probability), extra_delay (--value, s), imu_dropout | imu_restore, push (--force/--torque, "
-                  "--duration)")
+                  "silence | garbage | revive | rest | power_cycle (--joint), unplug | replug (--bus), "
+                  "frame_loss (--value, probability), extra_delay (--value, s), imu_dropout | imu_restore, "
+                  "push (--force/--torque, --duration)")
       ->required();
   sim->add_option("--joint", joint, "joint name, as in the robot config");
   sim->add_option("--bus", bus, "logical bus");

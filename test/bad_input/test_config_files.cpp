@@ -90,6 +90,13 @@ TEST(BadConfig, WorldFaultsNamingNoJointOrBusOfTheRobotAreRefused) {
   expectRefused(w, "description:", "faults: {rest_joints: [LF_KNEE]}\ndescription:", {"faults.rest_joints"}, start);
   expectRefused(
       w, "description:", "faults: {unplugged_buses: [9]}\ndescription:", {"faults.unplugged_buses", "no bus 9"}, start);
+  expectRefused(w, "description:", "setup: {joints: {LF_KNEE: {reversed: true}}}\ndescription:",
+                {"setup.joints", "'LF_KNEE' is not a joint"}, start);
+  expectRefused(w, "description:", "setup: {swapped_ids: [[LF_HAA, RF_HAAX]]}\ndescription:",
+                {"setup.swapped_ids", "'RF_HAAX' is not a joint"}, start);
+  // A swap is two drivers of one bus: the a30's LF_HAA is on bus 0, its RF_HAA on bus 1.
+  expectRefused(w, "description:", "setup: {swapped_ids: [[LF_HAA, RF_HAA]]}\ndescription:",
+                {"setup.swapped_ids", "different buses"}, start);
 }
 
 }  // namespace

@@ -66,6 +66,11 @@ TEST(BadLcmSimCommand, EachBadCommandIsRejectedByItsReason) {
          m.action = "silence";
          m.joint = "XX_KFE";
        }},
+      {SimRejection::kJoint,
+       [](pronk_lcm::sim_command_t& m) {
+         m.action = "power_cycle";
+         m.joint = "";
+       }},
       {SimRejection::kBus,
        [](pronk_lcm::sim_command_t& m) {
          m.action = "unplug";
@@ -125,6 +130,11 @@ TEST(BadLcmSimCommand, GoodCommandsPassExactly) {
   m.joint = "LF_KFE";
   ASSERT_TRUE(v.validate(m, out));
   EXPECT_EQ(out.joint, 2);
+  m.action = "power_cycle";
+  m.joint = "LF_HFE";
+  ASSERT_TRUE(v.validate(m, out));
+  EXPECT_EQ(out.action, SimCommand::Action::kPowerCycle);
+  EXPECT_EQ(out.joint, 1);
   m.action = "unplug";
   m.bus = 4;
   ASSERT_TRUE(v.validate(m, out));

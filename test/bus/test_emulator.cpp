@@ -327,6 +327,70 @@ TEST(Emulator, ImuBiasAndNoiseShowInTheSamples) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(sd[i], std::sqrt(0.002 * 0.002 + 1e-6 / 12), 0.0002);
 }
 
+// A badly set-up robot (config/worlds/badly_set_up.yaml), read through the config's motor map as
+// the controller reads it: every joint's reading against the emulator's truth. Floating without
+// gravity or contact, the drivers commanding only the torques below, so the joints move slowly.
+TEST(Emulator, ABadlySetUpRobotReadsAsItsErrorsSay) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const model::Model& m = robot.model;
+  EmulatorOptions o = options(13);
+  WorldConfig w = loadWorldConfig(test::sourceDir() + "/config/worlds/badly_set_up.yaml");
+  w.gravity.setZero();
+  w.start_position = {0, 0, 5.0};
+  w.start_lying = false;
+  auto j = [&](const char* name) { return m.jointIndex(name); };
+  Running run(robot, w, o);
+  test::LockstepClient client(robot, o.bus);
+  client.enterMotorMode(0.05);  // one driver is missing: never all answer
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.nj);
+  tau[j("LH_KFE")] = 1.0;  // to a driver of another model
+  tau[j("RF_KFE")] = 0.5;  // to a reversed one
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nj);
+  double lh_kfe_integral = 0.0, lh_kfe_start = 0.0;
+  int lh_haa_answers = 0;
+  for (int k = 0; k < 200; ++k) {
+    client.command(zero, zero, 0.0, 0.0, tau, 0.05);
+    if (k == 0) lh_kfe_start = client.q[j("LH_KFE")];
+    if (k > 0) lh_kfe_integral += client.qd[j("LH_KFE")] * o.control_period;
+    if (client.answered[j("LH_HAA")]) ++lh_haa_answers;
+  }
+  run.halt();
+  Eigen::VectorXd q, u;
+  run.emulator.world().getState(q, u);
+  const Eigen::VectorXd truth = q.tail(m.nj), start = run.emulator.initialConfiguration().tail(m.nj);
+  const Eigen::VectorXd error = client.q - truth;
+  auto dir = [&](const char* name) { return static_cast<double>(robot.config.motors[j(name)].direction); };
+  EXPECT_NEAR(error[j("LF_KFE")], 0.2, 2e-3);                // zero_error
+  EXPECT_NEAR(error[j("LF_HFE")], 2 * M_PI / 10, 2e-3);      // one rotor turn of the pronk-d40's 10:1
+  EXPECT_NEAR(client.q[j("RF_KFE")], -truth[j("RF_KFE")], 2e-3);  // reversed: reads −q ...
+  EXPECT_LT(truth[j("RF_KFE")] - start[j("RF_KFE")], -0.01);       // ... and pushes against the command
+  EXPECT_EQ(lh_haa_answers, 0);                               // missing
+  // Another model (an AK70-10, v ±50 rad/s, for the config's pronk-d40, ±25): its position reads
+  // right, its velocity at half scale.
+  EXPECT_NEAR(error[j("LH_KFE")], 0.0, 2e-3);
+  const double moved = client.q[j("LH_KFE")] - lh_kfe_start;
+  ASSERT_GT(std::abs(moved), 0.05);
+  EXPECT_NEAR(lh_kfe_integral / moved, 25.0 / 50.0, 0.05);
+  // Powered up at an arbitrary angle: off by a constant within ±π.
+  EXPECT_GT(std::abs(error[j("RH_HFE")]), 0.01);
+  EXPECT_LT(std::abs(error[j("RH_HFE")]), M_PI);
+  // Swapped ids: each joint's id answers with the other's angle, read with its own direction.
+  EXPECT_NEAR(client.q[j("RH_HAA")], dir("RH_HAA") * dir("RH_KFE") * truth[j("RH_KFE")], 2e-3);
+  EXPECT_NEAR(client.q[j("RH_KFE")], dir("RH_HAA") * dir("RH_KFE") * truth[j("RH_HAA")], 2e-3);
+  // The other four joints read true.
+  for (const char* ok : {"LF_HAA", "RF_HAA", "RF_HFE", "LH_HFE"}) EXPECT_NEAR(error[j(ok)], 0.0, 2e-3) << ok;
+  EXPECT_EQ(client.malformed_replies, 0u);
+  // The power-up angle comes from the setup's seed: the same seed, the same angle; another, another.
+  const int rh_hfe = j("RH_HFE");
+  const double offset = run.emulator.drivers()[rh_hfe].spec().zero_offset;
+  for (const unsigned seed : {3u, 4u}) {
+    WorldConfig again = w;
+    again.setup.seed = seed;
+    const Emulator e(robot, again, options(14));
+    EXPECT_EQ(e.drivers()[rh_hfe].spec().zero_offset == offset, seed == 3u) << "seed " << seed;
+  }
+}
+
 // Faults injected at run time over LCM.
 TEST(Emulator, RunTimeFaultsOverLcm) {
   if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
@@ -358,6 +422,21 @@ TEST(Emulator, RunTimeFaultsOverLcm) {
     if (k > 50 && client.answered[lf_hfe]) ++answered_again;
   }
   EXPECT_GT(answered_again, 40);
+  // A power cycle: LF_KFE, at −1.2 rad, 1.91 rotor turns of the pronk-d40's 10:1 from its zero,
+  // comes back in rest mode reading the turn nearest the zero.
+  const int lf_kfe = robot.model.jointIndex("LF_KFE");
+  const double before = client.q[lf_kfe], turn = 2 * M_PI / 10;
+  c.action = "power_cycle";
+  c.joint = "LF_KFE";
+  sender.publish("PRONK_SIM_COMMAND", &c);
+  int k = 0;
+  for (; k < 200 && std::abs(client.q[lf_kfe] - before) < 0.3; ++k) hold(client, robot, 1);
+  ASSERT_LT(k, 200) << "the reading never jumped";
+  run.halt();
+  Eigen::VectorXd q, u;
+  run.emulator.world().getState(q, u);
+  EXPECT_NEAR(client.q[lf_kfe] - q[7 + lf_kfe], std::round(-before / turn) * turn, 2e-3);
+  EXPECT_FALSE(run.emulator.drivers()[lf_kfe].enabled());
 }
 
 // Real time: physics runs on the wall clock and each frame gets its reply without a SYNC.

@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
     m.value = value;
     return m;
   };
-  for (const char* a : {"silence", "garbage", "revive"}) write(argv[2], a, sim(a, "LF_HFE", 0, 0));
+  for (const char* a : {"silence", "garbage", "revive", "rest", "power_cycle"}) {
+    write(argv[2], a, sim(a, "LF_HFE", 0, 0));
+  }
   for (const char* a : {"imu_dropout", "imu_restore"}) write(argv[2], a, sim(a, "", 0, 0));
   write(argv[2], "unplug", sim("unplug", "", 1, 0));
   write(argv[2], "replug", sim("replug", "", 1, 0));

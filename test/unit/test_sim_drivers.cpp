@@ -191,5 +191,70 @@ TEST(VirtualDriver, BehindABeltTheJointGetsTheJointSideImpedance) {
   EXPECT_NEAR(r->t, (4.0 - 0.4 + 1.5), 0.06);
 }
 
+// After a power cycle the single-turn rotor encoder knows the output only to within one rotor
+// turn (2π / 9 behind the AK80-9's 9:1): the position reads the rotor turn nearest the zero, and
+// the driver is back in rest mode. Expected readings from the turn count, k = round(θ / turn).
+TEST(VirtualDriver, APowerCycleReadsTheRotorTurnNearestTheZero) {
+  const double turn = 2 * M_PI / 9;
+  auto reads = [](VirtualMotorDriver& d, double q, const mit::ActuatorRanges& table) {
+    return mit::decodeReply(d.reply(q, 0.0), table)->p;
+  };
+  const mit::ActuatorRanges& ak80 = *mit::findActuator("ak80-9");
+  for (const double q : {0.2, 0.5, -1.3, 3.0}) {
+    for (const int dir : {1, -1}) {
+      SCOPED_TRACE(testing::Message() << "q " << q << " direction " << dir);
+      VirtualMotorDriver d(spec(dir, 0.1), DriverModel{});
+      d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+      d.onFrame(command({0.0, 0.0, 0.0, 0.0, 3.0}), 0.0);
+      const double theta = dir * q + 0.1;
+      EXPECT_NEAR(reads(d, q, ak80), theta, 1e-3);
+      d.powerCycle(q);
+      EXPECT_FALSE(d.enabled());
+      EXPECT_DOUBLE_EQ(d.jointTorque(q, 0.0, 0.001), 0.0);
+      const double k = std::round(theta / turn);
+      EXPECT_NEAR(reads(d, q, ak80), theta - k * turn, 1e-3);
+      // From then on the error is a constant k turns: the joint moves, the reading follows.
+      EXPECT_NEAR(reads(d, q + 0.05, ak80), theta + dir * 0.05 - k * turn, 1e-3);
+    }
+  }
+  // Behind the knee's belt (r ≈ 1.556) a rotor turn of the Mini Cheetah's 6:1 is 2π / 6 at the
+  // driver, 2π / (6 r) at the joint.
+  const mit::ActuatorRanges& knee = *mit::findActuator("mini-cheetah-knee");
+  DriverSpec s = spec();
+  s.ranges = mit::findActuator(knee.driver);
+  s.ratio = knee.ratio;
+  VirtualMotorDriver d(s, DriverModel{});
+  d.powerCycle(-1.2);
+  const double joint_turn = 2 * M_PI / (6 * knee.ratio);
+  EXPECT_NEAR(reads(d, -1.2, knee), -1.2 - std::round(-1.2 / joint_turn) * joint_turn, 1e-3);
+  EXPECT_GT(std::abs(reads(d, -1.2, knee) + 1.2), 0.5);
+}
+
+// A driver of another model than the config says (an AK70-10 where the config has a Mini Cheetah
+// actuator): the controller's bits mean other numbers to it, and its replies other numbers to the
+// controller, each by the ratio of the two tables' ranges.
+TEST(VirtualDriver, AnotherModelScalesEveryFieldByTheRatioOfTheTables) {
+  const mit::ActuatorRanges& said = *mit::findActuator("mini-cheetah");
+  const mit::ActuatorRanges& is = *mit::findActuator("ak70-10");
+  DriverSpec s = spec();
+  s.ranges = &is;
+  s.torque_limit = 100.0;
+  DriverModel m;
+  m.speed_margin = 10.0;
+  VirtualMotorDriver d(s, m);
+  d.onFrame(mit::specialFrame(mit::Special::kEnterMotorMode, 5), 0.0);
+  CanFrame f;
+  ASSERT_EQ(mit::encodeCommand({0.0, 0.0, 0.0, 0.0, 6.0}, said, 5, f), mit::EncodeStatus::kOk);
+  d.onFrame(f, 0.0);  // 6 N·m in the Mini Cheetah's ±18
+  const double tau = d.jointTorque(0.0, 0.0, 0.001);
+  EXPECT_NEAR(tau, 6.0 * is.t.max / said.t.max, 0.02);  // 8.3 N·m
+  const auto r = mit::decodeReply(d.reply(0.3, 2.0), said);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->p, 0.3 * said.p.max / is.p.max, 1e-3);  // both ±12.5: right
+  EXPECT_NEAR(r->v, 2.0 * said.v.max / is.v.max, 0.05);  // ±50 read as ±65: 2.6 rad/s
+  // Its torque comes back in its own scale, read in the Mini Cheetah's: the 6 N·m asked for again.
+  EXPECT_NEAR(r->t, tau * said.t.max / is.t.max, 0.03);
+}
+
 }  // namespace
 }  // namespace pronk::sim

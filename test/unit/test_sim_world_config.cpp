@@ -11,7 +11,7 @@ namespace pronk::sim {
 namespace {
 
 TEST(WorldConfig, BundledWorldsLoad) {
-  for (const char* w : {"flat", "slope10", "step_down", "rough", "faults_demo"}) {
+  for (const char* w : {"flat", "slope10", "step_down", "rough", "faults_demo", "badly_set_up"}) {
     const WorldConfig c = loadWorldConfig(test::sourceDir() + "/config/worlds/" + w + ".yaml");
     EXPECT_FALSE(c.terrain.empty()) << w;
   }
@@ -24,6 +24,19 @@ TEST(WorldConfig, BundledWorldsLoad) {
   EXPECT_EQ(faults.faults.silent_joints, std::vector<std::string>{"RH_KFE"});
   ASSERT_EQ(faults.disturbances.size(), 1u);
   EXPECT_DOUBLE_EQ(faults.disturbances[0].force_W.y(), 100.0);
+  EXPECT_TRUE(faults.setup.empty());
+  const WorldConfig bad = loadWorldConfig(test::sourceDir() + "/config/worlds/badly_set_up.yaml");
+  ASSERT_EQ(bad.setup.joints.size(), 6u);
+  EXPECT_EQ(bad.setup.joints[0].joint, "LF_KFE");
+  EXPECT_DOUBLE_EQ(bad.setup.joints[0].zero_error, 0.2);
+  EXPECT_EQ(bad.setup.joints[1].turns, 1);
+  EXPECT_TRUE(bad.setup.joints[2].reversed);
+  EXPECT_TRUE(bad.setup.joints[3].missing);
+  EXPECT_EQ(bad.setup.joints[4].actuator, "ak70-10");
+  EXPECT_TRUE(bad.setup.joints[5].random_power_up);
+  ASSERT_EQ(bad.setup.swapped_ids.size(), 1u);
+  EXPECT_EQ(bad.setup.swapped_ids[0], std::make_pair(std::string("RH_HAA"), std::string("RH_KFE")));
+  EXPECT_EQ(bad.setup.seed, 3u);
 }
 
 TEST(WorldConfig, EachFaultIsNamed) {
@@ -49,6 +62,18 @@ TEST(WorldConfig, EachFaultIsNamed) {
   expect("terrain:\n  - {plane: {}}\nfaults: {silent_joint: [X]}\n", {"unknown key 'silent_joint'"});
   expect("terrain:\n  - {plane: {}}\nstart: {pose: sitting}\n", {"start.pose", "standing or lying"});
   expect("terrain:\n  - {plane: {}}\ndisturbances:\n  - {start: 1, force: [0, 0]}\n", {"disturbances[0]"});
+  const std::string plane = "terrain:\n  - {plane: {}}\n";
+  expect(plane + "setup: {joints: {LF_KFE: {zero_eror: 0.2}}}\n", {"setup.joints.LF_KFE", "unknown key 'zero_eror'"});
+  expect(plane + "setup: {joints: {LF_KFE: {zero_error: 20}}}\n", {"setup.joints.LF_KFE.zero_error", "must be in"});
+  expect(plane + "setup: {joints: {LF_KFE: {turns: 1.5}}}\n", {"setup.joints.LF_KFE.turns", "integer"});
+  expect(plane + "setup: {joints: {LF_KFE: {turns: 40}}}\n", {"setup.joints.LF_KFE.turns", "-20..20"});
+  expect(plane + "setup: {joints: {LF_KFE: {actuator: ak99}}}\n",
+         {"setup.joints.LF_KFE.actuator", "'ak99' is not an actuator model", "ak70-10"});
+  expect(plane + "setup: {joints: {LF_KFE: {reversed: maybe}}}\n", {"setup.joints.LF_KFE.reversed", "true or false"});
+  expect(plane + "setup: {joints: [LF_KFE]}\n", {"setup.joints", "must map joint names"});
+  expect(plane + "setup: {swapped_ids: [[LF_KFE]]}\n", {"setup.swapped_ids", "[JOINT_A, JOINT_B]"});
+  expect(plane + "setup: {swapped_ids: [[LF_KFE, LF_KFE]]}\n", {"setup.swapped_ids", "with itself"});
+  expect(plane + "setup: {swapped_ids: [[LF_KFE, LF_HFE], [LF_HAA, LF_KFE]]}\n", {"a joint in two swaps"});
   expect("terrain: [\n", {"not valid YAML"});
   std::filesystem::remove(path);
   try {
