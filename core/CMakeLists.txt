@@ -78,6 +78,7 @@ add_library(pronk_runtime
   runtime/modes.cpp
   runtime/operator_command.cpp
   runtime/robot_io.cpp
+  runtime/rt_check.cpp
   runtime/safety.cpp
   runtime/safety_supervisor.cpp
   runtime/telemetry.cpp)

@@ -191,6 +191,11 @@ set_tests_properties(operator_commands PROPERTIES LABELS "bus;wallclock")
 # pronk-robot init on the a30 and on published URDFs as shipped; two stand-ups on what it wrote.
 pronk_process_test(pronk_robot ${PRONK_EXAMPLE_ROBOT_DATA})
 
+# pronk-controller --rt-check on this machine, as root and as an ordinary user.
+add_test(NAME rt_check COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rt_check.py
+         $<TARGET_FILE:pronk-controller> ${PROJECT_SOURCE_DIR})
+set_tests_properties(rt_check PROPERTIES LABELS unit TIMEOUT 300)
+
 # Ten minutes of real time: the controller's resident size stays flat (label slow).
 add_test(NAME memory_flat COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
          ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_memory_flat.py $<TARGET_FILE_DIR:pronk-controller> ${PROJECT_SOURCE_DIR})
@@ -263,7 +268,8 @@ pronk_unit_test(test_planning
 pronk_unit_test(test_estimation
   SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
   LIBS pronk::estimation pronk::planning pronk_test_support)
-pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp unit/test_controller.cpp support/alloc_counter.cpp
+pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp unit/test_controller.cpp
+  unit/test_rt_check.cpp support/alloc_counter.cpp
   LIBS pronk::runtime pronk_test_support)
 pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planning pronk_test_support)
 # pronk-plan's LCM log, read back independently and drawn by tools/plot-plan.

@@ -24,6 +24,7 @@
 #include "core/runtime/controller.hpp"
 #include "core/runtime/loop_runner.hpp"
 #include "core/runtime/robot_io.hpp"
+#include "core/runtime/rt_check.hpp"
 #include "core/runtime/telemetry.hpp"
 
 namespace {
@@ -51,6 +52,9 @@ Clocks: realtime (absolute deadlines on CLOCK_MONOTONIC) or lockstep (the emulat
 period ends with a SYNC and waits for that period's replies; tests and CI).
 LCM: the default URL has ttl=0, so telemetry and commands stay on this machine. Another URL (a
 ttl above 0) lets anything on that network read the telemetry and command the robot.
+Real-time check (--rt-check S): the kernel, the CPU governors and isolation, the memory-lock and
+scheduling rights, then S seconds of the loop's own timing (the STAND tick of a robot held still,
+no bus), with a verdict and what to change; exit 0 ready, 1 not ready.
 Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or configuration.)");
   std::string robot_path, bus = "udp", clock = "realtime", lcm_url = "udpm://239.255.76.67:7667?ttl=0", gaits_path;
   double rate = 1000.0, duration = 0.0, command_timeout = 0.5, bring_up_timeout = 10.0, lockstep_timeout = 2.0;
@@ -88,9 +92,24 @@ Exit codes: 0 stopped cleanly, 1 the motors did not come up, 2 bad arguments or 
   app.add_flag("--allow-foreign-commands", allow_foreign,
                "count command frames from another master on the robot's buses without going to DAMPING (a bench "
                "with a second tool attached; never on a robot that stands)");
+  double rt_check = 0.0;
+  app.add_option("--rt-check", rt_check,
+                 "check this machine for real time for this many seconds (uses --rate, --cpu, --priority) and exit; "
+                 "touches no bus");
   PRONK_CLI_PARSE(app, argc, argv);
 
   try {
+    if (rt_check != 0.0) {
+      if (!(rt_check > 0 && rt_check <= 600)) throw InputError("--rt-check", "must be 0..600 s");
+      if (!(rate >= 400 && rate <= 1000)) throw InputError("--rate", "must be 400..1000 Hz");
+      if (!(priority >= 1 && priority <= 99)) throw InputError("--priority", "must be 1..99");
+      const model::Robot robot = model::loadRobot(robot_path);
+      const RtSystem system = probeSystem();
+      const RtTiming timing = measureLoop(robot, rate, rt_check, cpu, priority);
+      const RtVerdict verdict = judge(system, timing, cpu);
+      std::fputs(formatReport(system, timing, verdict).c_str(), stdout);
+      return verdict.ready ? 0 : 1;
+    }
     if (clock != "realtime" && clock != "lockstep") throw InputError("--clock", "must be realtime or lockstep");
     if (!(rate >= 400 && rate <= 1000)) throw InputError("--rate", "must be 400..1000 Hz");
     if (decimation < 1) throw InputError("--decimation", "must be at least 1");

@@ -33,22 +33,33 @@ void RealTimeClock::prepare() {
   // The planner (and the telemetry) threads start before SCHED_FIFO is asked for, so they stay
   // ordinary threads: only the loop is real time.
   if (planner_ != nullptr) planner_->start(plan_deadline_);
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+  grants_ = RealTimeGrants{};
+  grants_.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  if (!grants_.memory_locked) {
+    grants_.mlock_error = std::strerror(errno);
     std::fprintf(stderr, "pronk-controller: warning: mlockall failed (%s): pages may fault in the loop\n",
-                 std::strerror(errno));
+                 grants_.mlock_error.c_str());
+  }
   sched_param sp{};
   sp.sched_priority = priority_;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+  grants_.fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+  if (!grants_.fifo) {
+    grants_.fifo_error = std::strerror(errno);
     std::fprintf(stderr,
                  "pronk-controller: warning: SCHED_FIFO %d refused (%s): running at normal priority "
                  "(needs root or CAP_SYS_NICE / an rtprio limit)\n",
-                 priority_, std::strerror(errno));
+                 priority_, grants_.fifo_error.c_str());
+  }
   if (cpu_ >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(cpu_, &set);
-    if (sched_setaffinity(0, sizeof(set), &set) != 0)
-      std::fprintf(stderr, "pronk-controller: warning: CPU affinity %d refused (%s)\n", cpu_, std::strerror(errno));
+    grants_.cpu_pinned = sched_setaffinity(0, sizeof(set), &set) == 0;
+    if (!grants_.cpu_pinned) {
+      grants_.cpu_error = std::strerror(errno);
+      std::fprintf(stderr, "pronk-controller: warning: CPU affinity %d refused (%s)\n", cpu_,
+                   grants_.cpu_error.c_str());
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/planning/planner_thread.hpp"
@@ -46,6 +47,12 @@ class LoopClock {
   virtual double jitterUs(std::int64_t wake) const = 0;
 };
 
+// What RealTimeClock::prepare asked for and got; each error says why not.
+struct RealTimeGrants {
+  bool memory_locked = false, fifo = false, cpu_pinned = false;
+  std::string mlock_error, fifo_error, cpu_error;
+};
+
 class RealTimeClock final : public LoopClock {
  public:
   // planner: started in prepare() (or null), dropping a plan later than plan_deadline s after
@@ -64,8 +71,10 @@ class RealTimeClock final : public LoopClock {
   std::int64_t replyDeadline(std::int64_t) const override { return next_ + period_ns_ / 2; }
   bool finish(std::int64_t done_ns) override;
   double jitterUs(std::int64_t wake) const override { return static_cast<double>(wake - next_) * 1e-3; }
+  const RealTimeGrants& grants() const { return grants_; }
 
  private:
+  RealTimeGrants grants_;
   std::int64_t period_ns_, t0_ = 0, next_ = 0;
   planning::PlannerThread* planner_;
   double plan_deadline_;

@@ -19,6 +19,7 @@
 #include "core/planning/planner.hpp"
 #include "core/runtime/controller.hpp"
 #include "core/runtime/modes.hpp"
+#include "core/runtime/rt_check.hpp"
 #include "test/support/random_robot.hpp"
 #include "test/support/robot_variants.hpp"
 
@@ -27,15 +28,9 @@ namespace {
 
 class FakeHardware final : public HardwareInterface {
  public:
-  explicit FakeHardware(const model::Robot& robot) {
-    const int nj = robot.model.nj;
-    for (int k = 0; k < nj; ++k) effort.push_back(robot.config.joint_limits[static_cast<std::size_t>(k)].effort);
-    r_.q = robot.config.nominal_joints;
-    r_.qd = Eigen::VectorXd::Zero(nj);
-    r_.tau = Eigen::VectorXd::Zero(nj);
-    r_.missed.assign(static_cast<std::size_t>(nj), 0);
-    r_.answered.assign(static_cast<std::size_t>(nj), 1);
-    r_.imu.f_B = Eigen::Vector3d(0, 0, 9.81);
+  explicit FakeHardware(const model::Robot& robot) : r_(standingStill(robot)) {
+    for (int k = 0; k < robot.model.nj; ++k)
+      effort.push_back(robot.config.joint_limits[static_cast<std::size_t>(k)].effort);
   }
   bool read(std::int64_t) override {
     bool all = true;
