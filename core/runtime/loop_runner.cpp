@@ -28,6 +28,23 @@ double LatencyHistogram::pct(double p) const {
   return max_us;
 }
 
+namespace {
+
+// VmLck of /proc/self/status: the memory the kernel holds locked for this process.
+long lockedKiB() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return -1;
+  char line[256];
+  long kib = -1;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "VmLck: %ld kB", &kib) == 1) break;
+  }
+  std::fclose(f);
+  return kib;
+}
+
+}  // namespace
+
 // Each step that is not permitted says so once and the loop runs without it.
 void RealTimeClock::prepare() {
   // The planner (and the telemetry) threads start before SCHED_FIFO is asked for, so they stay
@@ -37,6 +54,12 @@ void RealTimeClock::prepare() {
   grants_.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   if (!grants_.memory_locked) {
     grants_.mlock_error = std::strerror(errno);
+  } else if (lockedKiB() == 0) {
+    // A sanitizer's mlockall returns 0 and locks nothing: what counts is what the kernel says.
+    grants_.memory_locked = false;
+    grants_.mlock_error = "it returned 0, but the kernel reports 0 kB locked (a sanitizer build?)";
+  }
+  if (!grants_.memory_locked) {
     std::fprintf(stderr, "pronk-controller: warning: mlockall failed (%s): pages may fault in the loop\n",
                  grants_.mlock_error.c_str());
   }

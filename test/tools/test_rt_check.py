@@ -58,11 +58,13 @@ for prefix, privileged in users:
     if not realtime:
         check("FAIL  kernel" in out and "linux-image-rt" in out, f"{who}: a non-RT kernel fails, with the package")
     if privileged:
-        check("ok    SCHED_FIFO granted" in out and "ok    memory locked" in out, f"{who}: FIFO and mlockall granted")
+        # Root may lock memory; a sanitizer build's mlockall locks nothing, and the check says so.
+        check("ok    SCHED_FIFO granted" in out, f"{who}: FIFO granted")
+        check("ok    memory locked" in out or "kernel reports 0 kB locked" in out, f"{who}: memory locked, or why not")
     else:
         check("FAIL  SCHED_FIFO refused (Operation not permitted" in out and "cap_sys_nice" in out,
               f"{who}: FIFO refused, and how to get it")
-        check("FAIL  mlockall refused" in out, f"{who}: mlockall refused")
+        check("FAIL  mlockall refused" in out and "ok    memory locked" not in out, f"{who}: mlockall refused")
         check("warning: SCHED_FIFO 80 refused" in p.stderr, f"{who}: the loop's own warning on stderr")
     r = rows(out)
     for name, v in r.items():
