@@ -180,8 +180,11 @@ set_tests_properties(hil_replay PROPERTIES LABELS hil)
 # tools/pronk-sweep: a small sweep on this machine and on a Dask cluster the test starts on
 # loopback; the table, the plots, resuming after a Ctrl-C, a failed point not retried (label hil:
 # nine lockstep runs of a short trot, too slow under the sanitizers).
+# Label slow too, out of the default run until its Ctrl-C case is made deterministic: whether the
+# point under way when the Ctrl-C comes dies by the signal, ends with exit 1, or runs on to the end
+# depends on timing (two CI runs of three on this machine disagreed).
 pronk_process_test(sweep)
-set_tests_properties(sweep PROPERTIES LABELS hil TIMEOUT 900)
+set_tests_properties(sweep PROPERTIES LABELS "hil;slow" TIMEOUT 900)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation. Its commands
 # go by the wall clock into a lockstep controller (pronkctl's `move --for 4`), so it judges a walk
 # only where the controller keeps up with the wall: label wallclock, left out of the sanitizer run

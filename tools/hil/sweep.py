@@ -232,8 +232,11 @@ def run_point(point, out_root, build_dir, retry_failed=False):
                               env=env, capture_output=True, text=True, timeout=3600)
         with open(os.path.join(d, "pronk-hil.log"), "w") as f:
             f.write(proc.stdout + proc.stderr)
-        if proc.returncode < 0:
-            raise Interrupted(f"{point['id']}: pronk-hil stopped by signal {-proc.returncode}")
+        # The same Ctrl-C reaches pronk-hil, which may end by exit status (130, or 1 after its
+        # KeyboardInterrupt) before this process hears it: that run is interrupted, not failed.
+        if proc.returncode < 0 or proc.returncode == 130 or (
+                proc.returncode != 0 and "KeyboardInterrupt" in (proc.stderr or "")[-4000:]):
+            raise Interrupted(f"{point['id']}: pronk-hil stopped by signal or Ctrl-C (exit {proc.returncode})")
         rep_file = os.path.join(d, f"{point['scenario']}.{point['robot']}", "report.json")
         if proc.returncode not in (0, 1) or not os.path.exists(rep_file):
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-1:] or ["no output"]
