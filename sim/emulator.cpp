@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "core/model/algorithms.hpp"
 #include "core/common/error.hpp"
+#include "core/model/algorithms.hpp"
 #include "core/model/leg_geometry.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/lcm_subscribe.hpp"
@@ -100,7 +100,7 @@ std::vector<int> misconfigure(const model::Robot& robot, const WorldConfig& w, s
     const int k = robot.model.jointIndex(e.joint);
     DriverSpec& s = specs[static_cast<std::size_t>(k)];
     const int d = robot.config.motors[k].direction;  // the config's: its decoding sets the signs
-    if (e.actuator.size() > 0) s.ranges = can::mit::findActuator(can::mit::findActuator(e.actuator)->driver);
+    if (!e.actuator.empty()) s.ranges = can::mit::findActuator(can::mit::findActuator(e.actuator)->driver);
     if (e.reversed) s.direction = -s.direction;
     // Reading = config's decoding of θ = r (direction · q + zero_offset): an offset of d · x reads x more.
     s.zero_offset += d * e.zero_error;

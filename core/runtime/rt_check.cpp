@@ -170,22 +170,20 @@ RtVerdict judge(const RtSystem& s, const RtTiming& t, int cpu) {
         "install a PREEMPT_RT kernel and boot it (Debian: apt install linux-image-rt-amd64, or -rt-arm64); "
         "/sys/kernel/realtime then reads 1");
   }
-  if (t.grants.fifo) {
-    add(L::kOk, "SCHED_FIFO granted");
-  } else {
-    add(L::kFail,
-        "SCHED_FIFO refused (" + t.grants.fifo_error + "; RLIMIT_RTPRIO " + std::to_string(s.rtprio_limit) +
-            "): the loop runs at normal priority, behind every other process",
-        rights);
-  }
-  if (t.grants.memory_locked) {
-    add(L::kOk, "memory locked (mlockall)");
-  } else {
-    add(L::kFail,
-        "mlockall refused (" + t.grants.mlock_error + "; RLIMIT_MEMLOCK " + std::to_string(s.memlock_limit) +
-            " bytes): a page fault in the loop can stall it",
-        rights);
-  }
+  // A right the loop asked for: granted, or refused with the kernel's reason and the limit behind it.
+  auto right = [&](bool granted, const std::string& ok, const std::string& refused, const std::string& error,
+                   const std::string& limit, const std::string& cost) {
+    if (granted) {
+      add(L::kOk, ok);
+    } else {
+      add(L::kFail, refused + " (" + error + "; " + limit + "): " + cost, rights);
+    }
+  };
+  right(t.grants.fifo, "SCHED_FIFO granted", "SCHED_FIFO refused", t.grants.fifo_error,
+        "RLIMIT_RTPRIO " + std::to_string(s.rtprio_limit),
+        "the loop runs at normal priority, behind every other process");
+  right(t.grants.memory_locked, "memory locked (mlockall)", "mlockall refused", t.grants.mlock_error,
+        "RLIMIT_MEMLOCK " + std::to_string(s.memlock_limit) + " bytes", "a page fault in the loop can stall it");
   if (s.rt_runtime_us >= 0) {
     add(L::kOk, "RT throttling on (" + std::to_string(s.rt_runtime_us) + " of every " + std::to_string(s.rt_period_us) +
                     " µs): harmless for a loop that sleeps every period");
