@@ -56,13 +56,20 @@ bool LockstepClient::finishPeriod(std::uint16_t frames, double timeout_s) {
   buses_[imu_slot_]->send(can::sync::encode({period_++, frames}));
   std::fill(answered.begin(), answered.end(), false);
   imu.reset();
-  const std::int64_t deadline = can::monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
+  const std::int64_t start = can::monotonicNs();
+  const std::int64_t deadline = start + static_cast<std::int64_t>(timeout_s * 1e9);
   can::CanFrame f;
   auto complete = [&] { return imu && std::all_of(answered.begin(), answered.end(), [](bool a) { return a; }); };
   std::int64_t stop_at = deadline;
   while (!complete() && can::monotonicNs() < stop_at) {
-    // The emulator sends the IMU sample after every reply: once it is here, what is missing is lost.
-    if (imu && stop_at == deadline) stop_at = std::min(deadline, can::monotonicNs() + 20000000);
+    // The emulator sends the IMU sample after every reply, but frames on different buses may arrive
+    // out of that order (vcan queues per CPU; in the emulated VM a reply came over 20 ms after the
+    // IMU sample). So what is missing once the sample is here is lost only after a grace that
+    // scales with how long this period took: 20 ms here, longer on a slow machine.
+    if (imu && stop_at == deadline) {
+      const std::int64_t now = can::monotonicNs();
+      stop_at = std::min(deadline, now + std::max<std::int64_t>(20000000, 10 * (now - start)));
+    }
     bool any = false;
     for (std::size_t s = 0; s < buses_.size(); ++s) {
       while (buses_[s]->receive(f, 0)) {
