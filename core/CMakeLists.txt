@@ -87,3 +87,10 @@ target_include_directories(pronk_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_runtime PUBLIC pronk::lcm pronk::estimation pronk::wbc pronk::planning pronk::model pronk::firmware_if
                                      Threads::Threads)
 pronk_target_warnings(pronk_runtime)
+
+# core/bringup: commissioning a robot on its buses (scan against the config's motor map).
+add_library(pronk_bringup bringup/scan.cpp)
+add_library(pronk::bringup ALIAS pronk_bringup)
+target_include_directories(pronk_bringup PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pronk_bringup PUBLIC pronk::model pronk::firmware_if)
+pronk_target_warnings(pronk_bringup)

@@ -107,6 +107,7 @@ std::vector<int> misconfigure(const model::Robot& robot, const WorldConfig& w, s
     s.zero_offset += d * e.turns * 2.0 * M_PI / (s.ranges->gearbox * s.ratio);
     if (e.random_power_up) s.zero_offset += std::uniform_real_distribution<double>(-M_PI, M_PI)(rng) / s.ratio;
     if (e.missing) missing.push_back(k);
+    if (e.id != 0) s.id = static_cast<std::uint32_t>(e.id);
   }
   for (const auto& [a, b] : setup.swapped_ids) {
     DriverSpec& sa = specs[static_cast<std::size_t>(robot.model.jointIndex(a))];
@@ -212,21 +213,24 @@ bool Emulator::lost(std::size_t driver) {
 void Emulator::onFrame(std::size_t slot, const can::CanFrame& f) {
   const int bus = bus_index_[slot];
   if (!busUp(bus) || f.extended) return;
+  bool taken = false;
+  // Every driver with the frame's id takes it, as on a wire: two drivers set up with one id
+  // both act on its commands and both answer.
   for (std::size_t k = 0; k < drivers_.size(); ++k) {
     VirtualMotorDriver& d = drivers_[k];
     if (d.spec().bus != bus || d.spec().id != f.id) continue;
-    ++stats_.frames_in;
+    if (!taken) ++stats_.frames_in;
+    taken = true;
     if (lost(k)) {
       ++stats_.frames_lost;
-      return;
+      continue;
     }
     d.onFrame(f, world_.time());
     if (!options_.lockstep && d.replyDue()) {
       pending_.push_back({world_.time() + config_.drivers.latency_s + extra_delay_, k});
     }
-    return;
   }
-  ++stats_.unknown_frames;
+  if (!taken) ++stats_.unknown_frames;
 }
 
 void Emulator::deliver(int bus, const can::CanFrame& frame) {

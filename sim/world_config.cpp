@@ -57,7 +57,7 @@ void addRough(const ConfigReader& r, const YAML::Node& n, const std::string& whe
   }
 }
 
-// `setup: {joints: {NAME: {zero_error, turns, reversed, actuator, random_power_up, missing}},
+// `setup: {joints: {NAME: {zero_error, turns, reversed, actuator, random_power_up, missing, id}},
 // swapped_ids: [[A, B]], seed}`.
 RobotSetup readSetup(const ConfigReader& r, const YAML::Node& n) {
   r.onlyKeys(n, "setup", {"joints", "swapped_ids", "seed"});
@@ -72,7 +72,7 @@ RobotSetup readSetup(const ConfigReader& r, const YAML::Node& n) {
       e.joint = r.as<std::string>(kv.first, "setup.joints");
       const std::string where = "setup.joints." + e.joint;
       const YAML::Node j = kv.second;
-      r.onlyKeys(j, where, {"zero_error", "turns", "reversed", "actuator", "random_power_up", "missing"});
+      r.onlyKeys(j, where, {"zero_error", "turns", "reversed", "actuator", "random_power_up", "missing", "id"});
       auto flag = [&](const YAML::Node& v, const std::string& wh) { return r.as<bool>(v, wh); };
       // Two turns of the output either way cover every mistake a zero can be off by.
       e.zero_error = r.optional(j, "zero_error", where, 0.0, [&](const YAML::Node& v, const std::string& wh) {
@@ -86,6 +86,13 @@ RobotSetup readSetup(const ConfigReader& r, const YAML::Node& n) {
       e.reversed = r.optional(j, "reversed", where, false, flag);
       e.random_power_up = r.optional(j, "random_power_up", where, false, flag);
       e.missing = r.optional(j, "missing", where, false, flag);
+      // The config's range: an id another joint's driver has too is a duplicate, one the config
+      // does not list an extra driver (and the joint's own id then goes unanswered).
+      e.id = r.optional(j, "id", where, 0, [&](const YAML::Node& v, const std::string& wh) {
+        const int id = r.as<int>(v, wh);
+        if (id < 1 || id > 127) r.fail(wh, "must be a node id 1..127");
+        return id;
+      });
       if (const YAML::Node a = j["actuator"]) {
         e.actuator = r.as<std::string>(a, where + ".actuator");
         if (can::mit::findActuator(e.actuator) == nullptr) {

@@ -70,6 +70,7 @@ struct DriverSetupError {
   std::string actuator;          // the driver is this model (its firmware's ranges); empty: the config's
   bool random_power_up = false;  // reads an arbitrary angle at power-up: zero error uniform in ±π / r
   bool missing = false;          // no driver answers the joint's id; the joint hangs limp
+  int id = 0;  // the driver answers to this node id of its bus (1..127), not the config's; 0: the config's
 };
 
 struct RobotSetup {

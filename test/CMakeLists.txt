@@ -134,6 +134,17 @@ add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-v
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
+# pronk-bringup against the emulator in real time over the userspace bus: what a scan finds.
+add_executable(test_bringup bus/test_bringup.cpp)
+target_link_libraries(test_bringup PRIVATE pronk::bringup pronk::sim pronk_test_support GTest::gtest_main)
+pronk_target_warnings(test_bringup)
+add_test(NAME bringup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>)
+set_tests_properties(bringup PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
+  "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
+# Bad arguments: one clear error, exit 2.
+add_test(NAME bringup_bad_args COMMAND pronk-bringup ${PROJECT_SOURCE_DIR}/config/robots/a30.yaml scan --last-id 200)
+set_tests_properties(bringup_bad_args PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must be 1 <= first <= last <= 127")
+
 # The controller's periodic path beside an in-process emulator: no allocation after start-up.
 add_executable(test_controller_loop bus/test_controller_loop.cpp support/alloc_counter.cpp)
 target_link_libraries(test_controller_loop PRIVATE pronk::runtime pronk::planning pronk::sim pronk_test_support GTest::gtest_main)

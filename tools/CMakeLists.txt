@@ -12,6 +12,10 @@ add_executable(pronk-emulator pronk_emulator_main.cpp)
 target_link_libraries(pronk-emulator PRIVATE pronk::sim pronk::model CLI11::CLI11)
 pronk_target_warnings(pronk-emulator)
 
+add_executable(pronk-bringup pronk_bringup_main.cpp)
+target_link_libraries(pronk-bringup PRIVATE pronk::bringup pronk::model CLI11::CLI11)
+pronk_target_warnings(pronk-bringup)
+
 add_executable(pronk-plan pronk_plan_main.cpp)
 target_link_libraries(pronk-plan PRIVATE pronk::planning pronk::lcm CLI11::CLI11)
 pronk_target_warnings(pronk-plan)

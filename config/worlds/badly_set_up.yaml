@@ -12,5 +12,6 @@ setup:
     LH_HAA: {missing: true}
     LH_KFE: {actuator: ak70-10}
     RH_HFE: {random_power_up: true}
+    RF_HFE: {id: 9}
   swapped_ids: [[RH_HAA, RH_KFE]]
   seed: 3

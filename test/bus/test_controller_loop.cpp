@@ -4,9 +4,7 @@
 // the emulator's thread does not count). And a tick with a silent driver still completes.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <filesystem>
-#include <thread>
 
 #include "core/planning/planner_thread.hpp"
 #include "core/runtime/controller.hpp"
@@ -14,31 +12,23 @@
 #include "firmware_if/can_bus.hpp"
 #include "sim/emulator.hpp"
 #include "test/support/alloc_counter.hpp"
+#include "test/support/emulator_thread.hpp"
 #include "test/support/random_robot.hpp"
 #include "test/support/robot_variants.hpp"
 
 namespace pronk::runtime {
 namespace {
 
-class Emulated {
- public:
+// The in-process emulator on `bus`, without LCM.
+struct Emulated : test::EmulatorThread {
   Emulated(const model::Robot& robot, const sim::WorldConfig& world, const std::string& bus)
-      : emulator(robot, world, opts(bus)), thread([this] { emulator.run(stop); }) {}
-  ~Emulated() { finish(); }
-  // Stops the emulator's thread; its world can then be read.
-  void finish() {
-    stop = true;
-    if (thread.joinable()) thread.join();
-  }
+      : EmulatorThread(robot, world, opts(bus)) {}
   static sim::EmulatorOptions opts(const std::string& bus) {
     sim::EmulatorOptions o;
     o.bus = bus;
     o.lcm_url = "";
     return o;
   }
-  std::atomic<bool> stop{false};
-  sim::Emulator emulator;
-  std::thread thread;
 };
 
 // A robot lying in the emulator on flat ground, its controller brought up and told to stand.
@@ -114,7 +104,7 @@ TEST(ControllerLoop, ARobotWhoseFootFramesAreNotTheSpheresCentresStandsAtItsHeig
     for (int k = 1; k < 2500; ++k) rig.tick(k);
     EXPECT_EQ(rig.c.record().mode, Mode::kStand);
     const double estimated = rig.c.estimator().estimate().p_WB.z();
-    rig.emu.finish();
+    rig.emu.halt();
     Eigen::VectorXd q(rig.robot.model.nq), u(rig.robot.model.nu);
     rig.emu.emulator.world().getState(q, u);
     return Stood{q[2], estimated};
@@ -146,7 +136,7 @@ TEST(ControllerLoop, AKneesInRobotLiesLevelAndStandsUpWithoutTipping) {
   }
   EXPECT_EQ(rig.c.record().mode, Mode::kStand);
   EXPECT_LT(worst_tilt, 0.05);
-  rig.emu.finish();
+  rig.emu.halt();
   Eigen::VectorXd q(rig.robot.model.nq), u(rig.robot.model.nu);
   rig.emu.emulator.world().getState(q, u);
   EXPECT_NEAR(q[2], rig.robot.config.nominal_base_height, 0.01);

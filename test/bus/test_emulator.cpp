@@ -5,10 +5,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include <atomic>
 #include <cstdlib>
 #include <cstring>
-#include <thread>
 
 #include "core/model/algorithms.hpp"
 #include "core/model/robot_config.hpp"
@@ -19,44 +17,24 @@
 #include "pronk_lcm/sim_command_t.hpp"
 #include "sim/emulator.hpp"
 #include "test/support/child_process.hpp"
+#include "test/support/emulator_thread.hpp"
 #include "test/support/lockstep_client.hpp"
 #include "test/support/random_robot.hpp"
 
 namespace pronk::sim {
 namespace {
 
-std::string busBase(int offset) {
-  const char* s = std::getenv("PRONK_TEST_BUS");
-  const std::string base = s != nullptr ? s : "udp:239.74.163.2:23400";
-  if (base.rfind("udp", 0) == 0) {  // a port range of its own per test
-    return "udp:239.74.163.2:" + std::to_string(std::stoi(base.substr(base.rfind(':') + 1)) + 10 * offset);
-  }
-  return base;
-}
 std::string lcmUrl() {
   const char* s = std::getenv("PRONK_TEST_LCM");
   return s != nullptr ? s : "";
 }
 
-// The emulator in a thread of this process, stopped and joined when the object goes.
-class Running {
- public:
-  Running(const model::Robot& robot, const WorldConfig& world, const EmulatorOptions& o)
-      : emulator(robot, world, o), thread([this] { emulator.run(stop); }) {}
-  ~Running() { halt(); }
-  void halt() {
-    stop = true;
-    if (thread.joinable()) thread.join();
-  }
-  std::atomic<bool> stop{false};
-  Emulator emulator;
-  std::thread thread;
-};
+using Running = test::EmulatorThread;
 
 // Lockstep on a port range (or vcan) of its own, without LCM.
 EmulatorOptions options(int offset) {
   EmulatorOptions o;
-  o.bus = busBase(offset);
+  o.bus = test::testBus(offset);
   o.lcm_url = "";
   return o;
 }
@@ -241,7 +219,7 @@ TEST(Emulator, GroundTruthOnLcm) {
   if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   EmulatorOptions o;
-  o.bus = busBase(6);
+  o.bus = test::testBus(6);
   o.lcm_url = lcmUrl();
   o.ground_truth_decimation = 10;
   lcm::LCM listener(lcmUrl());
@@ -347,12 +325,13 @@ TEST(Emulator, ABadlySetUpRobotReadsAsItsErrorsSay) {
   tau[j("RF_KFE")] = 0.5;  // to a reversed one
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nj);
   double lh_kfe_integral = 0.0, lh_kfe_start = 0.0;
-  int lh_haa_answers = 0;
+  int lh_haa_answers = 0, rf_hfe_answers = 0;
   for (int k = 0; k < 200; ++k) {
     client.command(zero, zero, 0.0, 0.0, tau, 0.05);
     if (k == 0) lh_kfe_start = client.q[j("LH_KFE")];
     if (k > 0) lh_kfe_integral += client.qd[j("LH_KFE")] * o.control_period;
     if (client.answered[j("LH_HAA")]) ++lh_haa_answers;
+    if (client.answered[j("RF_HFE")]) ++rf_hfe_answers;
   }
   run.halt();
   Eigen::VectorXd q, u;
@@ -365,6 +344,7 @@ TEST(Emulator, ABadlySetUpRobotReadsAsItsErrorsSay) {
   EXPECT_NEAR(client.q[j("RF_KFE")], -truth[j("RF_KFE")], 2e-3);  // reversed: reads −q ...
   EXPECT_LT(truth[j("RF_KFE")] - start[j("RF_KFE")], -0.01);       // ... and pushes against the command
   EXPECT_EQ(lh_haa_answers, 0);                               // missing
+  EXPECT_EQ(rf_hfe_answers, 0);                               // answers to id 9, not its own
   // Another model (an AK70-10, v ±50 rad/s, for the config's pronk-d40, ±25): its position reads
   // right, its velocity at half scale.
   EXPECT_NEAR(error[j("LH_KFE")], 0.0, 2e-3);
@@ -377,8 +357,8 @@ TEST(Emulator, ABadlySetUpRobotReadsAsItsErrorsSay) {
   // Swapped ids: each joint's id answers with the other's angle, read with its own direction.
   EXPECT_NEAR(client.q[j("RH_HAA")], dir("RH_HAA") * dir("RH_KFE") * truth[j("RH_KFE")], 2e-3);
   EXPECT_NEAR(client.q[j("RH_KFE")], dir("RH_HAA") * dir("RH_KFE") * truth[j("RH_HAA")], 2e-3);
-  // The other four joints read true.
-  for (const char* ok : {"LF_HAA", "RF_HAA", "RF_HFE", "LH_HFE"}) EXPECT_NEAR(error[j(ok)], 0.0, 2e-3) << ok;
+  // The other three joints read true.
+  for (const char* ok : {"LF_HAA", "RF_HAA", "LH_HFE"}) EXPECT_NEAR(error[j(ok)], 0.0, 2e-3) << ok;
   EXPECT_EQ(client.malformed_replies, 0u);
   // The power-up angle comes from the setup's seed: the same seed, the same angle; another, another.
   const int rh_hfe = j("RH_HFE");
@@ -396,7 +376,7 @@ TEST(Emulator, RunTimeFaultsOverLcm) {
   if (lcmUrl().empty()) GTEST_SKIP() << "no LCM here";
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   EmulatorOptions o;
-  o.bus = busBase(10);
+  o.bus = test::testBus(10);
   o.lcm_url = lcmUrl();
   Running run(robot, flatWorld(), o);
   test::LockstepClient client(robot, o.bus);
@@ -460,7 +440,7 @@ TEST(Emulator, RealTimeModeRepliesToEachFrame) {
 // The emulator as its own process, driven over the bus: what the HIL tests do.
 TEST(Emulator, SeparateProcessInLockstep) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
-  const std::string bus = busBase(7);
+  const std::string bus = test::testBus(7);
   test::ChildProcess emulator({test::helperPath("../tools/pronk-emulator"), test::robotConfigPath("m9"), "--bus", bus,
                                "--lcm", "none", "--idle-timeout", "30"});
   ASSERT_EQ(emulator.readLine(30).rfind("pronk-emulator: ready", 0), 0u);

@@ -26,7 +26,7 @@ TEST(WorldConfig, BundledWorldsLoad) {
   EXPECT_DOUBLE_EQ(faults.disturbances[0].force_W.y(), 100.0);
   EXPECT_TRUE(faults.setup.empty());
   const WorldConfig bad = loadWorldConfig(test::sourceDir() + "/config/worlds/badly_set_up.yaml");
-  ASSERT_EQ(bad.setup.joints.size(), 6u);
+  ASSERT_EQ(bad.setup.joints.size(), 7u);
   EXPECT_EQ(bad.setup.joints[0].joint, "LF_KFE");
   EXPECT_DOUBLE_EQ(bad.setup.joints[0].zero_error, 0.2);
   EXPECT_EQ(bad.setup.joints[1].turns, 1);
@@ -34,6 +34,8 @@ TEST(WorldConfig, BundledWorldsLoad) {
   EXPECT_TRUE(bad.setup.joints[3].missing);
   EXPECT_EQ(bad.setup.joints[4].actuator, "ak70-10");
   EXPECT_TRUE(bad.setup.joints[5].random_power_up);
+  EXPECT_EQ(bad.setup.joints[6].id, 9);
+  EXPECT_EQ(bad.setup.joints[0].id, 0);
   ASSERT_EQ(bad.setup.swapped_ids.size(), 1u);
   EXPECT_EQ(bad.setup.swapped_ids[0], std::make_pair(std::string("RH_HAA"), std::string("RH_KFE")));
   EXPECT_EQ(bad.setup.seed, 3u);
@@ -70,6 +72,8 @@ TEST(WorldConfig, EachFaultIsNamed) {
   expect(plane + "setup: {joints: {LF_KFE: {actuator: ak99}}}\n",
          {"setup.joints.LF_KFE.actuator", "'ak99' is not an actuator model", "ak70-10"});
   expect(plane + "setup: {joints: {LF_KFE: {reversed: maybe}}}\n", {"setup.joints.LF_KFE.reversed", "true or false"});
+  expect(plane + "setup: {joints: {LF_KFE: {id: 0}}}\n", {"setup.joints.LF_KFE.id", "1..127"});
+  expect(plane + "setup: {joints: {LF_KFE: {id: 200}}}\n", {"setup.joints.LF_KFE.id", "1..127"});
   expect(plane + "setup: {joints: [LF_KFE]}\n", {"setup.joints", "must map joint names"});
   expect(plane + "setup: {swapped_ids: [[LF_KFE]]}\n", {"setup.swapped_ids", "[JOINT_A, JOINT_B]"});
   expect(plane + "setup: {swapped_ids: [[LF_KFE, LF_KFE]]}\n", {"setup.swapped_ids", "with itself"});

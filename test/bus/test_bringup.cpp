@@ -1,0 +1,214 @@
+// pronk-bringup's scan against the emulator in real time, as on a robot: each setup error a scan
+// can see (a missing driver, an extra id, a duplicated id, no IMU), and what it reads where it
+// cannot tell (swapped ids). The robot floats without gravity, so its joints stay where they
+// started and every reading can be held against the emulator's truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/bringup/scan.hpp"
+#include "firmware_if/bus_factory.hpp"
+#include "firmware_if/mit_protocol.hpp"
+#include "sim/emulator.hpp"
+#include "test/support/emulator_thread.hpp"
+#include "test/support/random_robot.hpp"
+
+namespace pronk::bringup {
+namespace {
+
+sim::WorldConfig floating() {
+  sim::WorldConfig w = sim::flatWorld();
+  w.gravity.setZero();
+  w.start_position = {0.0, 0.0, 1.0};
+  return w;
+}
+
+sim::EmulatorOptions realTime(int offset) {
+  sim::EmulatorOptions o;
+  o.bus = test::testBus(offset);
+  o.lcm_url = "";
+  o.lockstep = false;
+  return o;
+}
+
+ScanReport scanOf(const model::Robot& robot, const std::string& bus) {
+  // Ids 1..16 hold every id below; a window long enough for an emulator slowed by a sanitizer.
+  const ScanOptions o{.first_id = 1, .last_id = 16, .window_s = 0.05};
+  return scan(robot, [&](int b) { return can::openBus(can::busSpec(bus, b)); }, o);
+}
+
+const BusScan& busOf(const ScanReport& r, int bus) {
+  const auto it = std::find_if(r.buses.begin(), r.buses.end(), [&](const BusScan& b) { return b.bus == bus; });
+  EXPECT_NE(it, r.buses.end());
+  return *it;
+}
+
+// The joint angles the emulator holds.
+Eigen::VectorXd truth(test::EmulatorThread& run, const model::Robot& robot) {
+  run.halt();
+  Eigen::VectorXd q, u;
+  run.emulator.world().getState(q, u);
+  return q.tail(robot.model.nj);
+}
+
+TEST(BringupScan, AWellSetUpRobotIsAsConfigured) {
+  int offset = 0;
+  for (const char* name : {"a30", "m9"}) {
+    SCOPED_TRACE(name);
+    const model::Robot robot = model::loadRobot(test::robotConfigPath(name));
+    const sim::EmulatorOptions o = realTime(offset++);
+    test::EmulatorThread run(robot, floating(), o);
+    const ScanReport r = scanOf(robot, o.bus);
+    const Eigen::VectorXd q = truth(run, robot);
+    EXPECT_TRUE(r.asConfigured()) << formatScan(robot, r);
+    int answered = 0;
+    for (const BusScan& b : r.buses) {
+      for (const IdAnswer& a : b.answers) {
+        ASSERT_GE(a.joint, 0);
+        EXPECT_EQ(robot.config.motors[a.joint].bus, b.bus);
+        EXPECT_EQ(a.replies, 1);
+        EXPECT_EQ(a.length, 6);
+        EXPECT_NEAR(a.q, q[a.joint], 2e-3) << robot.model.joint_names[a.joint];
+        ++answered;
+      }
+      EXPECT_EQ(b.imu_expected, b.bus == robot.config.imu_bus);
+      if (b.imu_expected) {
+        EXPECT_GT(b.imu_samples, 10);  // 0.8 s of a 1 kHz IMU
+      }
+    }
+    EXPECT_EQ(answered, robot.model.nj);
+    for (const BusScan& b : r.buses) EXPECT_EQ(b.late_replies + b.other_frames, 0);
+  }
+}
+
+TEST(BringupScan, FindsMissingExtraAndDuplicatedIds) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const model::Model& m = robot.model;
+  sim::WorldConfig w = floating();
+  auto error = [&](const char* joint) -> sim::DriverSetupError& {
+    w.setup.joints.push_back({});
+    w.setup.joints.back().joint = joint;
+    return w.setup.joints.back();
+  };
+  error("LH_HAA").missing = true;
+  error("LF_HFE").id = 9;  // an id the config does not list; LF_HFE's own goes unanswered
+  error("RF_HFE").id = robot.config.motors[m.jointIndex("RF_KFE")].id;  // two drivers answer RF_KFE's id
+  const sim::EmulatorOptions o = realTime(2);
+  test::EmulatorThread run(robot, w, o);
+  const ScanReport r = scanOf(robot, o.bus);
+  run.halt();
+  const std::string text = formatScan(robot, r);
+  EXPECT_FALSE(r.asConfigured()) << text;
+  const auto& motor = [&](const char* j) { return robot.config.motors[m.jointIndex(j)]; };
+
+  const BusScan& lf = busOf(r, motor("LF_HFE").bus);
+  EXPECT_EQ(lf.extra, std::vector<int>{9});
+  EXPECT_EQ(lf.missing, std::vector<int>{m.jointIndex("LF_HFE")});
+  EXPECT_TRUE(lf.duplicated.empty());
+  const BusScan& rf = busOf(r, motor("RF_HFE").bus);
+  EXPECT_EQ(rf.duplicated, std::vector<int>{motor("RF_KFE").id});
+  EXPECT_EQ(rf.missing, std::vector<int>{m.jointIndex("RF_HFE")});
+  EXPECT_TRUE(rf.extra.empty());
+  const BusScan& lh = busOf(r, motor("LH_HAA").bus);
+  EXPECT_EQ(lh.missing, std::vector<int>{m.jointIndex("LH_HAA")});
+  EXPECT_TRUE(lh.extra.empty() && lh.duplicated.empty());
+  const BusScan& rh = busOf(r, motor("RH_HAA").bus);
+  EXPECT_TRUE(rh.missing.empty() && rh.extra.empty() && rh.duplicated.empty());
+
+  EXPECT_NE(text.find("MISSING  LH_HAA"), std::string::npos) << text;
+  EXPECT_NE(text.find("EXTRA    id 9"), std::string::npos) << text;
+  EXPECT_NE(text.find("DUPLICATED id " + std::to_string(motor("RF_KFE").id)), std::string::npos) << text;
+  EXPECT_NE(text.find("NOT as configured"), std::string::npos) << text;
+}
+
+TEST(BringupScan, NoImuHeard) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  sim::WorldConfig w = floating();
+  w.faults.imu_dropout = true;
+  const sim::EmulatorOptions o = realTime(3);
+  test::EmulatorThread run(robot, w, o);
+  const ScanReport r = scanOf(robot, o.bus);
+  run.halt();
+  EXPECT_EQ(busOf(r, robot.config.imu_bus).imu_samples, 0);
+  EXPECT_FALSE(r.asConfigured());
+  EXPECT_NE(formatScan(robot, r).find("NO IMU"), std::string::npos);
+}
+
+// Replies slower than the window are counted as late, not taken for the next id's, and said.
+TEST(BringupScan, RepliesAfterTheirWindowAreLate) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  sim::WorldConfig w = floating();
+  w.faults.extra_delay_s = 0.02;
+  const sim::EmulatorOptions o = realTime(6);
+  test::EmulatorThread run(robot, w, o);
+  const ScanReport r = scan(
+      robot, [&](int b) { return can::openBus(can::busSpec(o.bus, b)); },
+      ScanOptions{.first_id = 1, .last_id = 16, .window_s = 0.002});
+  run.halt();
+  int late = 0;
+  for (const BusScan& b : r.buses) {
+    late += b.late_replies;
+    for (const IdAnswer& a : b.answers) EXPECT_GE(a.joint, 0) << "id " << a.id << " on bus " << b.bus;
+  }
+  EXPECT_GE(late, robot.model.nj - 4);  // the last id of each bus may answer after the scan
+  EXPECT_FALSE(r.asConfigured());
+  EXPECT_NE(formatScan(robot, r).find("try a longer --window"), std::string::npos);
+}
+
+// Two drivers with each other's ids answer like well-set-up ones: the scan is clean, and each id
+// reads the other joint's angle (what `check` is for).
+TEST(BringupScan, SwappedIdsReadEachOthersAngle) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  sim::WorldConfig w = floating();
+  w.setup.swapped_ids = {{"RH_HAA", "RH_KFE"}};
+  const sim::EmulatorOptions o = realTime(4);
+  test::EmulatorThread run(robot, w, o);
+  const ScanReport r = scanOf(robot, o.bus);
+  const Eigen::VectorXd q = truth(run, robot);
+  EXPECT_TRUE(r.asConfigured()) << formatScan(robot, r);
+  const int haa = robot.model.jointIndex("RH_HAA"), kfe = robot.model.jointIndex("RH_KFE");
+  ASSERT_GT(std::abs(q[haa] - q[kfe]), 0.5);
+  // Joint a's id answers with joint b's driver: its angle in b's map, decoded with a's.
+  const auto& motors = robot.config.motors;
+  auto reads = [&](int a, int b) {
+    return motors[a].direction * (motors[b].direction * q[b] + motors[b].zero_offset - motors[a].zero_offset);
+  };
+  int checked = 0;
+  for (const IdAnswer& a : busOf(r, motors[haa].bus).answers) {
+    if (a.joint == haa || a.joint == kfe) {
+      EXPECT_NEAR(a.q, reads(a.joint, a.joint == haa ? kfe : haa), 2e-3) << robot.model.joint_names[a.joint];
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+// A scan's probe takes every driver it reaches out of motor mode.
+TEST(BringupScan, LeavesEveryDriverOutOfMotorMode) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  const sim::EmulatorOptions o = realTime(5);
+  test::EmulatorThread run(robot, floating(), o);
+  {
+    // Into motor mode: a driver answers once it has taken the frame, so every answer heard means
+    // every driver enabled (and no answer is left on the buses for the scan to hear).
+    std::vector<std::unique_ptr<can::CanBus>> buses;
+    for (int b = 0; b <= robot.config.imu_bus; ++b) buses.push_back(can::openBus(can::busSpec(o.bus, b)));
+    for (const auto& mm : robot.config.motors)
+      buses[mm.bus]->send(can::mit::specialFrame(can::mit::Special::kEnterMotorMode, mm.id));
+    int answers = 0;
+    can::CanFrame f;
+    const std::int64_t until = can::monotonicNs() + 2000000000;
+    while (answers < robot.model.nj && can::monotonicNs() < until) {
+      for (int b = 0; b < robot.config.imu_bus; ++b)
+        while (buses[b]->receive(f, 0)) answers += f.id == 0 && f.len >= 6;
+    }
+    ASSERT_EQ(answers, robot.model.nj);
+  }
+  const ScanReport r = scanOf(robot, o.bus);
+  run.halt();
+  EXPECT_TRUE(r.asConfigured()) << formatScan(robot, r);
+  for (const sim::VirtualMotorDriver& d : run.emulator.drivers()) EXPECT_FALSE(d.enabled()) << d.spec().joint;
+}
+
+}  // namespace
+}  // namespace pronk::bringup
