@@ -141,6 +141,7 @@ pronk_target_warnings(test_bringup)
 add_test(NAME bringup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>)
 set_tests_properties(bringup PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
+pronk_unit_test(test_bringup_check SOURCES unit/test_bringup_check.cpp LIBS pronk::bringup pronk_test_support)
 # Bad arguments: one clear error, exit 2.
 add_test(NAME bringup_bad_args COMMAND pronk-bringup ${PROJECT_SOURCE_DIR}/config/robots/a30.yaml scan --last-id 200)
 set_tests_properties(bringup_bad_args PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must be 1 <= first <= last <= 127")

@@ -1,11 +1,15 @@
-// pronk-bringup's scan against the emulator in real time, as on a robot: each setup error a scan
-// can see (a missing driver, an extra id, a duplicated id, no IMU), and what it reads where it
-// cannot tell (swapped ids). The robot floats without gravity, so its joints stay where they
-// started and every reading can be held against the emulator's truth.
+// pronk-bringup's scan and check against the emulator in real time, as on a robot: each setup
+// error a scan can see (a missing driver, an extra id, a duplicated id, no IMU), what it reads
+// where it cannot tell (swapped ids), and the readings the check finds beyond the stops. The robot
+// floats without gravity, so its joints stay where they started and every reading can be held
+// against the emulator's truth.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
+#include "core/bringup/check.hpp"
 #include "core/bringup/scan.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/mit_protocol.hpp"
@@ -21,6 +25,13 @@ sim::WorldConfig floating() {
   w.gravity.setZero();
   w.start_position = {0.0, 0.0, 1.0};
   return w;
+}
+
+// A setup error of `joint`'s driver, to fill in.
+sim::DriverSetupError& setupError(sim::WorldConfig& w, const char* joint) {
+  w.setup.joints.emplace_back();
+  w.setup.joints.back().joint = joint;
+  return w.setup.joints.back();
 }
 
 sim::EmulatorOptions realTime(int offset) {
@@ -85,11 +96,7 @@ TEST(BringupScan, FindsMissingExtraAndDuplicatedIds) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   const model::Model& m = robot.model;
   sim::WorldConfig w = floating();
-  auto error = [&](const char* joint) -> sim::DriverSetupError& {
-    w.setup.joints.push_back({});
-    w.setup.joints.back().joint = joint;
-    return w.setup.joints.back();
-  };
+  auto error = [&](const char* joint) -> sim::DriverSetupError& { return setupError(w, joint); };
   error("LH_HAA").missing = true;
   error("LF_HFE").id = 9;  // an id the config does not list; LF_HFE's own goes unanswered
   error("RF_HFE").id = robot.config.motors[m.jointIndex("RF_KFE")].id;  // two drivers answer RF_KFE's id
@@ -208,6 +215,61 @@ TEST(BringupScan, LeavesEveryDriverOutOfMotorMode) {
   run.halt();
   EXPECT_TRUE(r.asConfigured()) << formatScan(robot, r);
   for (const sim::VirtualMotorDriver& d : run.emulator.drivers()) EXPECT_FALSE(d.enabled()) << d.spec().joint;
+}
+
+// The check on a robot floating in its nominal stance with three of its drivers set up wrongly.
+TEST(BringupCheck, FindsReadingsBeyondTheStops) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const model::Model& m = robot.model;
+  sim::WorldConfig w = floating();
+  auto error = [&](const char* joint) -> sim::DriverSetupError& { return setupError(w, joint); };
+  error("LF_HAA").turns = 3;
+  error("RF_KFE").reversed = true;
+  error("LH_HAA").missing = true;
+  error("RH_HFE").id = robot.config.motors[m.jointIndex("RH_KFE")].id;
+  const sim::EmulatorOptions o = realTime(7);
+  test::EmulatorThread run(robot, w, o);
+  const CheckReport r = check(robot, [&](int b) { return can::openBus(can::busSpec(o.bus, b)); }, 0.05);
+  const Eigen::VectorXd q = truth(run, robot);
+  const std::string text = formatCheck(robot, r);
+  EXPECT_FALSE(r.ok()) << text;
+  auto of = [&](const char* j) { return r.joints[m.jointIndex(j)]; };
+  using S = JointCheck::Status;
+  // Three turns of 2π/10 put the HAA at ≈ 1.885 rad, beyond its stop 0.8: two turns back bring it
+  // inside (0.628), the fewest that do.
+  const int lf_haa = m.jointIndex("LF_HAA");
+  EXPECT_EQ(of("LF_HAA").status, S::kOutside) << text;
+  EXPECT_NEAR(of("LF_HAA").q, q[lf_haa] + 3 * 2 * M_PI / 10, 2e-3);
+  EXPECT_EQ(of("LF_HAA").turns, 2);
+  EXPECT_EQ(of("RF_KFE").status, S::kOutside) << text;
+  EXPECT_TRUE(of("RF_KFE").reversed_fits);
+  EXPECT_EQ(of("LH_HAA").status, S::kNoAnswer);
+  EXPECT_EQ(of("RH_HFE").status, S::kNoAnswer);
+  EXPECT_EQ(of("RH_KFE").status, S::kAmbiguous);
+  for (const char* fine : {"LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "LH_HFE", "LH_KFE", "RH_HAA"}) {
+    EXPECT_EQ(of(fine).status, S::kOk) << fine;
+    EXPECT_NEAR(of(fine).q, q[m.jointIndex(fine)], 2e-3) << fine;
+  }
+}
+
+// A well-set-up robot lying on the ground, limp, its knees on their stops: beyond the
+// controller's limits, inside the stops, and the check passes.
+TEST(BringupCheck, ARobotLyingOnItsStopsPasses) {
+  for (const char* name : {"a30", "m9"}) {
+    SCOPED_TRACE(name);
+    const model::Robot robot = model::loadRobot(test::robotConfigPath(name));
+    sim::WorldConfig w = sim::flatWorld();
+    w.start_lying = true;
+    const sim::EmulatorOptions o = realTime(name[0] == 'a' ? 8 : 9);
+    test::EmulatorThread run(robot, w, o);
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // to settle, on the emulator's wall clock
+    const CheckReport r = check(robot, [&](int b) { return can::openBus(can::busSpec(o.bus, b)); }, 0.05);
+    const Eigen::VectorXd q = truth(run, robot);
+    EXPECT_TRUE(r.ok()) << formatCheck(robot, r);
+    for (int k = 0; k < robot.model.nj; ++k) EXPECT_NEAR(r.joints[k].q, q[k], 0.02) << robot.model.joint_names[k];
+    EXPECT_TRUE(std::any_of(r.joints.begin(), r.joints.end(),
+                            [](const JointCheck& j) { return j.status == JointCheck::Status::kBeyondLimits; }));
+  }
 }
 
 }  // namespace
