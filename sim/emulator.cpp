@@ -168,11 +168,7 @@ Emulator::Emulator(const model::Robot& robot, const WorldConfig& world, const Em
   }
   // One bus object per logical bus in use.
   auto slot = [&](int bus) {
-    const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
-    if (it != bus_index_.end()) return static_cast<std::size_t>(it - bus_index_.begin());
-    bus_index_.push_back(bus);
-    buses_.push_back(can::openBus(can::busSpec(options.bus, bus)));
-    return buses_.size() - 1;
+    return can::busSlot(bus_index_, buses_, bus, [&](int b) { return can::openBus(can::busSpec(options.bus, b)); });
   };
   for (const VirtualMotorDriver& d : drivers_) driver_slot_.push_back(slot(d.spec().bus));
   imu_slot_ = slot(robot.config.imu_bus);

@@ -136,15 +136,27 @@ set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TI
 
 # pronk-bringup against the emulator in real time over the userspace bus: what a scan finds.
 add_executable(test_bringup bus/test_bringup.cpp)
-target_link_libraries(test_bringup PRIVATE pronk::bringup pronk::sim pronk_test_support GTest::gtest_main)
+target_link_libraries(test_bringup PRIVATE pronk::bringup pronk::sim pronk_test_process pronk_test_support
+                      GTest::gtest_main)
 pronk_target_warnings(test_bringup)
-add_test(NAME bringup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>)
+add_dependencies(test_bringup pronk-bringup)
+add_test(NAME bringup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>
+         --gtest_filter=-BringupDirections.*)
 set_tests_properties(bringup PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
-pronk_unit_test(test_bringup_check SOURCES unit/test_bringup_check.cpp LIBS pronk::bringup pronk_test_support)
+# The moves go by the wall clock (the tool's command rate, the emulator's real time): label
+# wallclock, out of the sanitizer run, where the emulator falls behind the wall.
+add_test(NAME bringup_directions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>
+         --gtest_filter=BringupDirections.*)
+set_tests_properties(bringup_directions PROPERTIES LABELS "bus;wallclock" TIMEOUT 300 ENVIRONMENT
+  "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
+pronk_unit_test(test_bringup_units SOURCES unit/test_bringup_check.cpp unit/test_bringup_operator.cpp
+  LIBS pronk::bringup pronk_test_support)
 # Bad arguments: one clear error, exit 2.
 add_test(NAME bringup_bad_args COMMAND pronk-bringup ${PROJECT_SOURCE_DIR}/config/robots/a30.yaml scan --last-id 200)
 set_tests_properties(bringup_bad_args PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must be 1 <= first <= last <= 127")
+add_test(NAME bringup_bad_step COMMAND pronk-bringup ${PROJECT_SOURCE_DIR}/config/robots/a30.yaml directions --step 2)
+set_tests_properties(bringup_bad_step PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--step: must be in")
 
 # The controller's periodic path beside an in-process emulator: no allocation after start-up.
 add_executable(test_controller_loop bus/test_controller_loop.cpp support/alloc_counter.cpp)

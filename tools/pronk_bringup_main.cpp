@@ -2,12 +2,16 @@
 // powered robot. `scan` probes every node id with the exit-motor-mode frame (no driver moves
 // for it, and each it reaches is left out of motor mode) and compares the answers with the
 // config's motor map; `check` reads every configured joint the same way and holds it against the
-// config's joint limits.
+// config's joint limits; `directions` moves one joint at a time, guarded, while the operator holds
+// the dead-man, and compares the base's turn in the IMU with the model's.
 #include "tools/cli.hpp"
 
 #include <cstdio>
 
+#include <unistd.h>
+
 #include "core/bringup/check.hpp"
+#include "core/bringup/directions.hpp"
 #include "core/bringup/scan.hpp"
 #include "core/common/error.hpp"
 #include "core/model/robot_config.hpp"
@@ -18,7 +22,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Bring-up of a robot on its CAN buses: what answers, and is it what the config says."};
   app.footer(R"(
 Every verb is safe on a powered robot: `scan` and `check` send only exit-motor-mode frames, which
-every MIT-mode firmware answers with its state and none moves for.
+every MIT-mode firmware answers with its state and none moves for. `directions` moves one joint
+at a time at low gains, its target at most --speed and within --torque-cap / --kp of the reading,
+only while a key is held (any key but x, q, ESC, Ctrl-C, which stop at once; a held key repeats,
+so --dead-man must exceed the terminal's repeat delay); whenever it ends, however it ends, a
+guardian process takes every driver out of motor mode.
 Exit codes: 0 as the config says, 1 findings (listed, each with what to do), 2 bad arguments,
 configuration or a bus that cannot be opened.)");
   app.require_subcommand(1);
@@ -33,6 +41,18 @@ configuration or a bus that cannot be opened.)");
   scan->add_option("--window", scan_options.window_s, "s to await each probe's replies")->capture_default_str();
   CLI::App* check = app.add_subcommand("check", "every joint's reading against the config's joint limits");
   check->add_option("--window", scan_options.window_s, "s to await each probe's replies")->capture_default_str();
+  CLI::App* directions =
+      app.add_subcommand("directions", "one joint at a time: a small guarded move, its sign checked against the IMU");
+  std::vector<std::string> joints;
+  bringup::DirectionOptions d;
+  double dead_man = 0.7;
+  directions->add_option("--joint", joints, "the joints to move (default: all, in order)");
+  directions->add_option("--step", d.step, "rad, each move")->capture_default_str();
+  directions->add_option("--speed", d.speed, "rad/s, the target's speed")->capture_default_str();
+  directions->add_option("--kp", d.kp, "N·m/rad")->capture_default_str();
+  directions->add_option("--kd", d.kd, "N·m·s/rad")->capture_default_str();
+  directions->add_option("--torque-cap", d.torque_cap, "N·m")->capture_default_str();
+  directions->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
   PRONK_CLI_PARSE(app, argc, argv);
   try {
     const auto& o = scan_options;
@@ -46,6 +66,36 @@ configuration or a bus that cannot be opened.)");
       const bringup::ScanReport report = bringup::scan(robot, open, o);
       std::fputs(bringup::formatScan(robot, report).c_str(), stdout);
       return report.asConfigured() ? 0 : 1;
+    }
+    if (directions->parsed()) {
+      if (!(d.step > 0 && d.step <= 0.5)) throw InputError("--step", "must be in (0, 0.5] rad");
+      if (!(d.speed > 0 && d.speed <= 2.0)) throw InputError("--speed", "must be in (0, 2] rad/s");
+      if (!(d.kp > 0 && d.kp <= 100)) throw InputError("--kp", "must be in (0, 100] N·m/rad");
+      if (!(d.kd >= 0 && d.kd <= 10)) throw InputError("--kd", "must be in [0, 10] N·m·s/rad");
+      if (!(d.torque_cap > 0 && d.torque_cap <= 20)) throw InputError("--torque-cap", "must be in (0, 20] N·m");
+      if (!(dead_man >= 0.05 && dead_man <= 2)) throw InputError("--dead-man", "must be 0.05..2 s");
+      std::vector<int> order;
+      for (const std::string& j : joints) {
+        const int k = robot.model.jointIndex(j);
+        if (k < 0) throw InputError("--joint", "'" + j + "' is not a joint of " + robot_path);
+        order.push_back(k);
+      }
+      if (order.empty())
+        for (int k = 0; k < robot.model.nj; ++k) order.push_back(k);
+      bringup::Session session(robot, open);
+      bringup::KeyboardOperator op(STDIN_FILENO, dead_man);
+      bool all_ok = true;
+      for (int k : order) {
+        std::fprintf(stderr, "%s: hold a key (SPACE) to move it; x, q, ESC or Ctrl-C stop\n",
+                     robot.model.joint_names[k].c_str());
+        const bringup::DirectionResult r = bringup::testDirection(robot, session, op, k, d);
+        std::fputs(bringup::formatDirection(robot, k, r).c_str(), stdout);
+        std::fflush(stdout);
+        using V = bringup::DirectionResult::Verdict;
+        all_ok = all_ok && (r.verdict == V::kAgrees || r.verdict == V::kMovedOnly) && !r.velocity_scaled;
+        if (r.verdict == V::kAborted) return 1;
+      }
+      return all_ok ? 0 : 1;
     }
     if (check->parsed()) {
       const bringup::CheckReport report = bringup::check(robot, open, o.window_s);

@@ -14,13 +14,7 @@ RobotIo::RobotIo(const model::Robot& robot, const std::string& bus_base, bool lo
 
 RobotIo::RobotIo(const model::Robot& robot, const BusOpener& open, bool lockstep) : robot_(robot), lockstep_(lockstep) {
   const int nj = robot.model.nj;
-  auto slot = [&](int bus) {
-    const auto it = std::find(bus_index_.begin(), bus_index_.end(), bus);
-    if (it != bus_index_.end()) return static_cast<std::size_t>(it - bus_index_.begin());
-    bus_index_.push_back(bus);
-    buses_.push_back(open(bus));
-    return buses_.size() - 1;
-  };
+  auto slot = [&](int bus) { return can::busSlot(bus_index_, buses_, bus, open); };
   for (int k = 0; k < nj; ++k) {
     const model::MotorMapEntry& m = robot.config.motors[k];
     motor_slot_.push_back(slot(m.bus));

@@ -9,12 +9,18 @@
 #include <chrono>
 #include <thread>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "core/bringup/check.hpp"
+#include "core/bringup/directions.hpp"
 #include "core/bringup/scan.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/mit_protocol.hpp"
 #include "sim/emulator.hpp"
 #include "test/support/emulator_thread.hpp"
+#include "test/support/child_process.hpp"
 #include "test/support/random_robot.hpp"
 
 namespace pronk::bringup {
@@ -270,6 +276,139 @@ TEST(BringupCheck, ARobotLyingOnItsStopsPasses) {
     EXPECT_TRUE(std::any_of(r.joints.begin(), r.joints.end(),
                             [](const JointCheck& j) { return j.status == JointCheck::Status::kBeyondLimits; }));
   }
+}
+
+// An operator who holds the dead-man for its first `held_for` updates, then lets go.
+class ScriptedOperator final : public Operator {
+ public:
+  explicit ScriptedOperator(int held_for = 1 << 30) : left_(held_for) {}
+  void update(std::int64_t) override { --left_; }
+  bool held(std::int64_t) const override { return left_ > 0; }
+  bool estop() const override { return false; }
+
+ private:
+  int left_;
+};
+
+BusOpener opener(const std::string& bus) {
+  return [bus](int b) { return can::openBus(can::busSpec(bus, b)); };
+}
+
+// The driver's emulated state after the emulator stopped: nothing left in motor mode.
+void expectAllOutOfMotorMode(test::EmulatorThread& run) {
+  run.halt();
+  for (const sim::VirtualMotorDriver& d : run.emulator.drivers()) EXPECT_FALSE(d.enabled()) << d.spec().joint;
+}
+
+// A well-set-up leg: each joint moves as commanded and the base turns as the model predicts (ODE
+// against the model's mass matrix: an independent computation of the same physics).
+TEST(BringupDirections, AWellSetUpLegAgreesWithTheModel) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const sim::EmulatorOptions o = realTime(10);
+  test::EmulatorThread run(robot, floating(), o);
+  {
+    Session session(robot, opener(o.bus));
+    ScriptedOperator op;
+    for (const char* name : {"LF_HAA", "LF_HFE", "LF_KFE"}) {
+      SCOPED_TRACE(name);
+      const DirectionResult r = testDirection(robot, session, op, robot.model.jointIndex(name), DirectionOptions{});
+      EXPECT_EQ(r.verdict, DirectionResult::Verdict::kAgrees) << formatDirection(robot, robot.model.jointIndex(name), r);
+      EXPECT_NEAR(r.moved, r.step, 0.4 * std::abs(r.step));
+      EXPECT_FALSE(r.velocity_scaled);
+      EXPECT_NEAR(r.velocity_ratio, 1.0, 0.15);
+      EXPECT_EQ(r.untrusted, 0);
+      EXPECT_GT(r.turned.dot(r.predicted) / (r.turned.norm() * r.predicted.norm()), 0.9);
+      EXPECT_NEAR(r.turned.norm() / r.predicted.norm(), 1.0, 0.35);
+    }
+  }
+  expectAllOutOfMotorMode(run);
+}
+
+// The setup errors an encoder cannot show: a reversed knee (the base turns against the
+// prediction), two swapped ids (it turns another way), a driver of another model (its velocity
+// reads at the ratio of the ranges, 25/50), and a missing one.
+TEST(BringupDirections, FindsReversedSwappedAndAnotherModel) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
+  const model::Model& m = robot.model;
+  sim::WorldConfig w = floating();
+  setupError(w, "RF_KFE").reversed = true;
+  setupError(w, "LH_KFE").actuator = "ak70-10";
+  setupError(w, "LH_HAA").missing = true;
+  w.setup.swapped_ids = {{"RH_HAA", "RH_KFE"}};
+  const sim::EmulatorOptions o = realTime(11);
+  test::EmulatorThread run(robot, w, o);
+  {
+    Session session(robot, opener(o.bus));
+    ScriptedOperator op;
+    using V = DirectionResult::Verdict;
+    auto test = [&](const char* name) {
+      const DirectionResult r = testDirection(robot, session, op, m.jointIndex(name), DirectionOptions{});
+      std::fputs(formatDirection(robot, m.jointIndex(name), r).c_str(), stdout);
+      return r;
+    };
+    EXPECT_EQ(test("RF_KFE").verdict, V::kReversed);
+    EXPECT_EQ(test("RH_HAA").verdict, V::kOtherJoint);
+    EXPECT_EQ(test("RH_KFE").verdict, V::kOtherJoint);
+    const DirectionResult other = test("LH_KFE");
+    EXPECT_TRUE(other.velocity_scaled);
+    EXPECT_NEAR(other.velocity_ratio, 25.0 / 50.0, 0.1);
+    EXPECT_EQ(test("LH_HAA").verdict, V::kNoAnswer);
+  }
+  expectAllOutOfMotorMode(run);
+}
+
+// Letting go of the dead-man mid-move ends it at once, every driver out of motor mode.
+TEST(BringupDirections, ReleasingTheDeadManStops) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  const sim::EmulatorOptions o = realTime(12);
+  test::EmulatorThread run(robot, floating(), o);
+  DirectionResult r;
+  {
+    Session session(robot, opener(o.bus));
+    ScriptedOperator op(80);  // 0.4 s at 200 Hz: past the settling, into the ramp
+    r = testDirection(robot, session, op, 0, DirectionOptions{});
+  }
+  EXPECT_EQ(r.verdict, DirectionResult::Verdict::kAborted);
+  expectAllOutOfMotorMode(run);
+}
+
+// The tool killed (SIGKILL: no handler, no destructor) in the middle of a move: its guardian
+// takes every driver out of motor mode.
+TEST(BringupDirections, AKilledToolLeavesNoDriverInMotorMode) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  const sim::EmulatorOptions o = realTime(13);
+  test::EmulatorThread run(robot, floating(), o);
+  int keys[2];
+  ASSERT_EQ(pipe(keys), 0);
+  const std::string tool = test::helperPath("../tools/pronk-bringup");
+  const std::string config = test::robotConfigPath("m9");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(keys[0], STDIN_FILENO);
+    close(keys[1]);
+    execl(tool.c_str(), tool.c_str(), config.c_str(), "--bus", o.bus.c_str(), "directions", "--joint", "LF_HFE",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(keys[0]);
+  // Hold the dead-man, and watch the bus for the commands of a move under way: 40 of them (0.2 s
+  // at 200 Hz) and the tool is in the settling or the ramp.
+  auto bus = can::openBus(can::busSpec(o.bus, robot.config.motors[1].bus));
+  int commands = 0;
+  can::CanFrame f;
+  for (int i = 0; i < 500 && commands < 40; ++i) {  // 10 s at most: a loaded machine starts it slowly
+    ASSERT_EQ(write(keys[1], " ", 1), 1);
+    const std::int64_t until = can::monotonicNs() + 20000000;
+    while (bus->receive(f, until)) commands += f.id != 0 && f.len == 8 && !can::mit::decodeSpecial(f);
+  }
+  EXPECT_GE(commands, 40);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  close(keys[1]);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the guardian's frames
+  expectAllOutOfMotorMode(run);
 }
 
 }  // namespace
