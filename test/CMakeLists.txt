@@ -141,13 +141,13 @@ target_link_libraries(test_bringup PRIVATE pronk::bringup pronk::sim pronk_test_
 pronk_target_warnings(test_bringup)
 add_dependencies(test_bringup pronk-bringup)
 add_test(NAME bringup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>
-         --gtest_filter=-BringupDirections.*)
+         --gtest_filter=-BringupDirections.*:BringupJog.*)
 set_tests_properties(bringup PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
-# The moves go by the wall clock (the tool's command rate, the emulator's real time): label
+# The moves and the jog go by the wall clock (the tool's command rate, the emulator's real time): label
 # wallclock, out of the sanitizer run, where the emulator falls behind the wall.
 add_test(NAME bringup_directions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_bringup>
-         --gtest_filter=BringupDirections.*)
+         --gtest_filter=BringupDirections.*:BringupJog.*)
 set_tests_properties(bringup_directions PROPERTIES LABELS "bus;wallclock" TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:24400")
 pronk_unit_test(test_bringup_units SOURCES unit/test_bringup_check.cpp unit/test_bringup_operator.cpp
@@ -215,6 +215,10 @@ set_tests_properties(sweep PROPERTIES LABELS "hil;slow" TIMEOUT 900)
 # (there, beside lcm_spy and pronk_view, 4 s of the wall were 0.8-1.4 s of walking).
 pronk_process_test(operator_commands)
 set_tests_properties(operator_commands PROPERTIES LABELS "bus;wallclock")
+# pronk-bringup jog in a real terminal (tmux), keys typed into it, against the real-time emulator
+# (label wallclock: the jog's speed is by the wall clock).
+pronk_process_test(bringup_jog)
+set_tests_properties(bringup_jog PROPERTIES LABELS "bus;wallclock")
 # pronk-robot init on the a30 and on published URDFs as shipped; two stand-ups on what it wrote.
 pronk_process_test(pronk_robot ${PRONK_EXAMPLE_ROBOT_DATA})
 

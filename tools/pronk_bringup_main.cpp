@@ -3,7 +3,8 @@
 // for it, and each it reaches is left out of motor mode) and compares the answers with the
 // config's motor map; `check` reads every configured joint the same way and holds it against the
 // config's joint limits; `directions` moves one joint at a time, guarded, while the operator holds
-// the dead-man, and compares the base's turn in the IMU with the model's.
+// the dead-man, and compares the base's turn in the IMU with the model's; `jog JOINT` moves one
+// joint while + or - is held, for the person at the robot.
 #include "tools/cli.hpp"
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include "core/bringup/check.hpp"
 #include "core/bringup/directions.hpp"
+#include "core/bringup/jog.hpp"
 #include "core/bringup/scan.hpp"
 #include "core/common/error.hpp"
 #include "core/model/robot_config.hpp"
@@ -53,6 +55,16 @@ configuration or a bus that cannot be opened.)");
   directions->add_option("--kd", d.kd, "N·m·s/rad")->capture_default_str();
   directions->add_option("--torque-cap", d.torque_cap, "N·m")->capture_default_str();
   directions->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
+  CLI::App* jog = app.add_subcommand("jog", "one joint, for the person at the robot: + up, - down while held");
+  std::string jog_joint;
+  bringup::JogOptions jo;
+  jog->add_option("joint", jog_joint, "the joint")->required();
+  jog->add_option("--speed", jo.speed, "rad/s")->capture_default_str();
+  jog->add_option("--kp", jo.kp, "N·m/rad")->capture_default_str();
+  jog->add_option("--kd", jo.kd, "N·m·s/rad")->capture_default_str();
+  jog->add_option("--torque-cap", jo.torque_cap, "N·m")->capture_default_str();
+  jog->add_option("--idle", jo.idle_s, "s without a key before the jog ends")->capture_default_str();
+  jog->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
   PRONK_CLI_PARSE(app, argc, argv);
   try {
     const auto& o = scan_options;
@@ -96,6 +108,28 @@ configuration or a bus that cannot be opened.)");
         if (r.verdict == V::kAborted) return 1;
       }
       return all_ok ? 0 : 1;
+    }
+    if (jog->parsed()) {
+      if (!(jo.speed > 0 && jo.speed <= 2.0)) throw InputError("--speed", "must be in (0, 2] rad/s");
+      if (!(jo.kp > 0 && jo.kp <= 100)) throw InputError("--kp", "must be in (0, 100] N·m/rad");
+      if (!(jo.kd >= 0 && jo.kd <= 10)) throw InputError("--kd", "must be in [0, 10] N·m·s/rad");
+      if (!(jo.torque_cap > 0 && jo.torque_cap <= 20)) throw InputError("--torque-cap", "must be in (0, 20] N·m");
+      if (!(jo.idle_s >= 1 && jo.idle_s <= 600)) throw InputError("--idle", "must be 1..600 s");
+      if (!(dead_man >= 0.05 && dead_man <= 2)) throw InputError("--dead-man", "must be 0.05..2 s");
+      const int k = robot.model.jointIndex(jog_joint);
+      if (k < 0) throw InputError("joint", "'" + jog_joint + "' is not a joint of " + robot_path);
+      bringup::Session session(robot, open);
+      bringup::KeyboardOperator op(STDIN_FILENO, dead_man);
+      std::fprintf(stderr, "%s: hold + (or k) to move up, - (or j) down; x, q, ESC or Ctrl-C end\n", jog_joint.c_str());
+      const bringup::JogResult r = bringup::jog(robot, session, op, k, jo, [&](double q, double target) {
+        std::fprintf(stderr, "\r%s  reads %+7.3f rad  target %+7.3f rad ", jog_joint.c_str(), q, target);
+      });
+      if (!r.answered) {
+        std::printf("%s NO ANSWER (`scan` says why)\n", jog_joint.c_str());
+        return 1;
+      }
+      std::printf("\n%s from %+.3f to %+.3f rad; out of motor mode\n", jog_joint.c_str(), r.q_start, r.q_end);
+      return 0;
     }
     if (check->parsed()) {
       const bringup::CheckReport report = bringup::check(robot, open, o.window_s);

@@ -50,12 +50,8 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
                               const DirectionOptions& o) {
   using V = DirectionResult::Verdict;
   DirectionResult r;
-  const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate_hz);
-  std::int64_t next = can::monotonicNs();
-  auto wait = [&] {
-    next += period;
-    s.collect(next);
-  };
+  Pacer pace(s, o.rate_hz);
+  auto wait = [&] { pace.wait(); };
   auto probe = [&] {
     s.probe();
     wait();
@@ -68,9 +64,9 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   }
   if (!answered) return r;  // kNoAnswer
   // Then until the operator holds the dead-man.
-  const std::int64_t give_up = next + static_cast<std::int64_t>(o.wait_s * 1e9);
-  for (op.update(next); !op.held(next); op.update(next)) {
-    if (op.estop() || next > give_up) {
+  const std::int64_t give_up = pace.now() + static_cast<std::int64_t>(o.wait_s * 1e9);
+  for (op.update(pace.now()); !op.held(pace.now()); op.update(pace.now())) {
+    if (op.estop() || pace.now() > give_up) {
       r.verdict = V::kAborted;
       return r;
     }
@@ -93,8 +89,8 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   // Held still first: the robot's internal motion (a limp leg still swinging) stops, and with it
   // the base's turning, before the turn is measured.
   for (int i = 0; i < static_cast<int>(o.settle_s * o.rate_hz); ++i) {
-    op.update(next);
-    if (op.estop() || !op.held(next)) {
+    op.update(pace.now());
+    if (op.estop() || !op.held(pace.now())) {
       s.allOutOfMotorMode();
       r.verdict = V::kAborted;
       return r;
@@ -109,16 +105,19 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   const double ramp_s = std::abs(r.step) / o.speed;
   const double band = o.torque_cap / o.kp;
   const int there = static_cast<int>(std::ceil(ramp_s * o.rate_hz)), hold = static_cast<int>(o.hold_s * o.rate_hz);
-  double integral = 0.0;
-  std::int64_t last_at = s.readings()[joint].at_ns;
+  // The middle half of the ramp out, where the joint moves at the ramp's speed: its velocity
+  // readings against the slope of its positions over the whole span (a late reply shifts one
+  // sample's time, not the slope over 0.15 s).
+  std::vector<double> v_mid;
+  JointReading mid_first, mid_last;
   bool held_end = false;  // a reading came at the far end
   std::vector<double> q_hold(static_cast<std::size_t>(nj));
   for (int k = 0; k < nj; ++k) q_hold[k] = c[k].q_des;
   q0 = s.readings()[joint].q;
   // Out (ramp and hold), then back: the reading and the IMU at the end of the hold.
   for (int i = 0; i <= 2 * there + hold; ++i) {
-    op.update(next);
-    if (op.estop() || !op.held(next)) {
+    op.update(pace.now());
+    if (op.estop() || !op.held(pace.now())) {
       s.allOutOfMotorMode();
       r.verdict = V::kAborted;
       return r;
@@ -134,8 +133,11 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
     wait();
     const JointReading& now = s.readings()[joint];
     if (!now.fresh) continue;
-    if (i <= there + hold) integral += now.qd * static_cast<double>(now.at_ns - last_at) * 1e-9;
-    last_at = now.at_ns;
+    if (4 * i >= there && 4 * i <= 3 * there) {
+      if (v_mid.empty()) mid_first = now;
+      mid_last = now;
+      v_mid.push_back(now.qd);
+    }
     if (i >= there && i <= there + hold) {
       // At the far end, the last reading of the hold (a slow bus may miss one): every joint's
       // change, since the held ones give a little and the base's turn is the whole robot's.
@@ -154,7 +156,11 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
     r.verdict = V::kDidNotMove;
     return r;
   }
-  r.velocity_ratio = integral / r.moved;
+  const double span_s = static_cast<double>(mid_last.at_ns - mid_first.at_ns) * 1e-9;
+  if (v_mid.size() >= 5 && span_s > 0.05) {
+    std::nth_element(v_mid.begin(), v_mid.begin() + v_mid.size() / 2, v_mid.end());
+    r.velocity_ratio = v_mid[v_mid.size() / 2] / ((mid_last.q - mid_first.q) / span_s);
+  }
   r.velocity_scaled = std::abs(r.velocity_ratio - 1.0) > 0.25;
   r.predicted = predictedBaseTurn(robot, q_start, dq_j);
   if (!imu || r.predicted.norm() < kImuShows) {
@@ -213,7 +219,7 @@ std::string formatDirection(const model::Robot& robot, int joint, const Directio
   }
   if (r.velocity_scaled) {
     std::snprintf(line, sizeof line,
-                  "; its velocity reads x%.2f of its motion: the driver's ranges are not the config model's", r.velocity_ratio);
+                  "; its velocity reads x%.2f of the slope of its positions: the driver's ranges are not the config model's", r.velocity_ratio);
     out += line;
   }
   return out + "\n";

@@ -10,7 +10,7 @@
 // reaction). The IMU turning the predicted way agrees; the other
 // way, the joint is reversed; another way, the driver that moved is another joint's (swapped
 // ids). The readings show the rest: a joint that did not move (blocked, too weak, or no driver),
-// and a velocity that does not integrate to the position it reads (a driver of another model than
+// and a velocity reading that is not the slope of the positions read (a driver of another model than
 // the config names: its velocity field is scaled by its ranges).
 //
 // Guarded: the target moves at most `speed`, stays within torque_cap / kp of the reading (so the
@@ -50,7 +50,7 @@ struct DirectionResult {
   Verdict verdict = Verdict::kNoAnswer;
   double step = 0.0;            // commanded, rad
   double moved = 0.0;           // the reading's change, rad
-  double velocity_ratio = 1.0;  // ∫ q̇ dt / moved: 1 when the velocity field is scaled as configured
+  double velocity_ratio = 1.0;  // q̇ read / q̇ of the positions read, mid-ramp: 1 when scaled as configured
   bool velocity_scaled = false;
   Eigen::Vector3d turned = Eigen::Vector3d::Zero();     // the IMU's rotation, base axes, rad
   Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // the model's

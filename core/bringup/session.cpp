@@ -147,6 +147,7 @@ void KeyboardOperator::update(std::int64_t now_ns) {
     for (ssize_t i = 0; i < n; ++i) {
       const unsigned char b = buf[i];
       if (b == 'x' || b == 'q' || b == 27 || b == 3) estop_ = true;
+      way_ = (b == '+' || b == '=' || b == 'k') ? 1 : (b == '-' || b == 'j') ? -1 : 0;
     }
     last_ns_ = now_ns;
   }

@@ -66,6 +66,23 @@ class Session {
   int guardian_pipe_ = -1;
 };
 
+// A verb's fixed command rate: wait() collects replies until the next period begins.
+class Pacer {
+ public:
+  Pacer(Session& s, double rate_hz)
+      : s_(s), period_(static_cast<std::int64_t>(1e9 / rate_hz)), next_(can::monotonicNs()) {}
+  void wait() {
+    next_ += period_;
+    s_.collect(next_);
+  }
+  std::int64_t now() const { return next_; }  // the period's start, CLOCK_MONOTONIC
+
+ private:
+  Session& s_;
+  std::int64_t period_;
+  std::int64_t next_;
+};
+
 // The operator's hands on the verb: motion only while the dead-man is held; an e-stop ends it.
 class Operator {
  public:
@@ -74,11 +91,13 @@ class Operator {
   virtual void update(std::int64_t now_ns) = 0;
   virtual bool held(std::int64_t now_ns) const = 0;
   virtual bool estop() const = 0;
+  // The way the held key asks a jog to go: +1, −1, or 0 for a key without a way.
+  virtual int way() const { return 0; }
 };
 
 // From a file descriptor (the terminal, raw, when it is one; a pipe in tests): any byte holds the
 // dead-man for `hold_s` after it (a held key repeats, so it stays held), except the e-stop keys:
-// x, q, ESC, Ctrl-C. End of file is an e-stop.
+// x, q, ESC, Ctrl-C. End of file is an e-stop. The way: + = k up, - j down.
 class KeyboardOperator final : public Operator {
  public:
   explicit KeyboardOperator(int fd, double hold_s);
@@ -86,9 +105,11 @@ class KeyboardOperator final : public Operator {
   void update(std::int64_t now_ns) override;
   bool held(std::int64_t now_ns) const override;
   bool estop() const override { return estop_; }
+  int way() const override { return way_; }
 
  private:
   int fd_;
+  int way_ = 0;
   std::int64_t hold_ns_;
   std::int64_t last_ns_ = -1;
   bool estop_ = false;

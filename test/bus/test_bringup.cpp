@@ -15,6 +15,7 @@
 
 #include "core/bringup/check.hpp"
 #include "core/bringup/directions.hpp"
+#include "core/bringup/jog.hpp"
 #include "core/bringup/scan.hpp"
 #include "firmware_if/bus_factory.hpp"
 #include "firmware_if/mit_protocol.hpp"
@@ -290,6 +291,19 @@ class ScriptedOperator final : public Operator {
   int left_;
 };
 
+// Holds the dead-man one way for its first `held_for` updates, then e-stops.
+class ScriptedOperatorWay final : public Operator {
+ public:
+  ScriptedOperatorWay(int way, int held_for) : way_(way), left_(held_for) {}
+  void update(std::int64_t) override { --left_; }
+  bool held(std::int64_t) const override { return left_ > 0; }
+  bool estop() const override { return left_ <= 0; }
+  int way() const override { return way_; }
+
+ private:
+  int way_, left_;
+};
+
 BusOpener opener(const std::string& bus) {
   return [bus](int b) { return can::openBus(can::busSpec(bus, b)); };
 }
@@ -408,6 +422,45 @@ TEST(BringupDirections, AKilledToolLeavesNoDriverInMotorMode) {
   EXPECT_TRUE(WIFSIGNALED(status));
   close(keys[1]);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the guardian's frames
+  expectAllOutOfMotorMode(run);
+}
+
+// The jog through the tool, its keys from a pipe: + moves up at the jog's speed, - down, nothing
+// holds, x ends it out of motor mode; held up long, it stops at the controller's limit.
+TEST(BringupJog, KeysMoveTheJointInsideItsLimits) {
+  const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
+  const int kfe = robot.model.jointIndex("LF_KFE");
+  const auto& lim = robot.config.joint_limits[kfe];
+  const sim::EmulatorOptions o = realTime(14);
+  test::EmulatorThread run(robot, floating(), o);
+  {
+    Session session(robot, opener(o.bus));
+    // Up for 0.5 s at 0.3 rad/s, then idle, then stop: a scripted keyboard over a pipe.
+    int keys[2];
+    ASSERT_EQ(pipe(keys), 0);
+    KeyboardOperator op(keys[0], 0.1);
+    std::thread typist([&] {
+      for (int i = 0; i < 25; ++i) {
+        EXPECT_EQ(write(keys[1], "+", 1), 1);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      EXPECT_EQ(write(keys[1], "x", 1), 1);
+    });
+    const JogResult r = jog(robot, session, op, kfe, JogOptions{});
+    typist.join();
+    close(keys[0]);
+    close(keys[1]);
+    ASSERT_TRUE(r.answered);
+    EXPECT_TRUE(r.stopped);
+    EXPECT_NEAR(r.target - r.q_start, 0.3 * 0.5, 0.05);
+    EXPECT_NEAR(r.q_end - r.q_start, r.target - r.q_start, 0.04);
+    // Down, held long enough to pass the lower limit: the target stops there.
+    ScriptedOperatorWay down(-1, 200 * 4);  // 4 s at 200 Hz: more than the whole range at 1 rad/s
+    const JogResult d = jog(robot, session, down, kfe, JogOptions{.speed = 1.0});
+    EXPECT_NEAR(d.target, lim.q_min, 1e-9);
+    EXPECT_GT(d.q_end, lim.q_min - 0.05);
+  }
   expectAllOutOfMotorMode(run);
 }
 
