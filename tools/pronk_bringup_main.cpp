@@ -74,6 +74,19 @@ configuration or a bus that cannot be opened.)");
     if (!(o.window_s >= 0.001 && o.window_s <= 1.0)) throw InputError("--window", "must be 0.001..1 s");
     const model::Robot robot = model::loadRobot(robot_path);
     const bringup::BusOpener open = [&](int b) { return can::openBus(can::busSpec(bus, b)); };
+    // The limits of a moving verb's motion, the same for each.
+    auto checkMotion = [&](double speed, double kp, double kd, double torque_cap) {
+      if (!(speed > 0 && speed <= 2.0)) throw InputError("--speed", "must be in (0, 2] rad/s");
+      if (!(kp > 0 && kp <= 100)) throw InputError("--kp", "must be in (0, 100] N·m/rad");
+      if (!(kd >= 0 && kd <= 10)) throw InputError("--kd", "must be in [0, 10] N·m·s/rad");
+      if (!(torque_cap > 0 && torque_cap <= 20)) throw InputError("--torque-cap", "must be in (0, 20] N·m");
+      if (!(dead_man >= 0.05 && dead_man <= 2)) throw InputError("--dead-man", "must be 0.05..2 s");
+    };
+    auto jointOf = [&](const std::string& name, const char* where) {
+      const int k = robot.model.jointIndex(name);
+      if (k < 0) throw InputError(where, "'" + name + "' is not a joint of " + robot_path);
+      return k;
+    };
     if (scan->parsed()) {
       const bringup::ScanReport report = bringup::scan(robot, open, o);
       std::fputs(bringup::formatScan(robot, report).c_str(), stdout);
@@ -81,17 +94,9 @@ configuration or a bus that cannot be opened.)");
     }
     if (directions->parsed()) {
       if (!(d.step > 0 && d.step <= 0.5)) throw InputError("--step", "must be in (0, 0.5] rad");
-      if (!(d.speed > 0 && d.speed <= 2.0)) throw InputError("--speed", "must be in (0, 2] rad/s");
-      if (!(d.kp > 0 && d.kp <= 100)) throw InputError("--kp", "must be in (0, 100] N·m/rad");
-      if (!(d.kd >= 0 && d.kd <= 10)) throw InputError("--kd", "must be in [0, 10] N·m·s/rad");
-      if (!(d.torque_cap > 0 && d.torque_cap <= 20)) throw InputError("--torque-cap", "must be in (0, 20] N·m");
-      if (!(dead_man >= 0.05 && dead_man <= 2)) throw InputError("--dead-man", "must be 0.05..2 s");
+      checkMotion(d.speed, d.kp, d.kd, d.torque_cap);
       std::vector<int> order;
-      for (const std::string& j : joints) {
-        const int k = robot.model.jointIndex(j);
-        if (k < 0) throw InputError("--joint", "'" + j + "' is not a joint of " + robot_path);
-        order.push_back(k);
-      }
+      for (const std::string& j : joints) order.push_back(jointOf(j, "--joint"));
       if (order.empty())
         for (int k = 0; k < robot.model.nj; ++k) order.push_back(k);
       bringup::Session session(robot, open);
@@ -110,14 +115,9 @@ configuration or a bus that cannot be opened.)");
       return all_ok ? 0 : 1;
     }
     if (jog->parsed()) {
-      if (!(jo.speed > 0 && jo.speed <= 2.0)) throw InputError("--speed", "must be in (0, 2] rad/s");
-      if (!(jo.kp > 0 && jo.kp <= 100)) throw InputError("--kp", "must be in (0, 100] N·m/rad");
-      if (!(jo.kd >= 0 && jo.kd <= 10)) throw InputError("--kd", "must be in [0, 10] N·m·s/rad");
-      if (!(jo.torque_cap > 0 && jo.torque_cap <= 20)) throw InputError("--torque-cap", "must be in (0, 20] N·m");
+      checkMotion(jo.speed, jo.kp, jo.kd, jo.torque_cap);
       if (!(jo.idle_s >= 1 && jo.idle_s <= 600)) throw InputError("--idle", "must be 1..600 s");
-      if (!(dead_man >= 0.05 && dead_man <= 2)) throw InputError("--dead-man", "must be 0.05..2 s");
-      const int k = robot.model.jointIndex(jog_joint);
-      if (k < 0) throw InputError("joint", "'" + jog_joint + "' is not a joint of " + robot_path);
+      const int k = jointOf(jog_joint, "joint");
       bringup::Session session(robot, open);
       bringup::KeyboardOperator op(STDIN_FILENO, dead_man);
       std::fprintf(stderr, "%s: hold + (or k) to move up, - (or j) down; x, q, ESC or Ctrl-C end\n", jog_joint.c_str());
