@@ -120,6 +120,7 @@ void Session::collect(std::int64_t deadline_ns) {
 
 struct KeyboardOperator::Saved {
   termios t;
+  int flags = -1;  // the descriptor's status flags
 };
 
 KeyboardOperator::KeyboardOperator(int fd, double hold_s)
@@ -131,11 +132,14 @@ KeyboardOperator::KeyboardOperator(int fd, double hold_s)
     raw.c_cc[VTIME] = 0;
     restore_ = tcsetattr(fd, TCSANOW, &raw) == 0;
   }
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+  saved_->flags = fcntl(fd, F_GETFL);
+  fcntl(fd, F_SETFL, saved_->flags | O_NONBLOCK);
 }
 
+// The terminal as it was: a shell sharing it would otherwise read a non-blocking, raw stdin.
 KeyboardOperator::~KeyboardOperator() {
   if (restore_) tcsetattr(fd_, TCSANOW, &saved_->t);
+  if (saved_->flags >= 0) fcntl(fd_, F_SETFL, saved_->flags);
 }
 
 void KeyboardOperator::update(std::int64_t now_ns) {

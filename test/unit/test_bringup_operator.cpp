@@ -1,5 +1,6 @@
 // The keyboard dead-man and e-stop, fed through a pipe as a test feeds the tool.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -56,6 +57,15 @@ TEST_F(Keys, EachStopKeyStops) {
     close(p[0]);
     close(p[1]);
   }
+}
+
+TEST_F(Keys, TheDescriptorIsLeftAsItWas) {
+  const int before = fcntl(fds[0], F_GETFL);
+  {
+    KeyboardOperator op(fds[0], 0.5);
+    EXPECT_NE(fcntl(fds[0], F_GETFL) & O_NONBLOCK, 0);
+  }
+  EXPECT_EQ(fcntl(fds[0], F_GETFL), before);
 }
 
 TEST_F(Keys, TheEndOfInputStops) {
