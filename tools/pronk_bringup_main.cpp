@@ -19,6 +19,19 @@
 #include "core/model/robot_config.hpp"
 #include "firmware_if/bus_factory.hpp"
 
+namespace {
+
+// What a moving verb's motion is bounded by, the same options for each.
+void addMotionOptions(CLI::App* verb, double& speed, double& kp, double& kd, double& torque_cap, double& dead_man) {
+  verb->add_option("--speed", speed, "rad/s, the target's speed")->capture_default_str();
+  verb->add_option("--kp", kp, "N·m/rad")->capture_default_str();
+  verb->add_option("--kd", kd, "N·m·s/rad")->capture_default_str();
+  verb->add_option("--torque-cap", torque_cap, "N·m")->capture_default_str();
+  verb->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace pronk;
   CLI::App app{"Bring-up of a robot on its CAN buses: what answers, and is it what the config says."};
@@ -50,21 +63,13 @@ configuration or a bus that cannot be opened.)");
   double dead_man = 0.7;
   directions->add_option("--joint", joints, "the joints to move (default: all, in order)");
   directions->add_option("--step", d.step, "rad, each move")->capture_default_str();
-  directions->add_option("--speed", d.speed, "rad/s, the target's speed")->capture_default_str();
-  directions->add_option("--kp", d.kp, "N·m/rad")->capture_default_str();
-  directions->add_option("--kd", d.kd, "N·m·s/rad")->capture_default_str();
-  directions->add_option("--torque-cap", d.torque_cap, "N·m")->capture_default_str();
-  directions->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
+  addMotionOptions(directions, d.speed, d.kp, d.kd, d.torque_cap, dead_man);
   CLI::App* jog = app.add_subcommand("jog", "one joint, for the person at the robot: + up, - down while held");
   std::string jog_joint;
   bringup::JogOptions jo;
   jog->add_option("joint", jog_joint, "the joint")->required();
-  jog->add_option("--speed", jo.speed, "rad/s")->capture_default_str();
-  jog->add_option("--kp", jo.kp, "N·m/rad")->capture_default_str();
-  jog->add_option("--kd", jo.kd, "N·m·s/rad")->capture_default_str();
-  jog->add_option("--torque-cap", jo.torque_cap, "N·m")->capture_default_str();
+  addMotionOptions(jog, jo.speed, jo.kp, jo.kd, jo.torque_cap, dead_man);
   jog->add_option("--idle", jo.idle_s, "s without a key before the jog ends")->capture_default_str();
-  jog->add_option("--dead-man", dead_man, "s a key press holds the dead-man")->capture_default_str();
   PRONK_CLI_PARSE(app, argc, argv);
   try {
     const auto& o = scan_options;
@@ -109,7 +114,7 @@ configuration or a bus that cannot be opened.)");
         std::fputs(bringup::formatDirection(robot, k, r).c_str(), stdout);
         std::fflush(stdout);
         using V = bringup::DirectionResult::Verdict;
-        all_ok = all_ok && (r.verdict == V::kAgrees || r.verdict == V::kMovedOnly) && !r.velocity_scaled;
+        all_ok = all_ok && (r.verdict == V::kAgrees || r.verdict == V::kMovedOnly) && !r.velocityScaled();
         if (r.verdict == V::kAborted) return 1;
       }
       return all_ok ? 0 : 1;

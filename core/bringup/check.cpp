@@ -19,7 +19,6 @@ bool CheckReport::ok() const {
 CheckReport checkReadings(const model::Robot& robot, const ScanReport& scan) {
   const model::RobotConfig& c = robot.config;
   CheckReport report;
-  report.scan = scan;
   for (std::size_t k = 0; k < c.motors.size(); ++k) {
     const auto& m = c.motors[k];
     const auto& lim = c.joint_limits[k];
@@ -39,18 +38,15 @@ CheckReport checkReadings(const model::Robot& robot, const ScanReport& scan) {
         j.status = ans.replies > 1 ? JointCheck::Status::kAmbiguous : JointCheck::Status::kOk;
       }
     }
-    auto insideStops = [&](double q) {
-      return q >= stops.q_min - kStopTolerance && q <= stops.q_max + kStopTolerance;
-    };
     if (j.status == JointCheck::Status::kOk) {
-      if (!insideStops(j.q)) {
+      if (!insideStops(stops, j.q)) {
         j.status = JointCheck::Status::kOutside;
-        j.reversed_fits = insideStops(-j.q);
+        j.reversed_fits = insideStops(stops, -j.q);
         const double by = j.q < stops.q_min ? j.q - stops.q_min : j.q - stops.q_max;
         // Whole turns only for more than half a turn off: less is as likely an offset.
         for (int n = 1; n <= 20 && j.turns == 0 && std::abs(by) > 0.5 * j.turn; ++n) {
           for (const int t : {n, -n}) {
-            if (j.turns == 0 && insideStops(j.q - t * j.turn)) j.turns = t;
+            if (j.turns == 0 && insideStops(stops, j.q - t * j.turn)) j.turns = t;
           }
         }
       } else if (j.q < lim.q_min || j.q > lim.q_max) {

@@ -38,7 +38,6 @@ struct JointCheck {
 };
 
 struct CheckReport {
-  ScanReport scan;
   std::vector<JointCheck> joints;  // q_j order
   bool ok() const;                 // every joint answered once and reads inside its stops
 };
@@ -47,6 +46,11 @@ struct CheckReport {
 inline constexpr double kNearLimit = 0.05;  // rad
 // How far a joint pressed on a stop may read beyond it (the stop's give, the encoder's resolution).
 inline constexpr double kStopTolerance = 0.02;  // rad
+
+// A reading inside a joint's stops (the URDF's limits), with kStopTolerance of give.
+inline bool insideStops(const model::JointLimits& stops, double q) {
+  return q >= stops.q_min - kStopTolerance && q <= stops.q_max + kStopTolerance;
+}
 
 // Scans the ids the config lists and checks each joint's reading.
 CheckReport check(const model::Robot& robot, const BusOpener& open, double window_s = 0.01);

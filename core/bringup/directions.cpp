@@ -34,8 +34,7 @@ Eigen::VectorXd configuration(const model::Robot& robot, const Session& s, int& 
   untrusted = 0;
   for (int k = 0; k < robot.model.nj; ++k) {
     const double q_k = s.readings()[k].q;
-    const auto& stops = robot.model.limits[k];
-    if (q_k >= stops.q_min - kStopTolerance && q_k <= stops.q_max + kStopTolerance) {
+    if (insideStops(robot.model.limits[k], q_k)) {
       q[7 + k] = q_k;
     } else {
       ++untrusted;
@@ -51,10 +50,17 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   using V = DirectionResult::Verdict;
   DirectionResult r;
   Pacer pace(s, o.rate_hz);
-  auto wait = [&] { pace.wait(); };
   auto probe = [&] {
     s.probe();
-    wait();
+    pace.wait();
+  };
+  // The dead-man let go or an e-stop: every driver out of motor mode at once.
+  auto letGo = [&] {
+    op.update(pace.now());
+    if (!op.estop() && op.held(pace.now())) return false;
+    s.allOutOfMotorMode();
+    r.verdict = V::kAborted;
+    return true;
   };
   // Readings first, everything out of motor mode: the joint must answer within 0.5 s.
   bool answered = false;
@@ -89,14 +95,9 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   // Held still first: the robot's internal motion (a limp leg still swinging) stops, and with it
   // the base's turning, before the turn is measured.
   for (int i = 0; i < static_cast<int>(o.settle_s * o.rate_hz); ++i) {
-    op.update(pace.now());
-    if (op.estop() || !op.held(pace.now())) {
-      s.allOutOfMotorMode();
-      r.verdict = V::kAborted;
-      return r;
-    }
+    if (letGo()) return r;
     s.command(c);
-    wait();
+    pace.wait();
   }
   const Eigen::VectorXd q_start = configuration(robot, s, r.untrusted);
   const bool imu = s.imu().has_value();
@@ -116,12 +117,7 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
   q0 = s.readings()[joint].q;
   // Out (ramp and hold), then back: the reading and the IMU at the end of the hold.
   for (int i = 0; i <= 2 * there + hold; ++i) {
-    op.update(pace.now());
-    if (op.estop() || !op.held(pace.now())) {
-      s.allOutOfMotorMode();
-      r.verdict = V::kAborted;
-      return r;
-    }
+    if (letGo()) return r;
     const double f = i <= there ? static_cast<double>(i) / there
                                 : (i <= there + hold ? 1.0 : 1.0 - static_cast<double>(i - there - hold) / there);
     for (int k = 0; k < nj; ++k) {
@@ -130,7 +126,7 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
       c[k].q_des = std::clamp(target, q_now - band, q_now + band);
     }
     s.command(c);
-    wait();
+    pace.wait();
     const JointReading& now = s.readings()[joint];
     if (!now.fresh) continue;
     if (4 * i >= there && 4 * i <= 3 * there) {
@@ -161,7 +157,6 @@ DirectionResult testDirection(const model::Robot& robot, Session& s, Operator& o
     std::nth_element(v_mid.begin(), v_mid.begin() + v_mid.size() / 2, v_mid.end());
     r.velocity_ratio = v_mid[v_mid.size() / 2] / ((mid_last.q - mid_first.q) / span_s);
   }
-  r.velocity_scaled = std::abs(r.velocity_ratio - 1.0) > 0.25;
   r.predicted = predictedBaseTurn(robot, q_start, dq_j);
   if (!imu || r.predicted.norm() < kImuShows) {
     r.verdict = V::kMovedOnly;
@@ -217,7 +212,7 @@ std::string formatDirection(const model::Robot& robot, int joint, const Directio
                   r.untrusted, r.untrusted == 1 ? "" : "s");
     out += line;
   }
-  if (r.velocity_scaled) {
+  if (r.velocityScaled()) {
     std::snprintf(line, sizeof line,
                   "; its velocity reads x%.2f of the slope of its positions: the driver's ranges are not the config model's", r.velocity_ratio);
     out += line;

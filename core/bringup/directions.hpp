@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 #include "core/bringup/session.hpp"
@@ -51,7 +52,7 @@ struct DirectionResult {
   double step = 0.0;            // commanded, rad
   double moved = 0.0;           // the reading's change, rad
   double velocity_ratio = 1.0;  // q̇ read / q̇ of the positions read, mid-ramp: 1 when scaled as configured
-  bool velocity_scaled = false;
+  bool velocityScaled() const { return std::abs(velocity_ratio - 1.0) > 0.25; }
   Eigen::Vector3d turned = Eigen::Vector3d::Zero();     // the IMU's rotation, base axes, rad
   Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // the model's
   int untrusted = 0;  // readings beyond their stops, taken at nominal in the model's configuration

@@ -8,10 +8,9 @@ JogResult jog(const model::Robot& robot, Session& s, Operator& op, int joint, co
               const std::function<void(double, double)>& show) {
   JogResult r;
   Pacer pace(s, o.rate_hz);
-  auto wait = [&] { pace.wait(); };
   for (int i = 0; i < static_cast<int>(0.5 * o.rate_hz) && !r.answered; ++i) {
     s.probe();
-    wait();
+    pace.wait();
     r.answered = s.readings()[joint].fresh;
   }
   if (!r.answered) return r;
@@ -21,7 +20,11 @@ JogResult jog(const model::Robot& robot, Session& s, Operator& op, int joint, co
   r.target = r.q_start;
   const double band = o.torque_cap / o.kp;
   const int nj = robot.model.nj;
+  // The others get no gains: a driver out of motor mode ignores a command, one in it (a stray)
+  // then holds no torque.
   std::vector<JointCommand> c(static_cast<std::size_t>(nj));
+  c[joint].kp = o.kp;
+  c[joint].kd = o.kd;
   bool engaged = false;
   std::int64_t last_key = pace.now();
   for (int i = 0;; ++i) {
@@ -44,22 +47,17 @@ JogResult jog(const model::Robot& robot, Session& s, Operator& op, int joint, co
     }
     if (engaged) {
       const double q = s.readings()[joint].q;
-      for (int k = 0; k < nj; ++k) c[k] = JointCommand{};
-      // The others get no gains: a driver out of motor mode ignores a command, one in it (a
-      // stray) then holds no torque.
       c[joint].q_des = std::clamp(r.target, q - band, q + band);
-      c[joint].kp = o.kp;
-      c[joint].kd = o.kd;
       s.command(c);
     } else {
       s.probe();
     }
-    wait();
+    pace.wait();
     if (show && i % static_cast<int>(o.rate_hz / 10) == 0) show(s.readings()[joint].q, r.target);
   }
   s.allOutOfMotorMode();
   s.probe();
-  wait();
+  pace.wait();
   r.q_end = s.readings()[joint].q;
   return r;
 }

@@ -80,8 +80,7 @@ ScanReport scan(const model::Robot& robot, const BusOpener& open, const ScanOpti
       a.temperature_c = r->temperature_c;
       a.error = r->error;
       if (a.joint >= 0) {
-        const auto& m = c.motors[a.joint];
-        a.q = m.direction * (r->p - m.zero_offset);
+        a.q = c.motors[a.joint].jointAngle(r->p);
       }
     }
     b.answers.push_back(a);

@@ -18,6 +18,7 @@ Session::Session(const model::Robot& robot, const BusOpener& open) : robot_(robo
   auto slot = [&](int bus) { return can::busSlot(bus_index_, buses_, bus, open); };
   for (const auto& m : c.motors) slot_of_joint_.push_back(slot(m.bus));
   imu_slot_ = slot(c.imu_bus);
+  for (const auto& b : buses_) fds_.push_back({b->fd(), POLLIN, 0});
   readings_.resize(c.motors.size());
 
   int p[2];
@@ -74,8 +75,7 @@ void Session::command(const std::vector<JointCommand>& commands) {
     readings_[k].fresh = false;
     const JointCommand& c = commands[k];
     const auto& m = robot_.config.motors[k];
-    const can::mit::Command cmd{m.direction * c.q_des + m.zero_offset, m.direction * c.qd_des, c.kp, c.kd,
-                                m.direction * c.tau_ff};
+    const can::mit::Command cmd{m.motorAngle(c.q_des), m.direction * c.qd_des, c.kp, c.kd, m.direction * c.tau_ff};
     can::CanFrame f;
     if (can::mit::encodeCommand(cmd, *can::mit::findActuator(m.model), static_cast<std::uint32_t>(m.id), f) !=
         can::mit::EncodeStatus::kRefusedNonFinite) {
@@ -98,23 +98,20 @@ void Session::handle(std::size_t slot, const can::CanFrame& f) {
     const auto& m = c.motors[k];
     if (slot_of_joint_[k] != slot || f.data[0] != m.id) continue;
     if (const auto r = can::mit::decodeReply(f, *can::mit::findActuator(m.model))) {
-      readings_[k] = {m.direction * (r->p - m.zero_offset), m.direction * r->v, m.direction * r->t, true,
-                      can::monotonicNs()};
+      readings_[k] = {m.jointAngle(r->p), m.direction * r->v, m.direction * r->t, true, can::monotonicNs()};
     }
     return;
   }
 }
 
 void Session::collect(std::int64_t deadline_ns) {
-  std::vector<pollfd> fds;
-  for (const auto& b : buses_) fds.push_back({b->fd(), POLLIN, 0});
   can::CanFrame f;
   for (std::int64_t now = can::monotonicNs();; now = can::monotonicNs()) {
     for (std::size_t s = 0; s < buses_.size(); ++s)
       while (buses_[s]->receive(f, 0)) handle(s, f);
     if (now >= deadline_ns) return;
-    for (pollfd& p : fds) p.revents = 0;
-    ::poll(fds.data(), fds.size(), std::max(1, static_cast<int>((deadline_ns - now) / 1000000)));
+    for (pollfd& p : fds_) p.revents = 0;
+    ::poll(fds_.data(), fds_.size(), std::max(1, static_cast<int>((deadline_ns - now) / 1000000)));
   }
 }
 

@@ -8,6 +8,7 @@
 // to the whole process group, so that it outlives the verb it guards.
 #pragma once
 
+#include <poll.h>
 #include <sys/types.h>
 
 #include <cstdint>
@@ -57,6 +58,7 @@ class Session {
   std::vector<int> bus_index_;  // slot → logical bus
   std::vector<std::unique_ptr<can::CanBus>> buses_;
   std::vector<std::size_t> slot_of_joint_;
+  std::vector<pollfd> fds_;
   std::size_t imu_slot_ = 0;
   can::imu::Assembler assembler_;
   std::optional<can::imu::Sample> imu_;

@@ -59,6 +59,9 @@ struct MotorMapEntry {
   std::string model;  // actuator model, names a range table of the MIT-mode codec
   int direction = 1;  // +1 or −1
   double zero_offset = 0.0;
+
+  double jointAngle(double motor) const { return direction * (motor - zero_offset); }
+  double motorAngle(double joint) const { return direction * joint + zero_offset; }
 };
 
 // Per-robot tuning: what differs between a 9 kg and a 30 kg robot. Every key of a config's

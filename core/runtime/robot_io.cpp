@@ -51,9 +51,7 @@ void RobotIo::write(const std::vector<JointCommand>& commands) {
   for (std::size_t k = 0; k < motor_slot_.size() && k < commands.size(); ++k) {
     const model::MotorMapEntry& m = robot_.config.motors[k];
     const JointCommand& c = commands[k];
-    // Joint side → motor side: angle = direction · (motor − zero) ⇒ motor = direction · angle + zero.
-    const can::mit::Command mc{m.direction * c.q_des + m.zero_offset, m.direction * c.qd_des, c.kp, c.kd,
-                               m.direction * c.tau_ff};
+    const can::mit::Command mc{m.motorAngle(c.q_des), m.direction * c.qd_des, c.kp, c.kd, m.direction * c.tau_ff};
     can::CanFrame f;
     const can::mit::EncodeStatus status = can::mit::encodeCommand(mc, *range_[k], static_cast<std::uint32_t>(m.id), f);
     if (status == can::mit::EncodeStatus::kClamped) {
@@ -117,7 +115,7 @@ void RobotIo::handle(std::size_t slot, const can::CanFrame& f) {
     ++stats_.malformed_replies;
     return;
   }
-  const double q = m.direction * (rep->p - m.zero_offset);
+  const double q = m.jointAngle(rep->p);
   const auto kk = static_cast<std::size_t>(k);
   if (replies_from_[kk] < 255) ++replies_from_[kk];
   if (r_.answered[kk] && replies_from_[kk] > std::max<int>(1, frames_asked_[kk])) {

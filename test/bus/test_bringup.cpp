@@ -328,7 +328,7 @@ TEST(BringupDirections, AWellSetUpLegAgreesWithTheModel) {
       const DirectionResult r = testDirection(robot, session, op, robot.model.jointIndex(name), DirectionOptions{});
       EXPECT_EQ(r.verdict, DirectionResult::Verdict::kAgrees) << formatDirection(robot, robot.model.jointIndex(name), r);
       EXPECT_NEAR(r.moved, r.step, 0.4 * std::abs(r.step));
-      EXPECT_FALSE(r.velocity_scaled);
+      EXPECT_FALSE(r.velocityScaled());
       EXPECT_NEAR(r.velocity_ratio, 1.0, 0.15);
       EXPECT_EQ(r.untrusted, 0);
       EXPECT_GT(r.turned.dot(r.predicted) / (r.turned.norm() * r.predicted.norm()), 0.9);
@@ -364,7 +364,7 @@ TEST(BringupDirections, FindsReversedSwappedAndAnotherModel) {
     EXPECT_EQ(test("RH_HAA").verdict, V::kOtherJoint);
     EXPECT_EQ(test("RH_KFE").verdict, V::kOtherJoint);
     const DirectionResult other = test("LH_KFE");
-    EXPECT_TRUE(other.velocity_scaled);
+    EXPECT_TRUE(other.velocityScaled());
     EXPECT_NEAR(other.velocity_ratio, 25.0 / 50.0, 0.1);
     EXPECT_EQ(test("LH_HAA").verdict, V::kNoAnswer);
   }

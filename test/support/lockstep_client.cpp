@@ -43,8 +43,7 @@ bool LockstepClient::command(const Eigen::VectorXd& q_des, const Eigen::VectorXd
                              const Eigen::VectorXd& tau_ff, double timeout_s) {
   for (int k = 0; k < robot_.model.nj; ++k) {
     const auto& m = robot_.config.motors[k];
-    const can::mit::Command c{m.direction * q_des[k] + m.zero_offset, m.direction * qd_des[k], kp, kd,
-                              m.direction * tau_ff[k]};
+    const can::mit::Command c{m.motorAngle(q_des[k]), m.direction * qd_des[k], kp, kd, m.direction * tau_ff[k]};
     can::CanFrame f;
     can::mit::encodeCommand(c, *can::mit::findActuator(m.model), static_cast<std::uint32_t>(m.id), f);
     buses_[slotOf(bus_index_, m.bus)]->send(f);
@@ -87,7 +86,7 @@ bool LockstepClient::finishPeriod(std::uint16_t frames, double timeout_s) {
             ++malformed_replies;
             break;
           }
-          q[k] = m.direction * (r->p - m.zero_offset);
+          q[k] = m.jointAngle(r->p);
           qd[k] = m.direction * r->v;
           tau[k] = m.direction * r->t;
           answered[k] = true;
