@@ -43,6 +43,7 @@ pronk_target_warnings(pronk_wbc)
 find_package(NLopt CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 add_library(pronk_planning
+  planning/chain_qp.cpp
   planning/com_motion.cpp
   planning/com_spline.cpp
   planning/foothold_qp.cpp

@@ -310,9 +310,10 @@ pronk_unit_test(test_wbc
 
 # core/planning
 pronk_unit_test(test_planning
-  SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_com_motion.cpp unit/test_foothold_qp.cpp
-          unit/test_planner.cpp unit/test_terrain.cpp unit/test_turning.cpp support/alloc_counter.cpp
-  LIBS pronk::planning pronk_test_support Ceres::ceres)
+  SOURCES unit/test_gait_and_polygons.cpp unit/test_com_spline.cpp unit/test_chain_qp.cpp unit/test_com_motion.cpp
+          unit/test_foothold_qp.cpp unit/test_planner.cpp unit/test_terrain.cpp unit/test_turning.cpp
+          support/alloc_counter.cpp
+  LIBS pronk::planning pronk_test_support Ceres::ceres eiquadprog::eiquadprog)
 pronk_unit_test(test_estimation
   SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
   LIBS pronk::estimation pronk::planning pronk_test_support)

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--yaw-rate", yaw_rate, "rad/s")->capture_default_str();
   app.add_option("--duration", duration, "s of plan time")->capture_default_str();
   app.add_option("--replan", replan, "re-plan interval τ, s")->capture_default_str();
-  app.add_option("--solver", solver, "CoM solver: sqp or slsqp")->capture_default_str();
+  app.add_option("--solver", solver, "CoM solver: sqp (knot states, chain QP), sqp-dense (the reference) or slsqp")->capture_default_str();
   app.add_option("--log", log_path, "LCM log file to write")->required();
   PRONK_CLI_PARSE(app, argc, argv);
   try {

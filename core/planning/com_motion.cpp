@@ -12,6 +12,7 @@
 #include <random>
 
 #include "core/common/error.hpp"
+#include "core/planning/chain_qp.hpp"
 #include "core/planning/com_spline.hpp"
 #include "core/planning/terrain.hpp"
 #include "core/planning/turning.hpp"
@@ -111,9 +112,10 @@ ComState ComPlan::at(double t) const {
 }
 
 ComSolverKind comSolverKind(const std::string& name) {
-  if (name == "sqp") return ComSolverKind::kSqpEiquadprog;
+  if (name == "sqp") return ComSolverKind::kSqpChain;
+  if (name == "sqp-dense") return ComSolverKind::kSqpEiquadprog;
   if (name == "slsqp") return ComSolverKind::kSlsqpNlopt;
-  throw InputError("com solver", "unknown solver '" + name + "' (sqp | slsqp)");
+  throw InputError("com solver", "unknown solver '" + name + "' (sqp | sqp-dense | slsqp)");
 }
 
 Eigen::Vector3d ComMotionOptimizer::regularizer(const ComProblem& pr, double t) {
@@ -134,7 +136,10 @@ struct ComMotionOptimizer::Impl {
     int slack = 0;        // index of its slack variable
     double shrink = 0.0;  // the stability margin taken off every edge
     const SupportPolygon* polygon = nullptr;
+    Eigen::Vector3d pi = Eigen::Vector3d::Zero();  // the path regularizer at t
   };
+  using SegmentMatrix = Eigen::Matrix<double, kSeg, kSeg>;
+  using SegmentVector = Eigen::Matrix<double, kSeg, 1>;
 
   // Sizes: nb coefficients, ns slacks (ε_z, ε_hard, one per soft sample), nv = nb + ns.
   int nb = 0, ns = 0, nv = 0;
@@ -143,7 +148,10 @@ struct ComMotionOptimizer::Impl {
   const ComProblem* problem = nullptr;
   Eigen::Vector3d g, ground, normal;  // gravity; a point of the ground and its normal
 
-  Eigen::MatrixXd H;  // nv × nv, ½ξᵀHξ + cᵀξ
+  std::vector<SegmentMatrix> H_seg;  // the cost, ½ξᵀHξ + cᵀξ, by segment and slack
+  std::vector<SegmentVector> c_seg;
+  Eigen::VectorXd h_slack, c_slack;
+  Eigen::MatrixXd H;  // nv × nv, assembled from them for the dense solvers
   Eigen::VectorXd c;
   Eigen::MatrixXd Aeq;  // neq × nb
   Eigen::VectorXd beq;
@@ -165,7 +173,8 @@ struct ComMotionOptimizer::Impl {
 
   // The transcription of a problem: its samples, then the cost, the equalities and the linear
   // inequalities (the ZMP rows are evaluated where they are used: forEachZmpRow).
-  void build(const ComProblem& pr, const ComOptions& o) {
+  // The dense parts (H, the equalities, Glin) only for the solvers that eliminate the equalities.
+  void build(const ComProblem& pr, const ComOptions& o, bool dense) {
     problem = &pr;
     g = {0, 0, -pr.gravity};
     // The ground at xy = 0: the ZMP rows' polygons are in world xy.
@@ -173,8 +182,10 @@ struct ComMotionOptimizer::Impl {
     normal = terrainNormal(pr.ground_gradient);
     buildSamples(pr, o);
     buildCost(pr);
+    if (!dense) return;
+    assembleDenseCost();
     buildEqualities(pr, o);
-    buildLinearInequalities(pr);
+    buildLinearInequalities();
   }
 
   // Samples in time: N per segment, each with its polygon, stability margin and slack.
@@ -201,6 +212,7 @@ struct ComMotionOptimizer::Impl {
         smp.eta = eta(s);
         smp.etadd = etaDdot(s) / (sp.duration * sp.duration);
         smp.polygon = &sp.polygon;
+        smp.pi = regularizer(pr, smp.t);
         smp.shrink = shrink;
         smp.slack = soft < o.soft_samples ? 2 + soft++ : 1;
         samples.push_back(smp);
@@ -213,38 +225,51 @@ struct ComMotionOptimizer::Impl {
     nv = nb + ns;
   }
 
-  // ½ξᵀHξ + cᵀξ: acceleration, the path regularizer at the samples, the slacks' penalties.
+  // ½ξᵀHξ + cᵀξ: acceleration, the path regularizer at the samples, the slacks' penalties. The
+  // cost is block diagonal: one 18 × 18 block per segment (H_seg, c_seg) and a diagonal on the
+  // slacks (h_slack, c_slack); the dense H is assembled from them where a solver needs it.
   void buildCost(const ComProblem& pr) {
     const int n_seg = static_cast<int>(pr.segments.size());
     const ComWeights& w = pr.weights;
-    H.setZero(nv, nv);
-    c.setZero(nv);
+    H_seg.assign(static_cast<std::size_t>(n_seg), SegmentMatrix::Zero());
+    c_seg.assign(static_cast<std::size_t>(n_seg), SegmentVector::Zero());
     const Matrix6d Q1 = accelerationCost(1.0);
     for (int k = 0; k < n_seg; ++k) {
       const double dt = pr.segments[k].duration;
-      for (int ax = 0; ax < 3; ++ax)
-        H.block<6, 6>(kSeg * k + 6 * ax, kSeg * k + 6 * ax) += 2 * w.acceleration * Q1 / (dt * dt * dt);
+      for (int ax = 0; ax < 3; ++ax) H_seg[k].block<6, 6>(6 * ax, 6 * ax) += 2 * w.acceleration * Q1 / (dt * dt * dt);
     }
     for (const Sample& s : samples) {
-      const Eigen::Vector3d pi = regularizer(pr, s.t);
       for (int ax = 0; ax < 3; ++ax) {
         const double wa = ax < 2 ? w.path_xy : w.path_z;
-        const int i = kSeg * s.seg + 6 * ax;
-        H.block<6, 6>(i, i) += 2 * wa * s.eta * s.eta.transpose();
-        c.segment<6>(i) -= 2 * wa * pi[ax] * s.eta;
+        H_seg[s.seg].block<6, 6>(6 * ax, 6 * ax) += 2 * wa * s.eta * s.eta.transpose();
+        c_seg[s.seg].segment<6>(6 * ax) -= 2 * wa * s.pi[ax] * s.eta;
       }
     }
-    H(slackZ(), slackZ()) += 2 * w.overshoot_quad;
-    c[slackZ()] += w.overshoot_lin;
+    h_slack.setZero(ns);
+    c_slack.setZero(ns);
+    h_slack[0] = 2 * w.overshoot_quad;  // ε_z
+    c_slack[0] = w.overshoot_lin;
     // The shared slack of the hard ZMP rows: an exact penalty, so that a request beyond reach
     // still has a plan (the nearest one) instead of an infeasible QP.
-    H(slackHard(), slackHard()) += 2 * w.soft_quad;
-    c[slackHard()] += 100 * w.soft_lin;
-    for (int i = slackHard() + 1; i < nv; ++i) {
-      H(i, i) += 2 * w.soft_quad;
-      c[i] += w.soft_lin;
+    h_slack[1] = 2 * w.soft_quad;
+    c_slack[1] = 100 * w.soft_lin;
+    for (int i = 2; i < ns; ++i) {
+      h_slack[i] = 2 * w.soft_quad;
+      c_slack[i] = w.soft_lin;
     }
-    H.diagonal().array() += 1e-9;
+    for (SegmentMatrix& Hk : H_seg) Hk.diagonal().array() += 1e-9;
+    h_slack.array() += 1e-9;
+  }
+
+  void assembleDenseCost() {
+    H.setZero(nv, nv);
+    c.setZero(nv);
+    for (std::size_t k = 0; k < H_seg.size(); ++k) {
+      H.block<kSeg, kSeg>(kSeg * static_cast<int>(k), kSeg * static_cast<int>(k)) = H_seg[k];
+      c.segment<kSeg>(kSeg * static_cast<int>(k)) = c_seg[k];
+    }
+    H.diagonal().tail(ns) = h_slack;
+    c.tail(ns) = c_slack;
   }
 
   // Equalities on β: the initial state, continuity at every junction, ballistic flights.
@@ -295,17 +320,16 @@ struct ComMotionOptimizer::Impl {
   }
 
   // Linear inequalities: |p_z(t_j) − π_z(t_j)| ≤ ε_z at every sample, and slacks ≥ 0.
-  void buildLinearInequalities(const ComProblem& pr) {
+  void buildLinearInequalities() {
     const int n_lin = 2 * static_cast<int>(samples.size()) + ns;
     Glin.setZero(n_lin, nv);
     hlin.setZero(n_lin);
     int r = 0;
     for (const Sample& s : samples) {
-      const double piz = regularizer(pr, s.t).z();
       for (double sign : {1.0, -1.0}) {
         Glin.block<1, 6>(r, kSeg * s.seg + 2 * 6) = sign * s.eta.transpose();  // the z polynomial
         Glin(r, slackZ()) = -1.0;
-        hlin[r++] = sign * piz;
+        hlin[r++] = sign * s.pi.z();
       }
     }
     for (int i = 0; i < ns; ++i) {
@@ -408,7 +432,48 @@ struct ComMotionOptimizer::Impl {
     }
   }
 
-  double objective(const Eigen::VectorXd& xi) const { return 0.5 * xi.dot(H * xi) + c.dot(xi); }
+  double objective(const Eigen::VectorXd& xi) const {
+    double f = 0.0;
+    for (std::size_t k = 0; k < H_seg.size(); ++k) {
+      const auto b = xi.segment<kSeg>(kSeg * static_cast<int>(k));
+      f += 0.5 * b.dot(H_seg[k] * b) + c_seg[k].dot(b);
+    }
+    const auto sl = xi.tail(ns);
+    return f + 0.5 * sl.dot(h_slack.cwiseProduct(sl)) + c_slack.dot(sl);
+  }
+
+  // Every ZMP row linearized at (p_lin, p̈_lin), in forEachZmpRow's order: f(sample j, its
+  // sample, the edge's offset r, c₀, ∇_p c, ∇_p̈ c) — the QPs' rows, c₀ + ∇_p cᵀ(p − p_lin) +
+  // ∇_p̈ cᵀ(p̈ − p̈_lin) − slack ≤ 0.
+  template <typename F>
+  void forEachLinearizedRow(const std::vector<Eigen::Vector3d>& p_lin, const std::vector<Eigen::Vector3d>& a_lin,
+                            F&& f) const {
+    Eigen::Vector3d gp, ga;
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      const Sample& s = samples[j];
+      for (const PolygonEdge& e : s.polygon->edges) {
+        const double r = e.r - s.shrink;
+        const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), r, normal, g);
+        zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), r, normal, g, gp, ga);
+        f(j, s, e, r, c0, static_cast<const Eigen::Vector3d&>(gp), static_cast<const Eigen::Vector3d&>(ga));
+      }
+    }
+  }
+
+  // The largest gap between the ZMP rows at ξ and their linearization at (p_lin, a_lin): how
+  // far the QP's model was from the constraint at its solution.
+  double linearizationError(const Eigen::VectorXd& xi, const std::vector<Eigen::Vector3d>& p_lin,
+                            const std::vector<Eigen::Vector3d>& a_lin) const {
+    double err = 0.0;
+    Eigen::Vector3d p, a;
+    forEachLinearizedRow(p_lin, a_lin, [&](std::size_t j, const Sample& s, const PolygonEdge& e, double r, double c0,
+                                           const Eigen::Vector3d& gp, const Eigen::Vector3d& ga) {
+      stateAt(s, xi, p, a);
+      const double c_at = zmpConstraint(p - ground, a, edge3(e), r, normal, g);
+      err = std::max(err, std::abs(c_at - (c0 + gp.dot(p - p_lin[j]) + ga.dot(a - a_lin[j]))));
+    });
+    return err;
+  }
 
   double hardViolation(const Eigen::VectorXd& xi) const {
     double v = -std::numeric_limits<double>::infinity();
@@ -461,19 +526,14 @@ struct ComMotionOptimizer::Impl {
     ci0.head(n_lin) = ci0_lin;
     CI.bottomRows(zmp_rows).setZero();
     int r = n_lin;
-    for (std::size_t j = 0; j < samples.size(); ++j) {
-      const Sample& s = samples[j];
-      for (const PolygonEdge& e : s.polygon->edges) {
-        const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, normal, g);
-        Eigen::Vector3d gp, ga;
-        zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), e.r - s.shrink, normal, g, gp, ga);
-        // c0 + gpᵀ(p − p_lin) + gaᵀ(a − a_lin) − slack ≤ 0, p = Pp + PZ y, a = Ap + AZ y.
-        CI.row(r).head(nz) = -(gp.transpose() * PZ[j] + ga.transpose() * AZ[j]);
-        CI(r, s.slack - nb + nz) = 1.0;
-        ci0[r] = -(c0 + gp.dot(Pp[j] - p_lin[j]) + ga.dot(Ap[j] - a_lin[j]));
-        ++r;
-      }
-    }
+    forEachLinearizedRow(p_lin, a_lin, [&](std::size_t j, const Sample& s, const PolygonEdge&, double, double c0,
+                                           const Eigen::Vector3d& gp, const Eigen::Vector3d& ga) {
+      // p = Pp + PZ y, p̈ = Ap + AZ y; eiquadprog's rows are CI y + ci0 ≥ 0.
+      CI.row(r).head(nz) = -(gp.transpose() * PZ[j] + ga.transpose() * AZ[j]);
+      CI(r, s.slack - nb + nz) = 1.0;
+      ci0[r] = -(c0 + gp.dot(Pp[j] - p_lin[j]) + ga.dot(Ap[j] - a_lin[j]));
+      ++r;
+    });
     CE.resize(0, n);
     ce0.resize(0);
     qp.reset(static_cast<std::size_t>(n), 0, static_cast<std::size_t>(m));
@@ -484,11 +544,13 @@ struct ComMotionOptimizer::Impl {
     return qp.solve_quadprog(Hr, g0, CE, ce0, CI, ci0, y_qp) == eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
   }
 
-  ComSolveInfo solveSqp(const ComOptions& o, const ComPlan* warm, double shift) {
+  // The SQP, for either transcription: linearize the ZMP rows at the iterate (the warm plan
+  // first), solve the convex QP (solveQp(p_lin, a_lin, ξ_qp) → false if it failed), step towards
+  // its solution on the ℓ1 merit. Every step is in ξ, to which both transcriptions map linearly.
+  template <typename SolveQp>
+  ComSolveInfo sqp(const ComOptions& o, const ComPlan* warm, double shift, Eigen::VectorXd xi, SolveQp&& solveQp) {
     ComSolveInfo info;
     std::vector<Eigen::Vector3d> p_lin(samples.size()), a_lin(samples.size());
-    y = equalityMinimum();
-    Eigen::VectorXd xi = xiOf(y);
     auto linearizeAt = [&](const Eigen::VectorXd& x) {
       for (std::size_t j = 0; j < samples.size(); ++j) stateAt(samples[j], x, p_lin[j], a_lin[j]);
     };
@@ -502,34 +564,207 @@ struct ComMotionOptimizer::Impl {
       linearizeAt(xi);
     }
     bool have_iterate = warm == nullptr;
+    Eigen::VectorXd xi_new(nv);
     for (int it = 0; it < o.max_iterations; ++it) {
       info.iterations = it + 1;
-      if (!solveQp(p_lin, a_lin)) return info;
-      Eigen::VectorXd xi_new = xiOf(y_qp);
-      // How far the linearization was from the constraint at the new point.
-      double lin_err = 0.0;
-      int r = static_cast<int>(Glin.rows());
-      {
-        Eigen::VectorXd lin = CI * y_qp + ci0;  // ≥ 0 rows; the ZMP part is −(linearized row)
-        forEachZmpRow(xi_new, [&](const ZmpRow& z) { lin_err = std::max(lin_err, std::abs(z.row + lin[r++])); });
-      }
+      if (!solveQp(p_lin, a_lin, xi_new)) return info;
+      const double lin_err = linearizationError(xi_new, p_lin, a_lin);
       double step = 1.0;
       if (have_iterate) {
         // Backtrack on the ℓ1 merit when the bilinear terms made the full step worse.
         const double m0 = merit(xi);
         while (step > 1.0 / 16 && merit(xi + step * (xi_new - xi)) > m0 + 1e-12 * std::abs(m0)) step *= 0.5;
       }
-      const double dy = have_iterate ? (y_qp - y).lpNorm<Eigen::Infinity>() * step : 1.0;
-      y = have_iterate ? Eigen::VectorXd(y + step * (y_qp - y)) : y_qp;
-      xi = xiOf(y);
+      const double dxi = have_iterate ? (xi_new - xi).lpNorm<Eigen::Infinity>() * step : 1.0;
+      if (have_iterate)
+        xi += step * (xi_new - xi);
+      else
+        xi = xi_new;
       have_iterate = true;
       linearizeAt(xi);
-      if ((lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) || dy < o.tolerance) break;
+      if ((lin_err < o.zmp_tolerance * problem->gravity && step == 1.0) || dxi < o.tolerance) break;
     }
     // Out of iterations the last iterate is still the best there is; the planner judges it by
     // its ZMP violation and overshoot (planner.hpp), not by how the iterations ended.
     info.ok = true;
     return finish(info, xi);
+  }
+
+  ComSolveInfo solveSqp(const ComOptions& o, const ComPlan* warm, double shift) {
+    return sqp(o, warm, shift, xiOf(equalityMinimum()),
+               [&](const std::vector<Eigen::Vector3d>& p_lin, const std::vector<Eigen::Vector3d>& a_lin,
+                   Eigen::VectorXd& xi_qp) {
+                 if (!solveQp(p_lin, a_lin)) return false;
+                 xi_qp = xiOf(y_qp);
+                 return true;
+               });
+  }
+
+  // --- SQP in knot states (the default) ----------------------------------------------------
+  // The variables are the CoM's state (p, v, p̈ per axis) at every junction of segments, a knot,
+  // instead of the segments' coefficients: a segment is the quintic Hermite interpolant of its
+  // two knots. The equalities vanish — continuity is two segments sharing a knot, a flight maps
+  // the lift-off state to the touch-down state, the initial state fixes the first knot — and
+  // every cost term and ZMP row couples only a segment's two knots, so each QP is a chain
+  // (chain_qp.hpp) solved in time linear in the segments. Same problem, same solution.
+  struct KnotSide {  // the state (p, v, p̈) of axis ax at one side of a knot: S x_ax + s0.col(ax)
+    Eigen::Matrix<double, 3, 4> S = Eigen::Matrix<double, 3, 4>::Zero();
+    Eigen::Matrix3d s0 = Eigen::Matrix3d::Zero();
+  };
+  struct Knot {
+    int m = 0;             // variables per axis; the knot's x is [x_x; x_y; x_z]
+    KnotSide left, right;  // the end of the segment before, the start of the one after
+  };
+  std::vector<Knot> knots;
+  std::vector<Eigen::MatrixXd> T;  // per segment: β_k = T_k [x_k; x_{k+1}] + t_k
+  std::vector<SegmentVector> t_seg;
+  ChainQp chain;
+  Eigen::VectorXd x_chain;
+  bool chain_warm = false;
+
+  // β of one axis from its Hermite data [x(0), x'(0), x''(0), x(1), x'(1), x''(1)] in s = t/Δt.
+  static const Matrix6d& hermite() {
+    static const Matrix6d inv = [] {
+      Matrix6d E;
+      E << eta(0).transpose(), etaDot(0).transpose(), etaDdot(0).transpose(), eta(1).transpose(),
+          etaDot(1).transpose(), etaDdot(1).transpose();
+      return Matrix6d(E.inverse());
+    }();
+    return inv;
+  }
+
+  // The knots of the problem: what each side's state is in its variables (the same junctions,
+  // flights and continuity as buildEqualities).
+  void buildKnots(const ComProblem& pr, const ComOptions& o) {
+    const int n_seg = static_cast<int>(pr.segments.size());
+    knots.assign(static_cast<std::size_t>(n_seg + 1), Knot{});
+    auto free = [](KnotSide& side, int slot_p, int slot_v, int slot_a) {
+      side.S(0, slot_p) = side.S(1, slot_v) = 1.0;
+      if (slot_a >= 0) side.S(2, slot_a) = 1.0;
+    };
+    Knot& start = knots.front();
+    if (pr.segments.front().flight_before > 0) {  // the landing of a flight under way: fixed
+      const ComState land = ballistic(pr.p0, pr.v0, g, pr.segments.front().flight_before);
+      for (int ax = 0; ax < 3; ++ax) start.right.s0.col(ax) << land.p[ax], land.v[ax], g[ax];
+    } else {
+      for (int ax = 0; ax < 3; ++ax)
+        start.right.s0.col(ax) << pr.p0[ax], pr.v0[ax], pr.use_initial_acceleration ? pr.a0[ax] : 0.0;
+      if (!pr.use_initial_acceleration) {
+        start.m = 1;
+        start.right.S(2, 0) = 1.0;
+      }
+    }
+    for (int j = 1; j < n_seg; ++j) {
+      Knot& kn = knots[j];
+      const double tf = pr.segments[j].flight_before;
+      if (tf > 0) {  // lift-off state (p, v) with p̈ = g; the touch-down is ballistic from it
+        kn.m = 2;
+        free(kn.left, 0, 1, -1);
+        kn.right.S(0, 0) = kn.right.S(1, 1) = 1.0;
+        kn.right.S(0, 1) = tf;
+        for (int ax = 0; ax < 3; ++ax) {
+          kn.left.s0(2, ax) = g[ax];
+          kn.right.s0.col(ax) << 0.5 * g[ax] * tf * tf, g[ax] * tf, g[ax];
+        }
+        continue;
+      }
+      const bool acc = o.acceleration_continuity == AccelerationContinuity::kEverywhere ||
+                       (o.acceleration_continuity == AccelerationContinuity::kWithinSupport &&
+                        pr.segments[j].same_support);
+      kn.m = acc ? 3 : 4;  // p, v and one p̈, or a p̈ on either side
+      free(kn.left, 0, 1, 2);
+      free(kn.right, 0, 1, acc ? 2 : 3);
+    }
+    Knot& end = knots.back();
+    end.m = pr.ends_in_flight ? 2 : 3;
+    free(end.left, 0, 1, pr.ends_in_flight ? -1 : 2);
+    if (pr.ends_in_flight)
+      for (int ax = 0; ax < 3; ++ax) end.left.s0(2, ax) = g[ax];
+
+    T.resize(static_cast<std::size_t>(n_seg));
+    t_seg.assign(static_cast<std::size_t>(n_seg), SegmentVector::Zero());
+    const Matrix6d& Hm = hermite();
+    for (int k = 0; k < n_seg; ++k) {
+      const double dt = pr.segments[k].duration;
+      const Eigen::Vector3d scale(1.0, dt, dt * dt);  // d/ds = Δt d/dt
+      const KnotSide &a = knots[k].right, &b = knots[k + 1].left;
+      const int ma = knots[k].m, mb = knots[k + 1].m;
+      T[k].setZero(kSeg, 3 * (ma + mb));
+      const Eigen::Matrix<double, 6, 3> Ha = Hm.leftCols<3>() * scale.asDiagonal();
+      const Eigen::Matrix<double, 6, 3> Hb = Hm.rightCols<3>() * scale.asDiagonal();
+      for (int ax = 0; ax < 3; ++ax) {
+        T[k].block(6 * ax, ax * ma, 6, ma) = Ha * a.S.leftCols(ma);
+        T[k].block(6 * ax, 3 * ma + ax * mb, 6, mb) = Hb * b.S.leftCols(mb);
+        t_seg[k].segment<6>(6 * ax) = Ha * a.s0.col(ax) + Hb * b.s0.col(ax);
+      }
+    }
+  }
+
+  // The chain QP's cost and its rows that do not change over the SQP: the overshoot band of
+  // every sample (as Glin's) and the slacks' signs.
+  void buildChain() {
+    std::vector<int> sizes(knots.size());
+    for (std::size_t j = 0; j < knots.size(); ++j) sizes[j] = 3 * knots[j].m;
+    chain.reset(sizes, ns);
+    for (std::size_t k = 0; k < T.size(); ++k) {
+      const Eigen::MatrixXd& Tk = T[k];
+      chain.addLinkCost(static_cast<int>(k), Tk.transpose() * H_seg[k] * Tk,
+                        Tk.transpose() * (H_seg[k] * t_seg[k] + c_seg[k]));
+    }
+    for (int i = 0; i < ns; ++i) chain.addBorderCost(i, h_slack[i], c_slack[i]);
+    Eigen::VectorXd a;
+    for (const Sample& s : samples) {
+      a = T[s.seg].middleRows<6>(12).transpose() * s.eta;
+      const double z_off = s.eta.dot(t_seg[s.seg].segment<6>(12));
+      for (double sign : {1.0, -1.0}) chain.addRow(s.seg, sign * a, slackZ() - nb, -1.0, sign * (s.pi.z() - z_off));
+    }
+    for (int i = 0; i < ns; ++i) chain.addRow(-1, Eigen::VectorXd(), i, -1.0, 0.0);
+    chain.markRowsFixed();
+  }
+
+  void xiOfChain(const Eigen::VectorXd& x, Eigen::VectorXd& xi) const {
+    xi.resize(nv);
+    for (std::size_t k = 0; k < T.size(); ++k) {
+      const int kk = static_cast<int>(k);
+      xi.segment<kSeg>(kSeg * kk) = T[k] * x.segment(chain.offset(kk), chain.linkSize(kk)) + t_seg[k];
+    }
+    xi.tail(ns) = x.tail(ns);
+  }
+
+  // The ZMP rows linearized at (p_lin, p̈_lin), as the dense solveQp's, on the chain.
+  bool solveChainQp(const std::vector<Eigen::Vector3d>& p_lin, const std::vector<Eigen::Vector3d>& a_lin,
+                    Eigen::VectorXd& xi_qp) {
+    chain.clearUnfixedRows();
+    SegmentVector g_beta;
+    Eigen::VectorXd a;
+    forEachLinearizedRow(p_lin, a_lin, [&](std::size_t j, const Sample& s, const PolygonEdge&, double, double c0,
+                                           const Eigen::Vector3d& gp, const Eigen::Vector3d& ga) {
+      // p and p̈ are linear in β = T x + t: ∇_β = Σ_axes ∇_p c η + ∇_p̈ c η̈.
+      for (int ax = 0; ax < 3; ++ax) g_beta.segment<6>(6 * ax) = gp[ax] * s.eta + ga[ax] * s.etadd;
+      a = T[s.seg].transpose() * g_beta;
+      chain.addRow(s.seg, a, s.slack - nb, -1.0, -c0 + gp.dot(p_lin[j]) + ga.dot(a_lin[j]) - g_beta.dot(t_seg[s.seg]));
+    });
+    // From the second iteration on, from the last QP's solution: the rows moved a little.
+    ChainQp::Options qo;
+    qo.warm_start = chain_warm;
+    chain_warm = chain.solve(x_chain, qo).ok;
+    if (!chain_warm && qo.warm_start) chain_warm = chain.solve(x_chain).ok;
+    if (!chain_warm) return false;
+    xiOfChain(x_chain, xi_qp);
+    return true;
+  }
+
+  ComSolveInfo solveSqpChain(const ComOptions& o, const ComPlan* warm, double shift) {
+    buildKnots(*problem, o);
+    buildChain();
+    chain.costMinimum(x_chain);
+    x_chain.tail(ns).setZero();
+    chain_warm = false;
+    Eigen::VectorXd xi;
+    xiOfChain(x_chain, xi);
+    return sqp(o, warm, shift, std::move(xi),
+               [&](const std::vector<Eigen::Vector3d>& p_lin, const std::vector<Eigen::Vector3d>& a_lin,
+                   Eigen::VectorXd& xi_qp) { return solveChainQp(p_lin, a_lin, xi_qp); });
   }
 
   // --- SLSQP on NLopt ----------------------------------------------------------------------
@@ -660,7 +895,7 @@ ComMotionOptimizer::~ComMotionOptimizer() = default;
 
 double ComMotionOptimizer::zmpGradientError(const ComProblem& problem, double scale, unsigned seed) {
   Impl& m = *impl_;
-  m.build(problem, options_);
+  m.build(problem, options_, true);
   if (!m.eliminate()) return std::numeric_limits<double>::infinity();
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -700,10 +935,20 @@ ComSolveInfo ComMotionOptimizer::solve(const ComProblem& problem, ComPlan& plan,
   if (!problem.p0.allFinite() || !problem.v0.allFinite() || !problem.v_ref.allFinite() ||
       !std::isfinite(problem.yaw_rate))
     return info;
-  impl_->build(problem, options_);
-  if (!impl_->eliminate()) return info;
-  info = kind_ == ComSolverKind::kSqpEiquadprog ? impl_->solveSqp(options_, warm, warm_shift)
-                                                : impl_->solveSlsqp(options_);
+  const bool dense = kind_ != ComSolverKind::kSqpChain;
+  impl_->build(problem, options_, dense);
+  if (dense && !impl_->eliminate()) return info;
+  switch (kind_) {
+    case ComSolverKind::kSqpChain:
+      info = impl_->solveSqpChain(options_, warm, warm_shift);
+      break;
+    case ComSolverKind::kSqpEiquadprog:
+      info = impl_->solveSqp(options_, warm, warm_shift);
+      break;
+    case ComSolverKind::kSlsqpNlopt:
+      info = impl_->solveSlsqp(options_);
+      break;
+  }
   if (info.ok) impl_->writePlan(plan);
   return info;
 }

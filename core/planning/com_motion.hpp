@@ -1,9 +1,10 @@
 // CoM motion optimization (docs/method.md §3): quintic segments per axis over the horizon, a
 // constant-Hessian cost (acceleration, path regularizer, slacks), linear equalities (initial
 // state, junction continuity, ballistic flight), and ZMP inequalities linearized at each SQP
-// iterate. Two solvers behind one interface: an SQP whose every iteration is one convex QP on
-// eiquadprog (equalities eliminated once, the reduced Hessian factored once per problem), and
-// NLopt's SLSQP on the same problem.
+// iterate. Three solvers behind one interface: the SQP in knot states, whose every iteration is
+// one chain QP (chain_qp.hpp; the default, linear in the horizon); the same SQP on the
+// coefficients with each QP dense on eiquadprog (equalities eliminated once, the reduced Hessian
+// factored once per problem: the reference); and NLopt's SLSQP on the dense problem.
 #pragma once
 
 #include <Eigen/Core>
@@ -115,8 +116,12 @@ struct ComPlan {
   ComState at(double t) const;
 };
 
-enum class ComSolverKind { kSqpEiquadprog, kSlsqpNlopt };
-ComSolverKind comSolverKind(const std::string& name);  // "sqp" | "slsqp"; throws InputError
+// kSqpChain: the SQP in knot states, each QP a chain (chain_qp.hpp): linear in the horizon, the
+// default. kSqpEiquadprog: the same SQP on the coefficients, equalities eliminated, each QP dense
+// on eiquadprog: the reference. kSlsqpNlopt: NLopt's SLSQP on the dense problem.
+enum class ComSolverKind { kSqpChain, kSqpEiquadprog, kSlsqpNlopt };
+// "sqp" (chain) | "sqp-dense" | "slsqp"; throws InputError
+ComSolverKind comSolverKind(const std::string& name);
 
 struct ComSolveInfo {
   bool ok = false;
@@ -129,7 +134,7 @@ struct ComSolveInfo {
 
 class ComMotionOptimizer {
  public:
-  explicit ComMotionOptimizer(ComSolverKind kind = ComSolverKind::kSqpEiquadprog, const ComOptions& options = {});
+  explicit ComMotionOptimizer(ComSolverKind kind = ComSolverKind::kSqpChain, const ComOptions& options = {});
   ~ComMotionOptimizer();
   ComMotionOptimizer(const ComMotionOptimizer&) = delete;
   ComMotionOptimizer& operator=(const ComMotionOptimizer&) = delete;

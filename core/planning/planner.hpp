@@ -29,7 +29,7 @@ struct PlannerConfig {
   double speed_margin = 0.8;     // v_ref is capped at this fraction of what the legs can reach
   double knot_interval = 0.025;  // s, spacing of the joint-target knots; ≤ 0: none
   double foothold_freeze = 0.6;  // fraction of a swing after which its foothold no longer moves
-  ComSolverKind solver = ComSolverKind::kSqpEiquadprog;
+  ComSolverKind solver = ComSolverKind::kSqpChain;
   ComOptions com;
   ComWeights weights;
   FootholdWeights foothold_weights;

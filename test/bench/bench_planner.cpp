@@ -55,14 +55,18 @@ ReplanCounts timeReplans(benchmark::State& state, const PlannerConfig& cfg, cons
   return n;
 }
 
+const ComSolverKind kSolvers[] = {ComSolverKind::kSqpChain, ComSolverKind::kSqpEiquadprog, ComSolverKind::kSlsqpNlopt};
+const char* const kSolverNames[] = {"sqp", "sqp-dense", "slsqp"};
+
+// Args: gait (trot, flying trot), solver (sqp, sqp-dense, slsqp), joint targets (no, yes).
 void BM_Replan(benchmark::State& state) {
   const char* gait_name = state.range(0) == 0 ? "trot" : "flying_trot";
   PlannerConfig cfg;
-  cfg.solver = state.range(1) == 0 ? ComSolverKind::kSqpEiquadprog : ComSolverKind::kSlsqpNlopt;
+  cfg.solver = kSolvers[state.range(1)];
   if (state.range(2) == 0) cfg.knot_interval = 0.0;
   const ReplanCounts n = timeReplans(state, cfg, gait_name);
   state.counters["solver_iterations"] = n.replans > 0 ? static_cast<double>(n.iterations) / n.replans : 0.0;
-  state.SetLabel(std::string(gait_name) + (state.range(1) == 0 ? " sqp" : " slsqp") +
+  state.SetLabel(std::string(gait_name) + " " + kSolverNames[state.range(1)] +
                  (state.range(2) == 0 ? "" : " +joint targets"));
 }
 BENCHMARK(BM_Replan)
@@ -70,21 +74,26 @@ BENCHMARK(BM_Replan)
     ->Args({1, 0, 0})
     ->Args({0, 1, 0})
     ->Args({1, 1, 0})
+    ->Args({0, 2, 0})
+    ->Args({1, 2, 0})
     ->Args({0, 0, 1})
     ->Args({1, 0, 1})
     ->Unit(benchmark::kMillisecond);
 
-// The trot re-plan (SQP, no joint targets) against the horizon: Arg = half gait cycles (0.5 to 4
-// cycles), with the CoM segments it makes; the cost should grow linearly in them.
+// The trot re-plan (no joint targets) against the horizon: Args = half gait cycles (0.5 to 4
+// cycles) and the solver (sqp, sqp-dense), with the CoM segments it makes. The chain SQP's cost
+// grows linearly in them, the dense one's with about their cube.
 void BM_ReplanHorizon(benchmark::State& state) {
   PlannerConfig cfg;
   cfg.horizon_cycles = 0.5 * static_cast<double>(state.range(0));
   cfg.knot_interval = 0.0;
+  cfg.solver = kSolvers[state.range(1)];
   const ReplanCounts n = timeReplans(state, cfg, "trot");
   state.counters["com_segments"] = n.valid() > 0 ? n.segments / n.valid() : 0.0;
-  state.SetLabel("trot sqp, " + std::to_string(cfg.horizon_cycles).substr(0, 3) + " cycles");
+  state.SetLabel(std::string("trot ") + kSolverNames[state.range(1)] + ", " +
+                 std::to_string(cfg.horizon_cycles).substr(0, 3) + " cycles");
 }
-BENCHMARK(BM_ReplanHorizon)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplanHorizon)->ArgsProduct({{1, 2, 4, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

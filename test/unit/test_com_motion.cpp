@@ -90,9 +90,9 @@ double worstZmpMargin(const ComProblem& p, const ComPlan& plan, double skip) {
   return worst;
 }
 
-class BothSolvers : public ::testing::TestWithParam<ComSolverKind> {};
+class EachSolver : public ::testing::TestWithParam<ComSolverKind> {};
 
-TEST_P(BothSolvers, StaticWalkKeepsTheZmpInsideTheTrianglesWithMargin) {
+TEST_P(EachSolver, StaticWalkKeepsTheZmpInsideTheTrianglesWithMargin) {
   Case c = makeCase("static_walk", 0.1);
   ComSolveInfo info;
   // SLSQP without the acceleration rows: with them it stops at its start on round-off here (two
@@ -108,7 +108,7 @@ TEST_P(BothSolvers, StaticWalkKeepsTheZmpInsideTheTrianglesWithMargin) {
   EXPECT_NEAR(plan.at(T).p.x(), 0.1 * T, 0.1);
 }
 
-TEST_P(BothSolvers, TrotAndPaceKeepTheZmpWithinTheLineBand) {
+TEST_P(EachSolver, TrotAndPaceKeepTheZmpWithinTheLineBand) {
   for (const char* name : {"trot", "pace", "walking_trot"}) {
     Case c = makeCase(name, 0.3);
     const ComPlan plan = solve(c.problem, GetParam());
@@ -117,7 +117,7 @@ TEST_P(BothSolvers, TrotAndPaceKeepTheZmpWithinTheLineBand) {
   }
 }
 
-TEST_P(BothSolvers, InitialStateAndJunctionsAreContinuous) {
+TEST_P(EachSolver, InitialStateAndJunctionsAreContinuous) {
   for (const char* name : {"static_walk", "trot", "flying_trot", "bound", "pronk"}) {
     Case c = makeCase(name, 0.2, 1.5);
     const ComPlan plan = solve(c.problem, GetParam());
@@ -138,7 +138,7 @@ TEST_P(BothSolvers, InitialStateAndJunctionsAreContinuous) {
   }
 }
 
-TEST_P(BothSolvers, FlightPhasesMeetTheBallisticConditions) {
+TEST_P(EachSolver, FlightPhasesMeetTheBallisticConditions) {
   // Two flying-trot cycles from phase 0.12: in flight now, three flights between segments, and
   // the horizon ends in the next one.
   Case c = makeCase("flying_trot", 0.5, 2.0, 0.12);
@@ -171,7 +171,7 @@ TEST_P(BothSolvers, FlightPhasesMeetTheBallisticConditions) {
   EXPECT_LT((last.alpha * etaDdot(last.duration) - kG).norm(), 1e-6) << "lift-off into the final flight";
 }
 
-TEST_P(BothSolvers, AStateNoPlanCanRecoverUsesTheSlacksNotAnException) {
+TEST_P(EachSolver, AStateNoPlanCanRecoverUsesTheSlacksNotAnException) {
   // Measured accelerating sideways at 8 m/s² on a trot line: the ZMP is 37 cm off the line now,
   // and only the softened first samples let the plan start from there.
   Case c = makeCase("trot", 0.2);
@@ -188,10 +188,15 @@ TEST_P(BothSolvers, AStateNoPlanCanRecoverUsesTheSlacksNotAnException) {
   EXPECT_LT((plan.at(0).v - c.problem.v0).norm(), 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(ComMotion, BothSolvers,
-                         ::testing::Values(ComSolverKind::kSqpEiquadprog, ComSolverKind::kSlsqpNlopt),
+INSTANTIATE_TEST_SUITE_P(ComMotion, EachSolver,
+                         ::testing::Values(ComSolverKind::kSqpChain, ComSolverKind::kSqpEiquadprog,
+                                           ComSolverKind::kSlsqpNlopt),
                          [](const auto& param_info) {
-                           return param_info.param == ComSolverKind::kSqpEiquadprog ? "sqp" : "slsqp";
+                           switch (param_info.param) {
+                             case ComSolverKind::kSqpChain: return "sqp_chain";
+                             case ComSolverKind::kSqpEiquadprog: return "sqp_dense";
+                             default: return "slsqp";
+                           }
                          });
 
 // The ZMP rows' gradients in the solvers' variables (chain rule through the basis, the time
@@ -212,7 +217,7 @@ TEST(ComMotion, ZmpRowGradientsMatchFiniteDifferences) {
 // algebra) lies inside each support polygon's projection. The 20° slope rises along x and the
 // trot's CoM moves along it: rows about e_z at the start's height put this ZMP 7.5 mm outside
 // the trot's line band.
-TEST_P(BothSolvers, OnASlopeTheZmpOnTheGroundStaysInside) {
+TEST_P(EachSolver, OnASlopeTheZmpOnTheGroundStaysInside) {
   const Eigen::Vector2d gradient(std::tan(20.0 * M_PI / 180.0), 0.05);
   for (const char* name : {"static_walk", "trot"}) {
     SCOPED_TRACE(name);
@@ -247,7 +252,7 @@ TEST_P(BothSolvers, OnASlopeTheZmpOnTheGroundStaysInside) {
   }
 }
 
-TEST(ComMotion, BothSolversFindTheSamePlan) {
+TEST(ComMotion, TheDenseSqpAndSlsqpFindTheSamePlan) {
   for (const char* name : {"static_walk", "trot", "flying_trot"}) {
     Case c = makeCase(name, 0.3);
     // Both run to convergence, past the real-time defaults.
@@ -262,6 +267,77 @@ TEST(ComMotion, BothSolversFindTheSamePlan) {
     for (double t = 0; t < pa.duration(); t += 0.005) d = std::max(d, (pa.at(t).p - pb.at(t).p).norm());
     EXPECT_LT(d, 1e-3) << name;
   }
+}
+
+// The SQP in knot states (a chain QP per iteration) and the SQP on the coefficients (equalities
+// eliminated, dense QPs) solve one problem: the same plan on every gait, from starts in stance
+// and in flight, on a slope, with each continuity option and a given initial acceleration, cold
+// and warm-started as the planner re-plans.
+TEST(ComMotion, TheChainSqpFindsTheDenseSqpsPlan) {
+  struct Variant {
+    const char* gait;
+    double vx, phase;
+    AccelerationContinuity acc = AccelerationContinuity::kWithinSupport;
+    bool slope = false, a0 = false;
+  };
+  const std::vector<Variant> variants{
+      {"static_walk", 0.1, 0.0},
+      {"trot", 0.5, 0.0},
+      {"trot", 0.5, 0.3, AccelerationContinuity::kNone},
+      {"trot", 0.3, 0.6, AccelerationContinuity::kEverywhere, true},
+      {"walking_trot", 0.4, 0.1, AccelerationContinuity::kWithinSupport, false, true},
+      {"pace", 0.3, 0.2},
+      {"flying_trot", 0.8, 0.0},
+      {"flying_trot", 0.8, 0.45},  // starts in flight
+      {"bound", 0.6, 0.2},
+      {"pronk", 0.3, 0.0, AccelerationContinuity::kWithinSupport, true},
+  };
+  ComOptions tight;
+  tight.zmp_tolerance = 1e-9;
+  tight.max_iterations = 40;
+  int flights = 0;
+  for (const Variant& v : variants) {
+    SCOPED_TRACE(std::string(v.gait) + " at phase " + std::to_string(v.phase));
+    Case c = makeCase(v.gait, v.vx, 1.0, v.phase);
+    if (c.problem.segments.front().flight_before > 0) ++flights;
+    if (v.slope) c.problem.ground_gradient = Eigen::Vector2d(0.18, -0.05);
+    if (v.a0) {
+      c.problem.use_initial_acceleration = true;
+      c.problem.a0 = Eigen::Vector3d(0.4, -0.2, 0.3);
+    }
+    ComOptions o = tight;
+    o.acceleration_continuity = v.acc;
+    ComSolveInfo ic, id;
+    const ComPlan chain = solve(c.problem, ComSolverKind::kSqpChain, &ic, o);
+    const ComPlan dense = solve(c.problem, ComSolverKind::kSqpEiquadprog, &id, o);
+    EXPECT_NEAR(ic.cost, id.cost, 1e-6 * (1 + std::abs(id.cost)));
+    // The interior point meets the rows to 1e-9; eiquadprog's active set leaves up to 1e-5 (c
+    // units: 1 µm of ZMP) and buys cost with it, which is most of the difference below.
+    EXPECT_LE(ic.max_violation, std::max(id.max_violation, 0.0) + 1e-8);
+    ASSERT_EQ(chain.segments.size(), dense.segments.size());
+    double dp = 0, dv = 0;
+    for (double t = 0; t < dense.duration(); t += 0.002) {
+      dp = std::max(dp, (chain.at(t).p - dense.at(t).p).norm());
+      dv = std::max(dv, (chain.at(t).v - dense.at(t).v).norm());
+    }
+    EXPECT_LT(dp, 5e-5);
+    EXPECT_LT(dv, 1e-3);
+    // Re-planned 50 ms on, warm-started from the plan in force, with the real-time defaults.
+    Case next = makeCase(v.gait, v.vx, 1.0, v.phase + 0.05 / gait(v.gait).cycle);
+    next.problem.ground_gradient = c.problem.ground_gradient;
+    next.problem.p0 = dense.at(0.05).p;
+    next.problem.v0 = dense.at(0.05).v;
+    ComOptions rt;
+    rt.acceleration_continuity = v.acc;
+    ComMotionOptimizer oc(ComSolverKind::kSqpChain, rt), od(ComSolverKind::kSqpEiquadprog, rt);
+    ComPlan wc, wd;
+    ASSERT_TRUE(oc.solve(next.problem, wc, &chain, 0.05).ok);
+    ASSERT_TRUE(od.solve(next.problem, wd, &dense, 0.05).ok);
+    dp = 0;
+    for (double t = 0; t < wd.duration(); t += 0.002) dp = std::max(dp, (wc.at(t).p - wd.at(t).p).norm());
+    EXPECT_LT(dp, 1e-4);  // both stop within zmp_tolerance of the rows: 0.1 mm of ZMP
+  }
+  EXPECT_GE(flights, 1);
 }
 
 TEST(ComMotion, AWarmStartFromThePlanInForceConvergesToTheSamePlan) {
