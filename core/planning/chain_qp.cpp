@@ -3,9 +3,6 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 namespace pronk::planning {
 

@@ -35,8 +35,9 @@ class ChainQp {
     double primal = 0.0, dual = 0.0, gap = 0.0;  // residuals at the end: ∞-norms, mean sᵀz
   };
 
-  // K+1 blocks of the sizes given (a size may be 0) and a border of `border` variables; clears
-  // the cost and the rows. Allocates; the solves after it allocate only when rows outgrow it.
+  // K+1 blocks (K ≥ 1) of the sizes given, a size may be 0, and a border of `border` variables;
+  // clears the cost and the rows. For the planner's thread, not a control loop: it allocates, and
+  // so does a solve (its work vectors).
   void reset(std::span<const int> block_sizes, int border);
 
   int blocks() const { return static_cast<int>(n_.size()); }
