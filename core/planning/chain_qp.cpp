@@ -91,7 +91,7 @@ void ChainQp::multiplyC(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     auto o = out.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links())
+    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0)
       o.noalias() = set.a.topRows(set.count) * x.segment(off_[k], linkSize(static_cast<int>(k)));
     else
       o.setZero();
@@ -113,7 +113,7 @@ void ChainQp::addCTranspose(const Eigen::VectorXd& z, Eigen::VectorXd& out) cons
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     const auto zk = z.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links())
+    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0)
       out.segment(off_[k], linkSize(static_cast<int>(k))).noalias() += set.a.topRows(set.count).transpose() * zk;
     for (int i = 0; i < set.count; ++i)
       if (set.border[i] >= 0) out[n_total_ + set.border[i]] += zk[i] * set.c[i];
@@ -136,15 +136,17 @@ bool ChainQp::factor(const Eigen::VectorXd& w) {
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     const auto wk = w.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links()) {
+    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0) {
       // P_k + A_kᵀ W_k A_k, split over D_k, B_k and D_{k+1}.
       const int kk = static_cast<int>(k), na = n_[k], nbk = n_[k + 1], m = na + nbk;
-      auto A = scaled_.topLeftCorner(set.count, m);
-      A.noalias() = wk.cwiseSqrt().asDiagonal() * set.a.topRows(set.count);
       auto K = P_work_.topLeftCorner(m, m);
       K = cost_scale_ * P_link_[k];
-      K.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
-      K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+      if (set.count > 0) {
+        auto A = scaled_.topLeftCorner(set.count, m);
+        A.noalias() = wk.cwiseSqrt().asDiagonal() * set.a.topRows(set.count);
+        K.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+        K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+      }
       D_[k] += K.topLeftCorner(na, na);
       B_[k] = K.topRightCorner(na, nbk);
       D_[k + 1] += K.bottomRightCorner(nbk, nbk);
@@ -157,11 +159,12 @@ bool ChainQp::factor(const Eigen::VectorXd& w) {
   }
   // Block Cholesky along the chain: D_k ← D_k − U_{k−1}ᵀU_{k−1} = L_k L_kᵀ, B_k ← U_k = L_k⁻¹ B_k.
   for (int k = 0; k < nblocks; ++k) {
-    if (k > 0) D_[k].noalias() -= B_[k - 1].transpose() * B_[k - 1];
+    // Empty blocks are skipped, not multiplied: Eigen's kernels touch element 0 of an empty one.
     if (n_[k] == 0) continue;
+    if (k > 0 && n_[k - 1] > 0) D_[k].noalias() -= B_[k - 1].transpose() * B_[k - 1];
     llt_[k].compute(D_[k]);
     if (llt_[k].info() != Eigen::Success) return false;
-    if (k + 1 < nblocks) llt_[k].matrixL().solveInPlace(B_[k]);
+    if (k + 1 < nblocks && n_[k + 1] > 0) llt_[k].matrixL().solveInPlace(B_[k]);
   }
   if (nb_ > 0) {
     F_ = E_;
