@@ -33,6 +33,7 @@ void ChainQp::reset(std::span<const int> block_sizes, int border) {
   E_.setZero(n_total_, nb_);
   F_.setZero(n_total_, nb_);
   S_.setZero(nb_, nb_);
+  z_last_.resize(0);  // a new problem: nothing to start from
 }
 
 void ChainQp::addLinkCost(int link, const Eigen::Ref<const Eigen::MatrixXd>& P,
@@ -91,8 +92,8 @@ void ChainQp::multiplyC(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     auto o = out.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0)
-      o.noalias() = set.a.topRows(set.count) * x.segment(off_[k], linkSize(static_cast<int>(k)));
+    if (set.a.cols() > 0)
+      o.noalias() = set.a.topRows(set.count) * x.segment(off_[k], set.a.cols());
     else
       o.setZero();
     for (int i = 0; i < set.count; ++i)
@@ -113,8 +114,7 @@ void ChainQp::addCTranspose(const Eigen::VectorXd& z, Eigen::VectorXd& out) cons
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     const auto zk = z.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0)
-      out.segment(off_[k], linkSize(static_cast<int>(k))).noalias() += set.a.topRows(set.count).transpose() * zk;
+    if (set.a.cols() > 0) out.segment(off_[k], set.a.cols()).noalias() += set.a.topRows(set.count).transpose() * zk;
     for (int i = 0; i < set.count; ++i)
       if (set.border[i] >= 0) out[n_total_ + set.border[i]] += zk[i] * set.c[i];
   }
@@ -136,9 +136,9 @@ bool ChainQp::factor(const Eigen::VectorXd& w) {
   for (std::size_t k = 0; k < link_rows_.size(); ++k) {
     const RowSet& set = link_rows_[k];
     const auto wk = w.segment(row_at_[k], set.count);
-    if (static_cast<int>(k) < links() && linkSize(static_cast<int>(k)) > 0) {
+    if (set.a.cols() > 0) {
       // P_k + A_kᵀ W_k A_k, split over D_k, B_k and D_{k+1}.
-      const int kk = static_cast<int>(k), na = n_[k], nbk = n_[k + 1], m = na + nbk;
+      const int na = n_[k], nbk = n_[k + 1], m = na + nbk;
       auto K = P_work_.topLeftCorner(m, m);
       K = cost_scale_ * P_link_[k];
       if (set.count > 0) {
@@ -152,7 +152,7 @@ bool ChainQp::factor(const Eigen::VectorXd& w) {
       D_[k + 1] += K.bottomRightCorner(nbk, nbk);
       for (int i = 0; i < set.count; ++i)
         if (set.border[i] >= 0)
-          E_.col(set.border[i]).segment(off_[kk], m) += (wk[i] * set.c[i]) * set.a.row(i).transpose();
+          E_.col(set.border[i]).segment(off_[k], m) += (wk[i] * set.c[i]) * set.a.row(i).transpose();
     }
     for (int i = 0; i < set.count; ++i)
       if (set.border[i] >= 0) S_(set.border[i], set.border[i]) += wk[i] * set.c[i] * set.c[i];
@@ -217,7 +217,7 @@ ChainQp::Info ChainQp::solve(Eigen::VectorXd& x, const Options& o) {
   Info info;
   const int m = rows();
   const int n = size();
-  const bool warm = o.warm_start && z_last_.size() == m && x.size() == n;
+  const bool warm = o.warm_start && m > 0 && z_last_.size() == m && x.size() == n;
   if (!warm) costMinimum(x);
   indexRows();
   if (m == 0) {

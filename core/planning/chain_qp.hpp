@@ -23,11 +23,11 @@ class ChainQp {
  public:
   struct Options {
     int max_iterations = 80;
-    double tolerance = 1e-9;        // the primal residual (relative) and the mean complementarity
+    double tolerance = 1e-9;  // the primal residual (relative) and the duality gap sᵀz (relative to the cost)
     // The dual residual, relative to its terms: with the rows' weights z/s growing without bound
     // as μ → 0, the Newton matrix's round-off keeps it near 1e-9 of them.
     double dual_tolerance = 1e-7;
-    bool warm_start = false;
+    bool warm_start = false;  // from x on entry and the last solve's multipliers (same rows' count)
   };
   struct Info {
     bool ok = false;
@@ -61,14 +61,15 @@ class ChainQp {
 
   // The minimizer of the cost alone.
   void costMinimum(Eigen::VectorXd& x);
-  // The QP's minimizer; x is written (its value on entry is not used). ok is false when the
-  // iterations ran out before the residuals met the tolerance (x is then the last iterate).
+  // The QP's minimizer, written to x; x on entry is the start with warm_start, else unused. ok is
+  // false when the iterations ran out before the residuals met the tolerance (x is then the last
+  // iterate).
   Info solve(Eigen::VectorXd& x, const Options& options);
   Info solve(Eigen::VectorXd& x);  // with the default options
 
  private:
-  // The rows of one link (or of the border alone: a has no columns), a's rows contiguous so
-  // that the products with them are matrix products.
+  // The rows of one link (or of the border alone: a has no columns, and no products are taken
+  // with it), a's rows contiguous so that the products with them are matrix products.
   struct RowSet {
     Eigen::MatrixXd a;  // capacity × the link's size
     std::vector<int> border;
@@ -89,8 +90,8 @@ class ChainQp {
   int n_total_ = 0, nb_ = 0;
   std::vector<Eigen::MatrixXd> P_link_;  // per link, (n_k + n_{k+1})²
   Eigen::VectorXd q_, p_border_;
-  double cost_scale_ = 1.0;
-  Eigen::VectorXd z_last_;  // the solve's factor on P and q
+  double cost_scale_ = 1.0;  // the solve's factor on P and q
+  Eigen::VectorXd z_last_;   // the last converged solve's multipliers, for a warm start
   std::vector<RowSet> link_rows_;  // per link; the border-only rows last
   std::vector<int> row_at_;        // where each set's rows start in the solve's row order
   Eigen::MatrixXd scaled_, P_work_;  // one link's √w-scaled rows and its P + AᵀWA

@@ -455,7 +455,7 @@ struct ComMotionOptimizer::Impl {
         const double r = e.r - s.shrink;
         const double c0 = zmpConstraint(p_lin[j] - ground, a_lin[j], edge3(e), r, normal, g);
         zmpConstraintGradient(p_lin[j] - ground, a_lin[j], edge3(e), r, normal, g, gp, ga);
-        f(j, s, e, r, c0, static_cast<const Eigen::Vector3d&>(gp), static_cast<const Eigen::Vector3d&>(ga));
+        f(j, s, e, r, c0, gp, ga);
       }
     }
   }

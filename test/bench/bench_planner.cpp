@@ -2,7 +2,8 @@
 // trot horizon of one gait cycle and for a flying trot, with each CoM solver; and the same
 // with the joint-target knots (leg IK) on top. The re-plans run as in the planner thread:
 // every 50 ms of plan time from the last plan's own prediction, warm-started from it, so the
-// phases of the gait cycle are all sampled. Goal: median ≤ 2 ms, p99 ≤ 5 ms.
+// phases of the gait cycle are all sampled. Goals (the README's table): with joint targets median
+// ≤ 1.5 ms, p99 ≤ 3 ms; against the horizon linear, and 2 cycles ≤ 2 ms.
 #include <benchmark/benchmark.h>
 
 #include "core/model/algorithms.hpp"
@@ -55,14 +56,13 @@ ReplanCounts timeReplans(benchmark::State& state, const PlannerConfig& cfg, cons
   return n;
 }
 
-const ComSolverKind kSolvers[] = {ComSolverKind::kSqpChain, ComSolverKind::kSqpEiquadprog, ComSolverKind::kSlsqpNlopt};
-const char* const kSolverNames[] = {"sqp", "sqp-dense", "slsqp"};
+const char* const kSolverNames[] = {"sqp", "sqp-dense", "slsqp"};  // comSolverKind's names
 
 // Args: gait (trot, flying trot), solver (sqp, sqp-dense, slsqp), joint targets (no, yes).
 void BM_Replan(benchmark::State& state) {
   const char* gait_name = state.range(0) == 0 ? "trot" : "flying_trot";
   PlannerConfig cfg;
-  cfg.solver = kSolvers[state.range(1)];
+  cfg.solver = comSolverKind(kSolverNames[state.range(1)]);
   if (state.range(2) == 0) cfg.knot_interval = 0.0;
   const ReplanCounts n = timeReplans(state, cfg, gait_name);
   state.counters["solver_iterations"] = n.replans > 0 ? static_cast<double>(n.iterations) / n.replans : 0.0;
@@ -87,7 +87,7 @@ void BM_ReplanHorizon(benchmark::State& state) {
   PlannerConfig cfg;
   cfg.horizon_cycles = 0.5 * static_cast<double>(state.range(0));
   cfg.knot_interval = 0.0;
-  cfg.solver = kSolvers[state.range(1)];
+  cfg.solver = comSolverKind(kSolverNames[state.range(1)]);
   const ReplanCounts n = timeReplans(state, cfg, "trot");
   state.counters["com_segments"] = n.valid() > 0 ? n.segments / n.valid() : 0.0;
   state.SetLabel(std::string("trot ") + kSolverNames[state.range(1)] + ", " +
