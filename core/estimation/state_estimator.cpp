@@ -74,8 +74,6 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     v_roll_[f] = rollingVelocity(R, in, f);
     if (in.contact[f]) x_.segment<3>(6 + 3 * f) += v_roll_[f] * dt;
   }
-  F_.setIdentity();
-  F_.block<3, 3>(0, 3).diagonal().setConstant(dt);
   Q_.setZero();
   const double sa = noise_.accel * noise_.accel;
   Q_.block<3, 3>(0, 0).diagonal().setConstant(sa * dt * dt * dt / 3);
@@ -86,7 +84,8 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     const double s = in.contact[f] ? noise_.foot_stance : noise_.foot_swing;
     Q_.block<3, 3>(6 + 3 * f, 6 + 3 * f).diagonal().setConstant(s * s * dt);
   }
-  P_ = F_ * P_ * F_.transpose() + Q_;
+  filter::propagate(P_, dt);
+  P_ += Q_;
 
   // A foot that just landed starts where the kinematics put it, uncorrelated with the rest.
   for (int f = 0; f < model::kLegs; ++f) {
@@ -101,23 +100,21 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   was_contact_ = in.contact;
 
   // Measure.
-  H_.setZero();
-  R_.setZero();
   int stance = 0;
   for (int f = 0; f < model::kLegs; ++f) {
     const int row = 3 * f, vrow = 3 * model::kLegs + 3 * f;
-    H_.block<3, 3>(row, 0) = -Eigen::Matrix3d::Identity();
-    H_.block<3, 3>(row, 6 + 3 * f) = Eigen::Matrix3d::Identity();
     z_.segment<3>(row) = R * r_BF_[f];
-    H_.block<3, 3>(vrow, 3) = Eigen::Matrix3d::Identity();
     z_.segment<3>(vrow) = -R * (in.omega_B.cross(r_BF_[f]) + rd_BF_[f]) + v_roll_[f];
     const double w = in.contact[f] ? 1.0 : noise_.swing_measurement;
-    R_.block<3, 3>(row, row).diagonal().setConstant(std::pow(w * noise_.kinematics, 2));
-    R_.block<3, 3>(vrow, vrow).diagonal().setConstant(std::pow(w * noise_.foot_velocity, 2));
+    r_.segment<3>(row).setConstant(std::pow(w * noise_.kinematics, 2));
+    r_.segment<3>(vrow).setConstant(std::pow(w * noise_.foot_velocity, 2));
     stance += in.contact[f] ? 1 : 0;
   }
-  y_ = z_ - H_ * x_;
-  S_ = H_ * P_ * H_.transpose() + R_;
+  filter::observe(x_, Hx_);
+  y_ = z_ - Hx_;
+  filter::observe(P_, HP_);
+  filter::observeTransposed(HP_, S_);
+  S_.diagonal() += r_;
 
   // Gate each stance foot on its own innovation (position and velocity rows together): a foot
   // that slips, or a leg whose reply is broken, is left out rather than absorbed.
@@ -138,22 +135,26 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     if (!(nis_f <= noise_.gate)) {
       any_rejected = true;
       rejected_s_[f] += dt;
-      R_.block<3, 3>(row, row).diagonal().setConstant(std::pow(noise_.swing_measurement * noise_.kinematics, 2));
-      R_.block<3, 3>(vrow, vrow).diagonal().setConstant(std::pow(noise_.swing_measurement * noise_.foot_velocity, 2));
+      r_.segment<3>(row).setConstant(std::pow(noise_.swing_measurement * noise_.kinematics, 2));
+      r_.segment<3>(vrow).setConstant(std::pow(noise_.swing_measurement * noise_.foot_velocity, 2));
     } else {
       rejected_s_[f] = 0.0;
       nis += nis_f;
       ++accepted;
     }
   }
-  if (any_rejected) S_ = H_ * P_ * H_.transpose() + R_;
+  if (any_rejected) {
+    filter::observeTransposed(HP_, S_);
+    S_.diagonal() += r_;
+  }
   const Eigen::LLT<MeasMatrix> llt(S_);
   // K = P Hᵀ S⁻¹, from S Kᵀ = H P.
-  K_ = llt.solve(H_ * P_).transpose();
+  K_ = llt.solve(HP_).transpose();
   x_ += K_ * y_;
   // Joseph form: stays symmetric positive definite under round-off.
-  const StateMatrix IKH = StateMatrix::Identity() - K_ * H_;
-  P_ = IKH * P_ * IKH.transpose() + K_ * R_ * K_.transpose();
+  filter::timesObservation(K_, KH_);
+  const StateMatrix IKH = StateMatrix::Identity() - KH_;
+  P_ = IKH * P_ * IKH.transpose() + K_ * r_.asDiagonal() * K_.transpose();
   nis_filtered_ = accepted > 0 ? nis / accepted : nis_filtered_;
   // Untrustworthy: a non-finite state, or a stance foot out of the gate for longer than a blip
   // (an impact lasts a few ms), or stance feet but none accepted for as long.

@@ -29,6 +29,52 @@ namespace pronk::estimation {
 inline constexpr int kStates = 6 + 3 * model::kLegs;
 inline constexpr int kMeasurements = 3 * model::kLegs + 3 * model::kLegs;
 
+// The filter's two matrices are mostly zeros and ones: the transition F = I + dt E, E the
+// identity block from v to p, and the observation H, whose rows 3f.. read p_WFf − p_WB and rows
+// 12 + 3f.. read v_WB. Products with them are written out as the sums they are; the dense
+// products took a third of a control tick. (test_state_estimator checks each against the dense F
+// and H.)
+namespace filter {
+
+// P ← F P Fᵀ.
+template <typename M>
+void propagate(M& P, double dt) {
+  P.template topRows<3>() += dt * P.template middleRows<3>(3);
+  P.template leftCols<3>() += dt * P.template middleCols<3>(3);
+}
+
+// H X, for X with kStates rows.
+template <typename X, typename Y>
+void observe(const X& x, Y& y) {
+  for (int f = 0; f < model::kLegs; ++f) {
+    y.template middleRows<3>(3 * f) = x.template middleRows<3>(6 + 3 * f) - x.template topRows<3>();
+    y.template middleRows<3>(3 * model::kLegs + 3 * f) = x.template middleRows<3>(3);
+  }
+}
+
+// X Hᵀ, for X with kStates columns.
+template <typename X, typename Y>
+void observeTransposed(const X& x, Y& y) {
+  for (int f = 0; f < model::kLegs; ++f) {
+    y.template middleCols<3>(3 * f) = x.template middleCols<3>(6 + 3 * f) - x.template leftCols<3>();
+    y.template middleCols<3>(3 * model::kLegs + 3 * f) = x.template middleCols<3>(3);
+  }
+}
+
+// X H, for X with kMeasurements columns.
+template <typename X, typename Y>
+void timesObservation(const X& x, Y& y) {
+  y.template leftCols<3>().setZero();
+  y.template middleCols<3>(3).setZero();
+  for (int f = 0; f < model::kLegs; ++f) {
+    y.template leftCols<3>() -= x.template middleCols<3>(3 * f);
+    y.template middleCols<3>(3) += x.template middleCols<3>(3 * model::kLegs + 3 * f);
+    y.template middleCols<3>(6 + 3 * f) = x.template middleCols<3>(3 * f);
+  }
+}
+
+}  // namespace filter
+
 struct EstimatorNoise {
   double accel = 0.5;              // m/s² (IMU specific force, white), process
   double foot_stance = 0.002;      // m/√s, stance foot drift, process
@@ -94,10 +140,11 @@ class StateEstimator {
   std::array<Eigen::Vector3d, model::kLegs> v_roll_{};                   // rollingVelocity of this update
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
-  StateMatrix F_, Q_;
-  ObsMatrix H_;
-  MeasVector z_, y_;
-  MeasMatrix R_, S_;
+  StateMatrix Q_, KH_;
+  ObsMatrix HP_;  // H P
+  MeasVector z_, y_, Hx_;
+  MeasVector r_;  // the measurement noise R, diagonal
+  MeasMatrix S_;
   Eigen::Matrix<double, kStates, kMeasurements> K_;
   double nis_filtered_ = 0.0;
   std::array<double, model::kLegs> rejected_s_{};

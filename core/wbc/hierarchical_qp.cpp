@@ -12,6 +12,56 @@ namespace pronk::wbc {
 using eiquadprog::solvers::EIQUADPROG_FAST_OPTIMAL;
 using eiquadprog::solvers::EiquadprogFast;
 
+namespace {
+
+// X ← H X with H = I − τ [1; v][1; v]ᵀ, a column at a time: at these sizes (at most 30 rows) the
+// dispatch of Eigen's general kernels costs more than the arithmetic.
+template <typename X, typename V>
+void reflectLeft(X&& x, const V& v, double tau) {
+  if (tau == 0.0) return;
+  const Eigen::Index len = v.size();
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    auto col = x.col(c);
+    const double s = tau * (col[0] + v.dot(col.tail(len)));
+    col[0] -= s;
+    col.tail(len) -= s * v;
+  }
+}
+
+// X ← X H, with w (X's rows) as the work vector.
+template <typename X, typename V, typename W>
+void reflectRight(X&& x, const V& v, double tau, W&& w) {
+  if (tau == 0.0) return;
+  const Eigen::Index len = v.size();
+  w = x.col(0);
+  for (Eigen::Index k = 0; k < len; ++k) w += v[k] * x.col(k + 1);
+  w *= tau;
+  x.col(0) -= w;
+  for (Eigen::Index k = 0; k < len; ++k) x.col(k + 1) -= v[k] * w;
+}
+
+// R ← S Z, with Zt = Zᵀ over Z's first nz columns (so that a row of Z is a contiguous column of Zt)
+// and t a work vector of nz. A task's row touches a few coordinates (a friction row one foot's
+// force, a base row the base's six velocities), so each row of R sums the few rows of Z its
+// nonzeros pick; a dense product did thirty times the work on the friction rows.
+template <typename S, typename R>
+void sparseRowsTimesZ(const S& s, const Eigen::MatrixXd& Zt, int nz, R&& r, double* t) {
+  const double* zt = Zt.data();
+  const Eigen::Index ld = Zt.outerStride();
+  for (Eigen::Index i = 0; i < s.rows(); ++i) {
+    std::fill(t, t + nz, 0.0);
+    for (Eigen::Index k = 0; k < s.cols(); ++k) {
+      const double a = s(i, k);
+      if (a == 0.0) continue;
+      const double* z = zt + k * ld;
+      for (int c = 0; c < nz; ++c) t[c] += a * z[c];
+    }
+    for (int c = 0; c < nz; ++c) r(i, c) = t[c];
+  }
+}
+
+}  // namespace
+
 // One level's QPs in nz variables, for one value of nz (the null-space coordinates left): z with
 // the level's own inequalities hard, and [z; v] with them softened by slacks v.
 struct HierarchicalQp::SizedQp {
@@ -77,13 +127,23 @@ struct HierarchicalQp::Work {
 };
 
 HierarchicalQp::HierarchicalQp(int n, const std::vector<LevelShape>& shapes)
-    : n_(n), nz_(n), x_(Eigen::VectorXd::Zero(n)), Z_(Eigen::MatrixXd::Identity(n, n)) {
+    : n_(n),
+      nz_(n),
+      x_(Eigen::VectorXd::Zero(n)),
+      Z_(Eigen::MatrixXd::Identity(n, n)),
+      Z_next_(Eigen::MatrixXd::Zero(n, n)),
+      Zt_(Eigen::MatrixXd::Zero(n, n)),
+      Q_(Eigen::MatrixXd::Zero(n, n)),
+      w_(Eigen::VectorXd::Zero(n)) {
+  reflectors_.reserve(shapes.size());
   int prev_in = 0, prev_eq = 0, widest = n;
   for (const LevelShape& s : shapes) {
     prev_in += s.inequalities;
     widest = std::max(widest, s.equalities);
   }
   DZ_.setZero(prev_in, n);
+  DZ_next_.setZero(prev_in, n);
+  AH_.setZero(widest, n);
   work_.setZero(std::max(widest, prev_in));
   prev_in = 0;
   for (const LevelShape& s : shapes) {
@@ -101,7 +161,14 @@ HierarchicalQp::HierarchicalQp(int n, const std::vector<LevelShape>& shapes)
 HierarchicalQp::~HierarchicalQp() = default;
 
 // Z ← Z·Q[:, r:] with (A Z)ᵀ P = Q R a rank-revealing Householder QR (column pivoting P): the
-// columns of Z stay orthonormal, packed to the left (nz_ of them), the rest exactly zero.
+// columns of Z stay orthonormal, packed to the left (nz_ of them).
+//
+// Until a level with inequalities needs Z itself, Z is kept as the reflectors of the levels that
+// shrank it, Z = H₁ H₂ ⋯ [0; I]: the next level's A Z is then A with those reflectors applied,
+// which is the QR of all the equalities so far continued level by level. Once formed (formZ), Z
+// and D Z are updated by one product each with Q[:, r:], formed on its own from the level's
+// reflectors. Applying every reflector to Z and D Z as rank-one updates, and forming Z from the
+// identity, took about a third of a WBC tick.
 //
 // With `solve`, x first moves to the least-norm least-squares solution of A (x + Z z) = b, from
 // the same factorization: with z = Q₁ y, the equalities read R₁ᵀ y = Pᵀ r, which is solved by
@@ -133,12 +200,17 @@ void HierarchicalQp::shrinkNullSpace(Work& w, bool solve) {
     auto essential = w.E.col(j).head(nz - j - 1);
     B.col(j).tail(nz - j).makeHouseholder(essential, w.tau[j], beta);
     B(j, j) = beta;  // B's upper triangle becomes R
-    if (j + 1 < m) B.block(j, j + 1, nz - j, m - j - 1).applyHouseholderOnTheLeft(essential, w.tau[j], work_.data());
-    Z_.block(0, j, n_, nz - j).applyHouseholderOnTheRight(essential, w.tau[j], work_.data());
-    if (dz_rows_ > 0) DZ_.block(0, j, dz_rows_, nz - j).applyHouseholderOnTheRight(essential, w.tau[j], work_.data());
+    if (j + 1 < m) reflectLeft(B.block(j, j + 1, nz - j, m - j - 1), essential, w.tau[j]);
     rank = j + 1;
   }
-  if (solve && rank > 0) {
+  if (rank == 0) return;
+  const Reflectors own{&w, rank, n_ - nz};
+  // Z stays as reflectors unless it is formed already or D Z must follow it (a level with
+  // inequalities above, solved while Z was the identity).
+  const bool as_reflectors = !z_formed_ && dz_rows_ == 0;
+  const bool z_is_identity = !z_formed_ && !as_reflectors;
+  if (as_reflectors) reflectors_.push_back(own);  // capacity for every level: never allocates
+  if (solve) {
     auto y = w.y.head(rank);
     if (rank == m) {
       for (int i = 0; i < m; ++i) y[i] = w.r[w.perm[i]];
@@ -154,27 +226,85 @@ void HierarchicalQp::shrinkNullSpace(Work& w, bool solve) {
       const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(N);  // in place: allocates nothing
       llt.solveInPlace(y);
     }
-    // The first `rank` columns of Z·Q are Z Q₁.
-    x_.noalias() += Z_.leftCols(rank) * y;
+    // x += Z Q₁ y = Z Q [y; 0].
+    if (as_reflectors) {
+      w_.setZero();
+      w_.segment(n_ - nz, rank) = y;
+      for (auto it = reflectors_.rbegin(); it != reflectors_.rend(); ++it) applyOnTheLeft(*it, w_);
+      x_ += w_;
+    } else {
+      auto v = w_.head(nz);
+      v.head(rank) = y;
+      v.tail(nz - rank).setZero();
+      applyOnTheLeft(own, v);
+      if (z_is_identity) {
+        x_ += v;
+      } else {
+        x_.noalias() += Z_.leftCols(nz) * v;
+      }
+    }
   }
-  // Columns rank..nz−1 of Z·Q span the new null space: move them to the front.
-  for (int c = 0; c < nz - rank; ++c) {
-    Z_.col(c) = Z_.col(c + rank);
-    DZ_.col(c).head(dz_rows_) = DZ_.col(c + rank).head(dz_rows_);
+  const int left = nz - rank;
+  nz_ = left;
+  if (as_reflectors) return;
+  auto Q = Q_.topLeftCorner(nz, left);
+  Q.topRows(rank).setZero();
+  Q.bottomRows(left).setIdentity();
+  applyOnTheLeft(own, Q);
+  if (z_is_identity) {
+    Z_.leftCols(left) = Q;
+    z_formed_ = true;
+  } else {
+    Z_next_.leftCols(left).noalias() = Z_.leftCols(nz) * Q;
+    Z_.swap(Z_next_);
   }
-  Z_.middleCols(nz - rank, rank).setZero();
-  nz_ = nz - rank;
+  Zt_.topRows(left) = Z_.leftCols(left).transpose();
+  if (dz_rows_ > 0) {
+    DZ_next_.topLeftCorner(dz_rows_, left).noalias() = DZ_.topLeftCorner(dz_rows_, nz) * Q;
+    DZ_.swap(DZ_next_);
+  }
 }
 
-// The level's equalities in the null space left, M z ≈ r with M = A Z, r = b − A x. While no
-// level has removed a direction, Z is the identity.
+// X ← H X for the reflectors of one level, X's rows the coordinates they act on from the end
+// (the last n − offset rows of an n-row X, or all the rows of a level's own Q).
+template <typename Derived>
+void HierarchicalQp::applyOnTheLeft(const Reflectors& h, Eigen::MatrixBase<Derived>& X) {
+  const int len = n_ - h.offset;
+  for (int j = h.rank - 1; j >= 0; --j) {
+    reflectLeft(X.bottomRows(len - j), h.w->E.col(j).head(len - j - 1), h.w->tau[j]);
+  }
+}
+
+// Z = H₁ H₂ ⋯ [0; I], nz_ columns.
+void HierarchicalQp::formZ() {
+  auto Z = Z_.leftCols(nz_);
+  Z.topRows(n_ - nz_).setZero();
+  Z.bottomRows(nz_).setIdentity();
+  for (auto it = reflectors_.rbegin(); it != reflectors_.rend(); ++it) applyOnTheLeft(*it, Z);
+  reflectors_.clear();
+  z_formed_ = true;
+  Zt_.topRows(nz_) = Z.transpose();
+}
+
+// The level's equalities in the null space left, M z ≈ r with M = A Z, r = b − A x. Before Z is
+// formed, A Z is the last nz columns of A H₁ H₂ ⋯ (the identity's, while no level has removed a
+// direction).
 void HierarchicalQp::projectEqualities(Work& w, const Level& L) {
   const int nz = nz_;
-  if (nz == n_) {
+  if (z_formed_) {
+    sparseRowsTimesZ(L.A, Zt_, nz, w.M, w_.data());
+  } else if (nz == n_) {
     w.M = L.A;
   } else {
-    w.M.leftCols(nz).noalias() = L.A * Z_.leftCols(nz);
-    w.M.rightCols(n_ - nz).setZero();
+    auto AH = AH_.topRows(w.m_eq);
+    AH = L.A;
+    for (const Reflectors& h : reflectors_) {
+      const int len = n_ - h.offset;
+      for (int j = 0; j < h.rank; ++j) {
+        reflectRight(AH.rightCols(len - j), h.w->E.col(j).head(len - j - 1), h.w->tau[j], work_.head(w.m_eq));
+      }
+    }
+    w.M.leftCols(nz) = AH.rightCols(nz);
   }
   w.r = L.b;
   w.r.noalias() -= L.A * x_;
@@ -198,6 +328,7 @@ bool HierarchicalQp::solveLevel(int k, bool last) {
     status_[k] = (w.m_in > 0 && slack_[k].maxCoeff() > 0.0) ? QpStatus::kSlackUsed : QpStatus::kOk;
     return true;
   }
+  if (!z_formed_ && nz < n_) formZ();
   SizedQp& s = *w.qp[static_cast<std::size_t>(nz - w.nz_min)];
   if (w.m_eq > 0) {
     auto M = w.M.leftCols(nz);
@@ -217,7 +348,7 @@ bool HierarchicalQp::solveLevel(int k, bool last) {
     if (nz == n_) {
       DZ = L.D;
     } else {
-      DZ.noalias() = L.D * Z_.leftCols(nz);
+      sparseRowsTimesZ(L.D, Zt_, nz, DZ, w_.data());
     }
   }
   dz_rows_ = w.rows;
@@ -274,7 +405,11 @@ bool HierarchicalQp::solveLevel(int k, bool last) {
       return false;
     }
   }
-  x_.noalias() += Z_.leftCols(nz) * s.z;
+  if (nz == n_) {
+    x_ += s.z;
+  } else {
+    x_.noalias() += Z_.leftCols(nz) * s.z;
+  }
   // Shrink the null space by this level's equalities, for the levels below.
   if (w.m_eq > 0 && !last) shrinkNullSpace(w, false);
   return true;
@@ -284,8 +419,9 @@ QpStatus HierarchicalQp::solve(int count) {
   const int levels =
       count < 0 ? static_cast<int>(levels_.size()) : std::min<int>(count, static_cast<int>(levels_.size()));
   x_.setZero();
-  Z_.setIdentity();
-  nz_ = n_;
+  nz_ = n_;  // Z is the identity, as no reflectors
+  reflectors_.clear();
+  z_formed_ = false;
   dz_rows_ = 0;
   bool slack = false, failed = false;
   for (int k = 0; k < levels; ++k) {

@@ -7,8 +7,8 @@
 //
 // Every buffer is sized at construction for the shape given (variables, rows per level), so a
 // solve allocates nothing: the null-space basis is an n × n matrix whose first nz columns are
-// orthonormal and the rest exactly zero, and each level holds a QP of every size its null space
-// can have, so no rank reaches the heap.
+// orthonormal (until a level with inequalities needs it, kept as the reflectors that made it), and
+// each level holds a QP of every size its null space can have, so no rank reaches the heap.
 #pragma once
 
 #include <Eigen/Core>
@@ -69,9 +69,18 @@ class HierarchicalQp {
  private:
   struct SizedQp;
   struct Work;
+  // One level's Householder reflectors, acting on coordinates offset.. of x.
+  struct Reflectors {
+    const Work* w;
+    int rank;
+    int offset;
+  };
   bool solveLevel(int k, bool last);
   void projectEqualities(Work& w, const Level& L);
   void shrinkNullSpace(Work& w, bool solve);
+  void formZ();
+  template <typename Derived>
+  void applyOnTheLeft(const Reflectors& h, Eigen::MatrixBase<Derived>& X);
 
   int n_;
   std::vector<Level> levels_;
@@ -81,10 +90,17 @@ class HierarchicalQp {
   std::uint64_t failures_ = 0;
   int nz_;  // columns of Z_ spanning the null space so far; the rest are zero
   Eigen::VectorXd x_;
-  Eigen::MatrixXd Z_;
+  Eigen::MatrixXd Z_;  // formed only once a level with inequalities needs it
+  bool z_formed_ = false;
+  std::vector<Reflectors> reflectors_;  // until then, Z = H₁ H₂ ⋯ [0; I] from these
+  Eigen::MatrixXd AH_;                  // A H₁ H₂ ⋯
   Eigen::MatrixXd DZ_;  // D Z of the inequalities of the levels solved so far (dz_rows_ of them)
   int dz_rows_ = 0;
-  Eigen::VectorXd work_;  // Householder workspace
+  Eigen::MatrixXd Z_next_, DZ_next_;  // Z Q and D Z Q as they are formed, then swapped in
+  Eigen::MatrixXd Zt_;                // Zᵀ of the formed Z, for the products with sparse rows
+  Eigen::MatrixXd Q_;                 // a level's Q[:, r:]
+  Eigen::VectorXd w_;                 // Q [y; 0]
+  Eigen::VectorXd work_;              // Householder workspace
 };
 
 }  // namespace pronk::wbc

@@ -2,7 +2,7 @@
 // commands out) on recorded inputs. The robot is first brought up and stood up for real, with
 // the emulator in a thread on the userspace bus, every frame it sends recorded; then the buses
 // switch to replaying the standing part of that recording, in a loop, and each tick is timed.
-// Goal: median ≤ 150 µs, p99 ≤ 300 µs.
+// Goal: median ≤ 60 µs, p99 ≤ 120 µs.
 //   test/support/in-netns build/release/test/bench_loop
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 // bench_wbc: one whole-body-control tick (model update, all five levels, torques, commands) on
-// the a30: four stance feet (30 variables) and two (24). Goal: median ≤ 80 µs, p99 ≤ 200 µs.
+// the a30: four stance feet (30 variables) and two (24). Goal: median ≤ 30 µs, p99 ≤ 60 µs.
 #include <benchmark/benchmark.h>
 
 #include "core/model/algorithms.hpp"

@@ -250,6 +250,48 @@ TEST(StateEstimator, FlagsDivergenceWhenALegsKinematicsBreak) {
   EXPECT_TRUE(est.estimate().diverged);
 }
 
+// The filter's products written out as sums (filter::) against the dense F and H they stand for.
+TEST(StateEstimator, TheFiltersProductsAreTheDenseOnes) {
+  using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
+  using ObsMatrix = Eigen::Matrix<double, kMeasurements, kStates>;
+  const double dt = 0.0025;
+  StateMatrix F = StateMatrix::Identity();
+  F.block<3, 3>(0, 3).diagonal().setConstant(dt);
+  ObsMatrix H = ObsMatrix::Zero();
+  for (int f = 0; f < model::kLegs; ++f) {
+    H.block<3, 3>(3 * f, 0) = -Eigen::Matrix3d::Identity();
+    H.block<3, 3>(3 * f, 6 + 3 * f) = Eigen::Matrix3d::Identity();
+    H.block<3, 3>(3 * model::kLegs + 3 * f, 3) = Eigen::Matrix3d::Identity();
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto random = [&](auto m) {
+    for (int i = 0; i < m.rows(); ++i) {
+      for (int j = 0; j < m.cols(); ++j) m(i, j) = n(rng);
+    }
+    return m;
+  };
+  for (int trial = 0; trial < 10; ++trial) {
+    const StateMatrix A = random(StateMatrix());
+    const StateMatrix P0 = A * A.transpose();
+    StateMatrix P = P0;
+    filter::propagate(P, dt);
+    EXPECT_LT((P - F * P0 * F.transpose()).norm(), 1e-12 * P0.norm());
+
+    ObsMatrix HP;
+    filter::observe(P0, HP);
+    EXPECT_LT((HP - H * P0).norm(), 1e-12 * P0.norm());
+    Eigen::Matrix<double, kMeasurements, kMeasurements> S;
+    filter::observeTransposed(HP, S);
+    EXPECT_LT((S - H * P0 * H.transpose()).norm(), 1e-12 * P0.norm());
+
+    const Eigen::Matrix<double, kStates, kMeasurements> K = random(Eigen::Matrix<double, kStates, kMeasurements>());
+    StateMatrix KH;
+    filter::timesObservation(K, KH);
+    EXPECT_LT((KH - K * H).norm(), 1e-12 * K.norm());
+  }
+}
+
 TEST(StateEstimator, AnUpdateAllocatesNothing) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   StateEstimator est(robot());
