@@ -143,6 +143,7 @@ HierarchicalQp::HierarchicalQp(int n, const std::vector<LevelShape>& shapes)
   }
   DZ_.setZero(prev_in, n);
   DZ_next_.setZero(prev_in, n);
+  Dx_.setZero(prev_in);
   AH_.setZero(widest, n);
   work_.setZero(std::max(widest, prev_in));
   prev_in = 0;
@@ -181,19 +182,19 @@ void HierarchicalQp::shrinkNullSpace(Work& w, bool solve) {
   for (int c = 0; c < m; ++c) w.perm[c] = c;
   double scale = 1.0;
   for (int c = 0; c < m; ++c) scale = std::max(scale, B.col(c).norm());
-  const double tol = rank_tolerance * scale;
+  const double tol2 = rank_tolerance * scale * rank_tolerance * scale;
   int rank = 0;
   for (int j = 0; j < std::min(nz, m); ++j) {
     int best = j;
     double best_norm = -1.0;
     for (int c = j; c < m; ++c) {
-      const double norm = B.col(c).tail(nz - j).norm();
-      if (norm > best_norm) {
-        best_norm = norm;
+      const double norm2 = B.col(c).tail(nz - j).squaredNorm();
+      if (norm2 > best_norm) {
+        best_norm = norm2;
         best = c;
       }
     }
-    if (best_norm <= tol) break;
+    if (best_norm <= tol2) break;
     B.col(j).swap(B.col(best));
     std::swap(w.perm[j], w.perm[best]);
     double beta;
@@ -353,13 +354,14 @@ bool HierarchicalQp::solveLevel(int k, bool last) {
   }
   dz_rows_ = w.rows;
   s.CI = -DZ_.topLeftCorner(w.rows, nz);
+  // D x of the levels above is kept up to date as x moves; only this level's is multiplied.
+  if (w.m_in > 0) Dx_.segment(w.rows - w.m_in, w.m_in).noalias() = L.D * x_;
   int row = 0;
   for (int j = 0; j <= k; ++j) {
     const Level& P = levels_[j];
     const int m = P.D.rows();
     if (m == 0) continue;
-    s.ci0.segment(row, m) = P.f;
-    s.ci0.segment(row, m).noalias() -= P.D * x_;
+    s.ci0.segment(row, m) = P.f - Dx_.segment(row, m);
     if (j < k) {
       s.margin.segment(row, m) = s.ci0.segment(row, m) + slack_[j];
       s.ci0.segment(row, m) = s.margin.segment(row, m).array().cwiseMax(0.0) + feasibility_tolerance;
@@ -410,6 +412,7 @@ bool HierarchicalQp::solveLevel(int k, bool last) {
   } else {
     x_.noalias() += Z_.leftCols(nz) * s.z;
   }
+  Dx_.head(w.rows).noalias() += DZ_.topLeftCorner(w.rows, nz) * s.z;
   // Shrink the null space by this level's equalities, for the levels below.
   if (w.m_eq > 0 && !last) shrinkNullSpace(w, false);
   return true;

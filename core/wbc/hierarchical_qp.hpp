@@ -96,6 +96,7 @@ class HierarchicalQp {
   Eigen::MatrixXd AH_;                  // A H₁ H₂ ⋯
   Eigen::MatrixXd DZ_;  // D Z of the inequalities of the levels solved so far (dz_rows_ of them)
   int dz_rows_ = 0;
+  Eigen::VectorXd Dx_;  // D x of the same rows
   Eigen::MatrixXd Z_next_, DZ_next_;  // Z Q and D Z Q as they are formed, then swapped in
   Eigen::MatrixXd Zt_;                // Zᵀ of the formed Z, for the products with sparse rows
   Eigen::MatrixXd Q_;                 // a level's Q[:, r:]
