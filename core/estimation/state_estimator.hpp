@@ -31,9 +31,9 @@ inline constexpr int kMeasurements = 3 * model::kLegs + 3 * model::kLegs;
 
 // The filter's two matrices are mostly zeros and ones: the transition F = I + dt E, E the
 // identity block from v to p, and the observation H, whose rows 3f.. read p_WFf − p_WB and rows
-// 12 + 3f.. read v_WB. Products with them are written out as the sums they are; the dense
-// products took a third of a control tick. (test_state_estimator checks each against the dense F
-// and H.)
+// 12 + 3f.. read v_WB. Products with them are written out as the sums they are: as dense
+// products they took about 10 µs of a 57 µs control tick. test_state_estimator checks each
+// against the dense F and H.
 namespace filter {
 
 // P ← F P Fᵀ.

@@ -169,7 +169,7 @@ HierarchicalQp::~HierarchicalQp() = default;
 // which is the QR of all the equalities so far continued level by level. Once formed (formZ), Z
 // and D Z are updated by one product each with Q[:, r:], formed on its own from the level's
 // reflectors. Applying every reflector to Z and D Z as rank-one updates, and forming Z from the
-// identity, took about a third of a WBC tick.
+// identity, took about a fifth of a WBC tick.
 //
 // With `solve`, x first moves to the least-norm least-squares solution of A (x + Z z) = b, from
 // the same factorization: with z = Q₁ y, the equalities read R₁ᵀ y = Pᵀ r, which is solved by
