@@ -110,8 +110,9 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     r_.segment<3>(vrow).setConstant(std::pow(w * noise_.foot_velocity, 2));
     stance += in.contact[f] ? 1 : 0;
   }
-  filter::observe(x_, Hx_);
-  y_ = z_ - Hx_;
+  MeasVector Hx;
+  filter::observe(x_, Hx);
+  y_ = z_ - Hx;
   filter::observe(P_, HP_);
   filter::observeTransposed(HP_, S_);
   S_.diagonal() += r_;
@@ -152,8 +153,9 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   K_ = llt.solve(HP_).transpose();
   x_ += K_ * y_;
   // Joseph form: stays symmetric positive definite under round-off.
-  filter::timesObservation(K_, KH_);
-  const StateMatrix IKH = StateMatrix::Identity() - KH_;
+  StateMatrix KH;
+  filter::timesObservation(K_, KH);
+  const StateMatrix IKH = StateMatrix::Identity() - KH;
   P_ = IKH * P_ * IKH.transpose() + K_ * r_.asDiagonal() * K_.transpose();
   nis_filtered_ = accepted > 0 ? nis / accepted : nis_filtered_;
   // Untrustworthy: a non-finite state, or a stance foot out of the gate for longer than a blip

@@ -32,7 +32,7 @@ inline constexpr int kMeasurements = 3 * model::kLegs + 3 * model::kLegs;
 // The filter's two matrices are mostly zeros and ones: the transition F = I + dt E, E the
 // identity block from v to p, and the observation H, whose rows 3f.. read p_WFf − p_WB and rows
 // 12 + 3f.. read v_WB. Products with them are written out as the sums they are: as dense
-// products they took about 10 µs of a 57 µs control tick. test_state_estimator checks each
+// products they cost about 10 µs of a 57 µs control tick. test_state_estimator checks each
 // against the dense F and H.
 namespace filter {
 
@@ -140,9 +140,9 @@ class StateEstimator {
   std::array<Eigen::Vector3d, model::kLegs> v_roll_{};                   // rollingVelocity of this update
   StateVector x_ = StateVector::Zero();
   StateMatrix P_ = StateMatrix::Identity();
-  StateMatrix Q_, KH_;
+  StateMatrix Q_;
   ObsMatrix HP_;  // H P
-  MeasVector z_, y_, Hx_;
+  MeasVector z_, y_;
   MeasVector r_;  // the measurement noise R, diagonal
   MeasMatrix S_;
   Eigen::Matrix<double, kStates, kMeasurements> K_;

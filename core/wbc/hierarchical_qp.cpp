@@ -43,7 +43,7 @@ void reflectRight(X&& x, const V& v, double tau, W&& w) {
 // R ← S Z, with Zt = Zᵀ over Z's first nz columns (so that a row of Z is a contiguous column of Zt)
 // and t a work vector of nz. A task's row touches a few coordinates (a friction row one foot's
 // force, a base row the base's six velocities), so each row of R sums the few rows of Z its
-// nonzeros pick; a dense product did thirty times the work on the friction rows.
+// nonzeros pick; a dense product does ten times the work on a friction row.
 template <typename S, typename R>
 void sparseRowsTimesZ(const S& s, const Eigen::MatrixXd& Zt, int nz, R&& r, double* t) {
   const double* zt = Zt.data();
@@ -169,7 +169,7 @@ HierarchicalQp::~HierarchicalQp() = default;
 // which is the QR of all the equalities so far continued level by level. Once formed (formZ), Z
 // and D Z are updated by one product each with Q[:, r:], formed on its own from the level's
 // reflectors. Applying every reflector to Z and D Z as rank-one updates, and forming Z from the
-// identity, took about a fifth of a WBC tick.
+// identity, would cost about a fifth of a WBC tick.
 //
 // With `solve`, x first moves to the least-norm least-squares solution of A (x + Z z) = b, from
 // the same factorization: with z = Q₁ y, the equalities read R₁ᵀ y = Pᵀ r, which is solved by

@@ -88,7 +88,7 @@ class HierarchicalQp {
   std::vector<Eigen::VectorXd> slack_;
   std::vector<QpStatus> status_;
   std::uint64_t failures_ = 0;
-  int nz_;  // columns of Z_ spanning the null space so far; the rest are zero
+  int nz_;  // columns of Z spanning the null space so far
   Eigen::VectorXd x_;
   Eigen::MatrixXd Z_;  // formed only once a level with inequalities needs it
   bool z_formed_ = false;
@@ -100,8 +100,8 @@ class HierarchicalQp {
   Eigen::MatrixXd Z_next_, DZ_next_;  // Z Q and D Z Q as they are formed, then swapped in
   Eigen::MatrixXd Zt_;                // Zᵀ of the formed Z, for the products with sparse rows
   Eigen::MatrixXd Q_;                 // a level's Q[:, r:]
-  Eigen::VectorXd w_;                 // Q [y; 0]
-  Eigen::VectorXd work_;              // Householder workspace
+  Eigen::VectorXd w_;                 // Q [y; 0], and a row of a product with sparse rows
+  Eigen::VectorXd work_;              // reflectRight's workspace
 };
 
 }  // namespace pronk::wbc
