@@ -56,6 +56,8 @@ gains:
   swing_height: 0.0853
   stand_up_time: 2.065
   contact_force: 30.47
+  touch_down_speed: 2.065
+  touch_down_depth: 0.1599
   base_kp: [93.78, 93.78, 140.7]
   base_kd: [19.37, 19.37, 24.21]
   orientation_kp: [140.7, 140.7, 75.03]

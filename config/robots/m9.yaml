@@ -63,7 +63,8 @@ gait_cycles:
 
 # The m9 was tuned with the a30's gains, and its scenarios pass with them: kept here in place of
 # the scaled defaults (for its legs and 8.95 kg: swing height 0.059 m, stand-up 1.71 s,
-# stiffnesses ×1.36, contact at 9 N), which have not been through its HIL suite.
+# stiffnesses ×1.36, contact at 9 N), which have not been through its HIL suite. The touch-down
+# search is the scaled one (1.71 m/s, 0.110 m): config/sweeps/step_down.yaml measured it.
 gains:
   swing_height: 0.08
   stand_up_time: 2.0

@@ -56,6 +56,8 @@ gains:
   swing_height: 0.04655
   stand_up_time: 1.526
   contact_force: 2.5
+  touch_down_speed: 1.526
+  touch_down_depth: 0.08727
   base_kp: [171.9, 171.9, 257.8]
   base_kd: [26.22, 26.22, 32.78]
   orientation_kp: [257.8, 257.8, 137.5]

@@ -81,6 +81,11 @@ struct RobotGains {
   double swing_height = 0.08;   // m, of the feet's swing above their touch-down height
   double stand_up_time = 2.0;   // s, lying to the nominal stance
   double contact_force = 30.0;  // N of estimated normal force above which a foot is in contact
+  // A foot the plan puts down that has not reached the ground goes on down this fast, at most
+  // this far below its planned foothold, before it is loaded (planning::PlanTracker); depth 0
+  // loads it where the plan has it.
+  double touch_down_speed = 2.0;  // m/s
+  double touch_down_depth = 0.15;  // m
   // The WBC's task gains: base position and orientation in the control frame (1/s², 1/s), swing
   // feet (1/s², 1/s), and the friction coefficient of its force pyramid.
   Eigen::Vector3d base_kp{100.0, 100.0, 150.0};

@@ -1,23 +1,30 @@
 #include "core/planning/plan_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/planning/swing.hpp"
 
 namespace pronk::planning {
 
 PlanTracker::PlanTracker(const model::Robot& robot, const Eigen::Vector3d& p_BC, double load_ramp, double max_age,
-                         double dt)
-    : robot_(robot), p_BC_(p_BC), load_ramp_(load_ramp), max_age_(max_age), dt_(dt) {
+                         double dt, const TouchDownSearch& search)
+    : robot_(robot), p_BC_(p_BC), load_ramp_(load_ramp), max_age_(max_age), dt_(dt), search_(search) {
   reset();
 }
 
 void PlanTracker::reset() {
-  planned_stance_ = {true, true, true, true};
+  holdStance();
   touch_down_s_.fill(-1e9);
 }
 
-bool PlanTracker::track(const Plan* p, double now_s, wbc::WbcReference& ref) {
+void PlanTracker::holdStance() {
+  planned_stance_ = {true, true, true, true};
+  plan_stance_ = planned_stance_;
+  searching_ = {false, false, false, false};
+}
+
+bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc::WbcReference& ref) {
   if (p == nullptr || now_s - p->t0 > max_age_) return false;
   const double t = now_s - p->t0;
   const ComState c = p->com.at(t);
@@ -34,13 +41,44 @@ bool PlanTracker::track(const Plan* p, double now_s, wbc::WbcReference& ref) {
   ref.dw_WB.setZero();
   for (int f = 0; f < model::kLegs; ++f) {
     const bool st = p->inStance(f, t);
-    if (st && !planned_stance_[f]) touch_down_s_[f] = now_s;
-    planned_stance_[f] = st;
-    ref.stance[f] = st;
-    if (st) {
+    if (st && !plan_stance_[f]) {  // the planned touch-down
+      touch_down_s_[f] = now_s;
+      searching_[f] = search_.depth > 0.0;
+      search_start_s_[f] = now_s;
+      search_from_[f] = ref.p_foot[f];  // the swing's last target
+    }
+    plan_stance_[f] = st;
+    double depth = 0.0;
+    if (searching_[f]) {
+      const double searched = now_s - search_start_s_[f];
+      depth = std::min(search_.speed * searched, search_.depth);
+      bool moving = true;  // the target
+      if (search_.max_leg_length > 0.0) {
+        // Within reach: (Δz + depth)² + |Δxy|² ≤ L², Δ the planned foot from the hip.
+        const Eigen::Vector3d d = search_from_[f] - feet.p_WH[f];
+        const double L = search_.reach * search_.max_leg_length;
+        const double within = std::sqrt(std::max(0.0, L * L - d.head<2>().squaredNorm())) + d.z();
+        if (depth >= within) moving = false;
+        depth = std::clamp(within, 0.0, depth);
+      }
+      const bool stopped = searched >= search_.settle && feet.v_WF[f].z() > -search_.stall * search_.speed;
+      if (!st || stopped || !moving || depth >= search_.depth) {  // lifted again, found the ground, or gave up
+        searching_[f] = false;
+        touch_down_s_[f] = now_s;
+      }
+      if (searching_[f]) {
+        ref.p_foot[f] = search_from_[f] - Eigen::Vector3d(0, 0, depth);
+        ref.v_foot[f] = Eigen::Vector3d(0, 0, moving ? -search_.speed : 0.0);
+        ref.a_foot[f].setZero();
+      }
+    }
+    const bool down = st && !searching_[f];
+    planned_stance_[f] = down;
+    ref.stance[f] = down;
+    if (down) {
       const double since = now_s - touch_down_s_[f], until = p->nextLiftOff(f, t) - t;
       ref.load[f] = std::clamp(std::min(since, until) / load_ramp_, 0.0, 1.0);
-    } else {
+    } else if (!searching_[f]) {
       const FootState fs = swingState(p->legs[f].swing, t);
       ref.p_foot[f] = model::footCentre(robot_.config, fs.p);
       ref.v_foot[f] = fs.v;

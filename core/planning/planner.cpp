@@ -124,6 +124,22 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot) {
   return model::centerOfMass(robot.model, data, q) - q.head<3>();
 }
 
+double maxLegLength(const model::Robot& robot) {
+  const model::Model& m = robot.model;
+  model::Data zero(m);
+  Eigen::VectorXd q0 = robot.nominalConfiguration();
+  const Eigen::Vector3d p_WB = q0.head<3>();
+  q0.tail(m.nj).setZero();
+  model::forwardKinematics(m, zero, q0);
+  double shortest = 0.0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const model::Leg& l = robot.config.legs[static_cast<std::size_t>(leg)];
+    const double len = zero.p_AB[m.joint_body[l.joints[1]]].z() - (zero.p_WF[l.foot_frame].z() - p_WB.z());
+    shortest = leg == 0 ? len : std::min(shortest, len);
+  }
+  return shortest;
+}
+
 void baseFixedCom(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::Vector3d& p_BC,
                   Eigen::Vector3d& p_WC, Eigen::Vector3d& v_WC) {
   const Eigen::Quaterniond q_WB(q.segment<4>(3));
@@ -165,19 +181,7 @@ Planner::Planner(const model::Robot& robot, const PlannerConfig& config)
     p_CN_[leg] = p_BN_[leg].head<2>() - p_BC_nominal_.head<2>();
     foot_z += data.p_WF[l.foot_frame].z() / kLegs;
   }
-  // The leg's extension: from the hip's pitch joint (the second) to the foot's centre with every
-  // joint at zero, where the bundled robots' legs hang straight down (only the vertical part
-  // counts: lateral offsets in the links do not lengthen the leg).
-  model::Data zero(m);
-  Eigen::VectorXd q0 = q;
-  q0.tail(m.nj).setZero();
-  model::forwardKinematics(m, zero, q0);
-  max_leg_length_ = 0.0;
-  for (int leg = 0; leg < kLegs; ++leg) {
-    const model::Leg& l = robot.config.legs[leg];
-    const double len = zero.p_AB[m.joint_body[l.joints[1]]].z() - (zero.p_WF[l.foot_frame].z() - p_WB.z());
-    max_leg_length_ = leg == 0 ? len : std::min(max_leg_length_, len);
-  }
+  max_leg_length_ = maxLegLength(robot);
   // The hip pitch joint above the foot's centre at the nominal stance, and the reach and height
   // limits that follow from it (the legs stretch to reach_fraction of their length).
   hip_height_ =

@@ -139,6 +139,11 @@ PlannerInput advanceAlongPlan(const Plan& plan, const PlannerInput& in, double t
 // The CoM in the base frame at the robot's nominal stance: where a plan's CoM puts the base.
 Eigen::Vector3d nominalComOffset(const model::Robot& robot);
 
+// The legs' extension, the shortest leg's: from the hip's pitch joint (the second) to the foot's
+// centre with every joint at zero, where the bundled robots' legs hang straight down (only the
+// vertical part counts: lateral offsets in the links do not lengthen the leg).
+double maxLegLength(const model::Robot& robot);
+
 // The CoM the plans start from at the state (q, u): the point p_BC fixed to the base, at
 // p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u). Not the model's CoM:
 // docs/method.md §3 says why.

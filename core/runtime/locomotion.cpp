@@ -14,6 +14,14 @@ bool liftsFeet(const planning::Gait& g) {
   return std::any_of(g.swings.begin(), g.swings.end(), [](bool sw) { return sw; });
 }
 
+planning::TouchDownSearch touchDownSearch(const model::Robot& robot) {
+  planning::TouchDownSearch s;
+  s.speed = robot.config.gains.touch_down_speed;
+  s.depth = robot.config.gains.touch_down_depth;
+  s.max_leg_length = planning::maxLegLength(robot);
+  return s;
+}
+
 }  // namespace
 
 GaitScheduler::GaitScheduler(const planning::GaitLibrary* gaits) : gaits_(gaits) {
@@ -87,7 +95,7 @@ LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOption
       p_BC_(planning::nominalComOffset(robot)),
       scheduler_(gaits),
       shaper_(options, dt),
-      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt),
+      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt, touchDownSearch(robot)),
       knot_q_(Eigen::VectorXd::Zero(robot.model.nj)),
       knot_q_next_(Eigen::VectorXd::Zero(robot.model.nj)) {}
 
@@ -117,7 +125,16 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();
   plan_age_ = p != nullptr ? s.time - p->t0 : -1.0;
-  if (!tracker_.track(p, s.time, ref)) {
+  // The feet as measured, for the touch-down search: velocities (the base's motion at the foot
+  // plus the leg's) and hips.
+  const Eigen::Vector3d w_WB = s.q_WB_imu * s.estimate->omega_B;
+  for (int f = 0; f < model::kLegs; ++f) {
+    const std::vector<int>& j = robot_.config.legs[static_cast<std::size_t>(f)].joints;
+    const Eigen::Vector3d qd_leg(s.readings->qd[j[0]], s.readings->qd[j[1]], s.readings->qd[j[2]]);
+    sensed_.v_WF[f] = s.estimate->v_WB + w_WB.cross(s.p_WF[f] - s.estimate->p_WB) + s.legs.J_leg[f] * qd_leg;
+  }
+  sensed_.p_WH = planning::hipPitchJoints(robot_, *s.kin);
+  if (!tracker_.track(p, s.time, sensed_, ref)) {
     // No plan yet, or the planner has stopped delivering: hold the reference, feet where they are.
     ref.stance = {true, true, true, true};
     ref.load = {1.0, 1.0, 1.0, 1.0};
@@ -128,9 +145,10 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
     body_.track(s, cmd);
   } else if (body_.track(s, cmd) != wbc::QpStatus::kFailed &&
              tracker_.jointTargets(*p, s.time, knot_q_, knot_q_next_)) {
-    // Swing legs: the joint PD on the plan's IK targets.
+    // Swing legs: the joint PD on the plan's IK targets. A foot searching for the ground below
+    // its planned foothold has none: the WBC's swing task takes it down.
     for (int f = 0; f < model::kLegs; ++f) {
-      if (ref.stance[f]) continue;
+      if (ref.stance[f] || tracker_.searching(f)) continue;
       for (int j : robot_.config.legs[f].joints) {
         JointCommand& jc = cmd[static_cast<std::size_t>(j)];
         const double effort = robot_.config.joint_limits[static_cast<std::size_t>(j)].effort;

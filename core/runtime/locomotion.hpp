@@ -115,6 +115,7 @@ class LocomotionMode {
   GaitScheduler scheduler_;
   CommandShaper shaper_;
   planning::PlanTracker tracker_;
+  planning::FeetSensed sensed_;
   bool walking_ = false;
   double next_submit_s_ = 0.0, plan_age_ = -1.0;
   Eigen::VectorXd knot_q_, knot_q_next_;  // the plan's joint targets now and a period later

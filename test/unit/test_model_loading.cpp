@@ -536,6 +536,8 @@ TEST(RobotGainsScaling, FollowsLengthAndMass) {
   EXPECT_DOUBLE_EQ(h.swing_height, a.swing_height / 4);
   EXPECT_DOUBLE_EQ(h.stand_up_time, a.stand_up_time / 2);
   EXPECT_DOUBLE_EQ(h.contact_force, a.contact_force / 2);
+  EXPECT_DOUBLE_EQ(h.touch_down_speed, a.touch_down_speed / 2);  // a speed: length over time
+  EXPECT_DOUBLE_EQ(h.touch_down_depth, a.touch_down_depth / 4);
   EXPECT_TRUE(h.base_kp.isApprox(4 * a.base_kp));
   EXPECT_TRUE(h.orientation_kd.isApprox(2 * a.orientation_kd));
   EXPECT_DOUBLE_EQ(h.swing_kp, 4 * a.swing_kp);
@@ -554,10 +556,11 @@ TEST(RobotGainsScaling, TheConfigsGainsOverTheScaledOnes) {
   EXPECT_EQ(m9.config.gains.contact_force, 30.0);
   // The a30 with one key given: that key, the scaled value of every other.
   const std::string path = test::writeA30Variant({}, "gains");
-  { std::ofstream(path, std::ios::app) << "gains: {swing_kd: 44.0}\n"; }
+  { std::ofstream(path, std::ios::app) << "gains: {swing_kd: 44.0, touch_down_depth: 0}\n"; }
   const Robot edited = loadRobot(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
   EXPECT_EQ(edited.config.gains.swing_kd, 44.0);
+  EXPECT_EQ(edited.config.gains.touch_down_depth, 0.0);
   EXPECT_NEAR(edited.config.gains.swing_kp, RobotGains{}.swing_kp, 1e-9);
 }
 

@@ -503,7 +503,7 @@ TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
   // The WBC's friction pyramids and control frame stand on the same ground.
   PlanTracker tracker(robot(), Eigen::Vector3d::Zero(), 0.02, 1.0, 0.0025);
   wbc::WbcReference ref;
-  ASSERT_TRUE(tracker.track(&plan, plan.t0 + 0.01, ref));
+  ASSERT_TRUE(tracker.track(&plan, plan.t0 + 0.01, FeetSensed{}, ref));
   EXPECT_LT((ref.terrain_normal - Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized()).norm(), 1e-4);
 
   // A foot that stepped 10 cm down: the feet are on no plane, and the ground is level at the
@@ -595,6 +595,75 @@ TEST(Planner, NextLiftOffIsWhereTheScheduleFirstHasTheLegUp) {
       }
     }
   }
+}
+
+// A foot the plan puts down that has not landed searches for the ground below its foothold:
+// unloaded (a swing foot in the reference), straight down at the search speed, until it stops
+// moving down, its leg's reach ends, or it has gone the whole depth; then it is loaded from zero.
+TEST(PlanTracker, AFootPlannedDownThatHasNotLandedSearchesStraightDownUntilItStops) {
+  Planner planner(robot());
+  Plan plan;
+  planner.plan(standingInput(robot(), gait("trot")), nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  int f = -1;
+  for (int leg = 0; leg < kLegs && f < 0; ++leg)  // a leg that lands early in the plan
+    if (plan.legs[leg].swings && plan.inStance(leg, plan.legs[leg].swing.t_touch + 0.3)) f = leg;
+  ASSERT_GE(f, 0);
+  const double t_touch = plan.legs[f].swing.t_touch, dt = 0.001;
+  const Eigen::Vector3d p_foothold = model::footCentre(robot().config, plan.legs[f].swing.to);
+
+  // Runs the tracker across the touch-down with the foot following its reference down to the
+  // ground `ground_below` under the foothold (moving at the search speed, at rest there); the
+  // hip `hip_above` over the foothold. Returns the time the reference first has the foot down.
+  auto landing = [&](const TouchDownSearch& search, double ground_below, double hip_above) {
+    PlanTracker tracker(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
+    wbc::WbcReference ref;
+    FeetSensed feet;
+    for (int leg = 0; leg < kLegs; ++leg) feet.p_WH[leg] = p_foothold + Eigen::Vector3d(0, 0, hip_above);
+    double z_foot = p_foothold.z();
+    Eigen::Vector3d from = p_foothold;  // the swing's last target
+    for (double t = 0.0; t < t_touch + 0.3; t += dt) {
+      const bool on_ground = z_foot <= p_foothold.z() - ground_below + 1e-12;
+      feet.v_WF[f].z() = tracker.searching(f) && !on_ground ? -search.speed : 0.0;
+      EXPECT_TRUE(tracker.track(&plan, plan.t0 + t, feet, ref));
+      if (ref.stance[f] && t >= t_touch - 1e-9) {
+        EXPECT_LT(ref.load[f], 1e-9) << "loaded from zero";
+        EXPECT_TRUE(tracker.plannedStance()[f]);
+        return t;
+      }
+      if (t >= t_touch + 1e-9) {
+        EXPECT_TRUE(tracker.searching(f)) << t;
+        EXPECT_FALSE(tracker.plannedStance()[f]);
+        const double depth = std::min(search.speed * (t - t_touch), search.depth);
+        EXPECT_NEAR(ref.p_foot[f].z(), from.z() - depth, 1e-9) << t;
+        EXPECT_NEAR((ref.p_foot[f] - from).head<2>().norm(), 0.0, 1e-9) << "straight down";
+        EXPECT_NEAR(ref.v_foot[f].z(), -search.speed, 1e-9);
+        z_foot = std::max(ref.p_foot[f].z(), p_foothold.z() - ground_below);
+      } else if (!ref.stance[f]) {
+        from = ref.p_foot[f];
+      }
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  EXPECT_LT((swingState(plan.legs[f].swing, t_touch - dt).p - plan.legs[f].swing.to).norm(), 1e-4)
+      << "the search starts at the foothold";
+  TouchDownSearch search;
+  search.speed = 1.0;
+  search.depth = 0.1;
+  const double far = 10.0;  // a hip no reach limit reaches
+  // The ground 4 cm down: found when the foot stops (the first tick it is at rest after `settle`).
+  EXPECT_NEAR(landing(search, 0.04, far), t_touch + 0.04 + dt, 1.5 * dt);
+  // Level ground where planned: down once `settle` has shown it at rest.
+  EXPECT_NEAR(landing(search, 0.0, far), t_touch + search.settle, 1.5 * dt);
+  // No ground within the depth: down, as planned without a search, when it is used up.
+  EXPECT_NEAR(landing(search, 1.0, far), t_touch + search.depth / search.speed, 1.5 * dt);
+  // The leg's reach ends 2 cm below the foothold: down there.
+  search.max_leg_length = 0.5;
+  search.reach = 1.0;
+  EXPECT_NEAR(landing(search, 1.0, 0.48), t_touch + 0.02, 1.5 * dt);
+  // No search: down at the planned touch-down.
+  search.depth = 0.0;
+  EXPECT_NEAR(landing(search, 1.0, far), t_touch, 1.5 * dt);
 }
 
 // The gait clock: phase advances by dt / cycle; a requested gait starts after the transition's
