@@ -155,8 +155,8 @@ void checkRoles(const ConfigReader& r, const Model& model, const std::vector<Leg
 // The config's gains over the scaled ones, each checked against a range no robot leaves.
 void readGains(const ConfigReader& r, const YAML::Node& node, RobotGains& g) {
   r.onlyKeys(node, "gains",
-             {"swing_height", "stand_up_time", "contact_force", "touch_down_speed", "touch_down_depth", "base_kp", "base_kd", "orientation_kp",
-              "orientation_kd", "swing_kp", "swing_kd", "friction"});
+             {"swing_height", "stand_up_time", "contact_force", "touch_down_speed", "touch_down_depth", "base_kp",
+              "base_kd", "orientation_kp", "orientation_kd", "swing_kp", "swing_kd", "friction"});
   auto number = [&](const char* key, double lo, double hi, double& out) {
     out = r.optional(node, key, "gains", out,
                      [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, lo, hi); });
