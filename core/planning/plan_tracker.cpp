@@ -19,8 +19,7 @@ void PlanTracker::reset() {
 }
 
 void PlanTracker::holdStance() {
-  planned_stance_ = {true, true, true, true};
-  plan_stance_ = planned_stance_;
+  plan_stance_ = {true, true, true, true};
   searching_ = {false, false, false, false};
 }
 
@@ -73,7 +72,6 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
       }
     }
     const bool down = st && !searching_[f];
-    planned_stance_[f] = down;
     ref.stance[f] = down;
     if (down) {
       const double since = now_s - touch_down_s_[f], until = p->nextLiftOff(f, t) - t;
@@ -86,6 +84,12 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
     }
   }
   return true;
+}
+
+std::array<bool, model::kLegs> PlanTracker::plannedStance() const {
+  std::array<bool, model::kLegs> down{};
+  for (int f = 0; f < model::kLegs; ++f) down[f] = plan_stance_[f] && !searching_[f];
+  return down;
 }
 
 bool PlanTracker::jointTargets(const Plan& plan, double now_s, Eigen::VectorXd& q, Eigen::VectorXd& q_next) const {

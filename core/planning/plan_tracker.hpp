@@ -57,7 +57,7 @@ class PlanTracker {
   bool jointTargets(const Plan& plan, double now_s, Eigen::VectorXd& q, Eigen::VectorXd& q_next) const;
 
   // The feet down in the reference: the plan's stance feet less those still searching.
-  const std::array<bool, model::kLegs>& plannedStance() const { return planned_stance_; }
+  std::array<bool, model::kLegs> plannedStance() const;
   // A foot the plan has down that has not landed yet (a swing foot in the reference).
   bool searching(int foot) const { return searching_[foot]; }
   // Every foot down (what a hold reference has), as if no plan were tracked.
@@ -68,7 +68,6 @@ class PlanTracker {
   Eigen::Vector3d p_BC_;
   double load_ramp_, max_age_, dt_;
   TouchDownSearch search_;
-  std::array<bool, model::kLegs> planned_stance_{};
   std::array<bool, model::kLegs> plan_stance_{};  // the plan's, last tick
   std::array<bool, model::kLegs> searching_{};
   std::array<double, model::kLegs> touch_down_s_{}, search_start_s_{};

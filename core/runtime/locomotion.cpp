@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/common/error.hpp"
+#include "core/model/algorithms.hpp"
 
 namespace pronk::runtime {
 namespace {
@@ -125,13 +126,11 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();
   plan_age_ = p != nullptr ? s.time - p->t0 : -1.0;
-  // The feet as measured, for the touch-down search: velocities (the base's motion at the foot
-  // plus the leg's) and hips.
-  const Eigen::Vector3d w_WB = s.q_WB_imu * s.estimate->omega_B;
+  // The feet as measured, for the touch-down search: velocities from the tick's model pass at
+  // the estimate, and hips.
   for (int f = 0; f < model::kLegs; ++f) {
-    const std::vector<int>& j = robot_.config.legs[static_cast<std::size_t>(f)].joints;
-    const Eigen::Vector3d qd_leg(s.readings->qd[j[0]], s.readings->qd[j[1]], s.readings->qd[j[2]]);
-    sensed_.v_WF[f] = s.estimate->v_WB + w_WB.cross(s.p_WF[f] - s.estimate->p_WB) + s.legs.J_leg[f] * qd_leg;
+    const int frame = robot_.config.legs[static_cast<std::size_t>(f)].foot_frame;
+    sensed_.v_WF[f] = model::frameVelocity(robot_.model, *s.kin, frame).head<3>();
   }
   sensed_.p_WH = planning::hipPitchJoints(robot_, *s.kin);
   if (!tracker_.track(p, s.time, sensed_, ref)) {
