@@ -63,7 +63,7 @@ target_link_libraries(pronk_planning PUBLIC pronk::model pronk::wbc pronk::lcm E
 pronk_target_warnings(pronk_planning)
 
 # core/estimation: the base state estimator (IMU + leg kinematics Kalman filter).
-add_library(pronk_estimation estimation/contact_detector.cpp estimation/state_estimator.cpp)
+add_library(pronk_estimation estimation/contact_detector.cpp estimation/slip_detector.cpp estimation/state_estimator.cpp)
 add_library(pronk::estimation ALIAS pronk_estimation)
 target_include_directories(pronk_estimation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pronk_estimation PUBLIC pronk::model Eigen3::Eigen)

@@ -315,7 +315,7 @@ pronk_unit_test(test_planning
           support/alloc_counter.cpp
   LIBS pronk::planning pronk_test_support Ceres::ceres eiquadprog::eiquadprog)
 pronk_unit_test(test_estimation
-  SOURCES unit/test_state_estimator.cpp support/alloc_counter.cpp
+  SOURCES unit/test_state_estimator.cpp unit/test_slip_detector.cpp support/alloc_counter.cpp
   LIBS pronk::estimation pronk::planning pronk_test_support)
 pronk_unit_test(test_runtime SOURCES unit/test_safety.cpp unit/test_operator_command.cpp unit/test_controller.cpp
   unit/test_rt_check.cpp support/alloc_counter.cpp

@@ -96,8 +96,8 @@ void printSummary(const Robot& robot) {
   const RobotGains& g = cfg.gains;
   std::printf("gains        swing height %.3f m, stand-up %.2f s, contact %.1f N, friction %.2f\n", g.swing_height,
               g.stand_up_time, g.contact_force, g.friction);
-  std::printf("             touch-down search %.2f m/s to %.3f m below the foothold\n", g.touch_down_speed,
-              g.touch_down_depth);
+  std::printf("             touch-down search %.2f m/s to %.3f m below the foothold, slip above %.2f m/s\n",
+              g.touch_down_speed, g.touch_down_depth, g.slip_speed);
   std::printf(
       "             base kp (%.0f %.0f %.0f) kd (%.1f %.1f %.1f), orientation kp (%.0f %.0f %.0f) kd (%.1f %.1f "
       "%.1f), swing kp %.0f kd %.1f\n",

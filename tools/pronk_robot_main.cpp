@@ -384,7 +384,8 @@ Written infer(const std::string& urdf_path, const std::string& out_path, const s
     << "  stand_up_time: " << fmt(g.stand_up_time) << "\n"
     << "  contact_force: " << fmt(g.contact_force) << "\n"
     << "  touch_down_speed: " << fmt(g.touch_down_speed) << "\n"
-    << "  touch_down_depth: " << fmt(g.touch_down_depth) << "\n";
+    << "  touch_down_depth: " << fmt(g.touch_down_depth) << "\n"
+    << "  slip_speed: " << fmt(g.slip_speed) << "\n";
   auto vec = [&](const char* k, const Eigen::Vector3d& v) {
     y << "  " << k << ": [" << fmt(v.x()) << ", " << fmt(v.y()) << ", " << fmt(v.z()) << "]\n";
   };

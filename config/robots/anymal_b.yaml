@@ -58,6 +58,7 @@ gains:
   contact_force: 30.47
   touch_down_speed: 2.065
   touch_down_depth: 0.1599
+  slip_speed: 0.2065
   base_kp: [93.78, 93.78, 140.7]
   base_kd: [19.37, 19.37, 24.21]
   orientation_kp: [140.7, 140.7, 75.03]

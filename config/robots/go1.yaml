@@ -58,6 +58,7 @@ gains:
   contact_force: 13.1
   touch_down_speed: 1.76
   touch_down_depth: 0.1162
+  slip_speed: 0.176
   base_kp: [129.1, 129.1, 193.7]
   base_kd: [22.73, 22.73, 28.41]
   orientation_kp: [193.7, 193.7, 103.3]

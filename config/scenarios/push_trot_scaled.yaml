@@ -16,6 +16,7 @@ commands:
   - {at: 3.0, vx: 0.4}
 criteria:
   no_fall: true
+  min_distance: 3.5   # 80 % of the 4.4 m asked for
   max_tilt: 0.5
   no_mode: [DAMPING, E_STOP]
   final_mode: LOCOMOTION

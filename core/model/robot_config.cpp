@@ -155,8 +155,8 @@ void checkRoles(const ConfigReader& r, const Model& model, const std::vector<Leg
 // The config's gains over the scaled ones, each checked against a range no robot leaves.
 void readGains(const ConfigReader& r, const YAML::Node& node, RobotGains& g) {
   r.onlyKeys(node, "gains",
-             {"swing_height", "stand_up_time", "contact_force", "touch_down_speed", "touch_down_depth", "base_kp",
-              "base_kd", "orientation_kp", "orientation_kd", "swing_kp", "swing_kd", "friction"});
+             {"swing_height", "stand_up_time", "contact_force", "touch_down_speed", "touch_down_depth", "slip_speed",
+              "base_kp", "base_kd", "orientation_kp", "orientation_kd", "swing_kp", "swing_kd", "friction"});
   auto number = [&](const char* key, double lo, double hi, double& out) {
     out = r.optional(node, key, "gains", out,
                      [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, lo, hi); });
@@ -174,6 +174,7 @@ void readGains(const ConfigReader& r, const YAML::Node& node, RobotGains& g) {
   number("contact_force", 0.1, 1e4, g.contact_force);
   number("touch_down_speed", 0.05, 10.0, g.touch_down_speed);
   number("touch_down_depth", 0.0, 1.0, g.touch_down_depth);
+  number("slip_speed", 0.01, 10.0, g.slip_speed);
   vector("base_kp", 1e4, g.base_kp);
   vector("base_kd", 1e3, g.base_kd);
   vector("orientation_kp", 1e4, g.orientation_kp);
@@ -194,6 +195,7 @@ RobotGains scaledGains(double leg_length, double mass) {
   g.contact_force *= mass / kReferenceMass;
   g.touch_down_speed *= rs;
   g.touch_down_depth *= s;
+  g.slip_speed *= rs;
   g.base_kp /= s;
   g.orientation_kp /= s;
   g.swing_kp /= s;

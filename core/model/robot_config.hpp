@@ -86,6 +86,9 @@ struct RobotGains {
   // loads it where the plan has it.
   double touch_down_speed = 2.0;  // m/s
   double touch_down_depth = 0.15;  // m
+  // A loaded stance foot moving along the ground faster than this slides (estimation::SlipDetector):
+  // the WBC's friction pyramids are lowered.
+  double slip_speed = 0.2;  // m/s
   // The WBC's task gains: base position and orientation in the control frame (1/s², 1/s), swing
   // feet (1/s², 1/s), and the friction coefficient of its force pyramid.
   Eigen::Vector3d base_kp{100.0, 100.0, 150.0};

@@ -197,10 +197,17 @@ void Controller::estimate() {
   ein_.contact = state_.legs.contact;
   ein_.kinematics = &data_;
   // Walking, a foot counts for the estimator only where the plan has it down (a swing foot's
-  // torques can look like a load).
+  // torques can look like a load) and it was not sliding last tick (no still point), unless every
+  // foot down slides: the slides are judged against the estimate's base velocity, and an estimate
+  // left to the IMU would drift into more of them (on the patch of 0.2 the a30's did, and fell).
   if (locomotion_.walking()) {
     const std::array<bool, model::kLegs> planned = locomotion_.plannedStance();
-    for (int f = 0; f < model::kLegs; ++f) ein_.contact[f] = ein_.contact[f] && planned[f];
+    bool one_holds = false;
+    for (int f = 0; f < model::kLegs; ++f) {
+      ein_.contact[f] = ein_.contact[f] && planned[f];
+      one_holds = one_holds || (ein_.contact[f] && !locomotion_.slipping(f));
+    }
+    for (int f = 0; f < model::kLegs && one_holds; ++f) ein_.contact[f] = ein_.contact[f] && !locomotion_.slipping(f);
   }
   if (!estimator_started_ || restart_estimate_) {
     // The base above the feet: the lowest foot on the ground (height 0); x and y at the origin
@@ -320,6 +327,11 @@ void Controller::recordTick(Mode mode) {
   rec_.contact = ein_.contact;
   rec_.normal_force = state_.legs.normal_force;
   rec_.planned_stance = locomotion_.plannedStance();
+  for (int f = 0; f < model::kLegs; ++f) rec_.slipping[f] = locomotion_.slipping(f);
+  rec_.friction_scale = 1.0;
+  for (int f = 0; f < model::kLegs && locomotion_.walking(); ++f)
+    rec_.friction_scale = std::min(rec_.friction_scale, locomotion_.slip().frictionScale(f));
+  rec_.slips = locomotion_.slip().slips();
   const wbc::WbcReference& ref = body_.reference();
   for (int i = 0; i < 3; ++i) {
     rec_.p_ref[i] = ref.p_WB[i];

@@ -23,6 +23,12 @@ planning::TouchDownSearch touchDownSearch(const model::Robot& robot) {
   return s;
 }
 
+estimation::SlipOptions slipOptions(const model::Robot& robot) {
+  estimation::SlipOptions o;
+  o.speed = robot.config.gains.slip_speed;
+  return o;
+}
+
 }  // namespace
 
 GaitScheduler::GaitScheduler(const planning::GaitLibrary* gaits) : gaits_(gaits) {
@@ -97,6 +103,7 @@ LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOption
       scheduler_(gaits),
       shaper_(options, dt),
       tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt, touchDownSearch(robot)),
+      slip_(slipOptions(robot)),
       knot_q_(Eigen::VectorXd::Zero(robot.model.nj)),
       knot_q_next_(Eigen::VectorXd::Zero(robot.model.nj)) {}
 
@@ -110,6 +117,7 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
     scheduler_.start();
     tracker_.reset();
     shaper_.reset();
+    slip_.reset();
     next_submit_s_ = s.time;
   } else {
     scheduler_.advance(dt_);
@@ -126,14 +134,15 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();
   plan_age_ = p != nullptr ? s.time - p->t0 : -1.0;
-  // The feet as measured, for the touch-down search: velocities from the tick's model pass at
-  // the estimate, and hips.
+  // The feet as measured, for the touch-down search and the slip detector: velocities from the
+  // tick's model pass at the estimate, and hips.
   for (int f = 0; f < model::kLegs; ++f) {
     const int frame = robot_.config.legs[static_cast<std::size_t>(f)].foot_frame;
     sensed_.v_WF[f] = model::frameVelocity(robot_.model, *s.kin, frame).head<3>();
   }
   sensed_.p_WH = planning::hipPitchJoints(robot_, *s.kin);
-  if (!tracker_.track(p, s.time, sensed_, ref)) {
+  const bool tracked = tracker_.track(p, s.time, sensed_, ref);
+  if (!tracked) {
     // No plan yet, or the planner has stopped delivering: hold the reference, feet where they are.
     ref.stance = {true, true, true, true};
     ref.load = {1.0, 1.0, 1.0, 1.0};
@@ -141,6 +150,10 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
     ref.a_WB.setZero();
     ref.w_WB.setZero();
     tracker_.holdStance();
+  }
+  slip_.update(dt_, ref.terrain_normal, ref.stance, sensed_.v_WF);
+  ref.friction_scale = slip_.frictionScale();
+  if (!tracked) {
     body_.track(s, cmd);
   } else if (body_.track(s, cmd) != wbc::QpStatus::kFailed &&
              tracker_.jointTargets(*p, s.time, knot_q_, knot_q_next_)) {

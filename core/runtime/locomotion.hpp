@@ -5,6 +5,7 @@
 //                  the velocity error while a moving gait runs steadily
 //   PlanTracker    (core/planning) the newest plan read at the controller's time: the WBC's
 //                  reference and the swing legs' joint targets
+//   SlipDetector   (core/estimation) loaded feet that slide: the WBC's friction pyramids lowered
 // Every re-plan interval the walk hands the tick's state and the shaped command to the planner
 // (a PlanSource, never waited for). A walk that ends (operator "stand": the supervisor goes back
 // to STAND) keeps running with the all-feet-down gait and zero velocity, so the swings under way
@@ -15,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "core/estimation/slip_detector.hpp"
 #include "core/planning/gait.hpp"
 #include "core/planning/plan_source.hpp"
 #include "core/planning/plan_tracker.hpp"
@@ -101,6 +103,9 @@ class LocomotionMode {
   // Where the plan has the feet down (all down when not walking).
   std::array<bool, model::kLegs> plannedStance() const;
   int gait() const { return walking_ ? scheduler_.libraryIndex() : -1; }
+  // Stance feet sliding now (none when not walking), and the slip detector's state.
+  bool slipping(int foot) const { return walking_ && slip_.slipping(foot); }
+  const estimation::SlipDetector& slip() const { return slip_; }
   double planAge() const { return plan_age_; }
 
  private:
@@ -116,6 +121,7 @@ class LocomotionMode {
   CommandShaper shaper_;
   planning::PlanTracker tracker_;
   planning::FeetSensed sensed_;
+  estimation::SlipDetector slip_;
   bool walking_ = false;
   double next_submit_s_ = 0.0, plan_age_ = -1.0;
   Eigen::VectorXd knot_q_, knot_q_next_;  // the plan's joint targets now and a period later

@@ -178,7 +178,10 @@ void Telemetry::publish(const TelemetryItem& it) {
     s.quaternion[i] = r.q_WB[i];
     s.contact[i] = r.contact[i];
     s.normal_force[i] = r.normal_force[i];
+    s.slipping[i] = r.slipping[i];
   }
+  s.friction_scale = r.friction_scale;
+  s.slips = r.slips;
   for (int k = 0; k < model::kJoints; ++k) {
     s.q[k] = r.q[k];
     s.qd[k] = r.qd[k];

@@ -16,6 +16,9 @@ struct TickRecord {
   std::array<double, 4> q_WB{};  // x y z w
   std::array<bool, model::kLegs> contact{};
   std::array<double, model::kLegs> normal_force{};
+  std::array<bool, model::kLegs> slipping{};  // stance feet sliding (estimation::SlipDetector)
+  double friction_scale = 1.0;                // on the WBC's μ, the lowest of the feet
+  long slips = 0;                             // since the walk began
   int wbc_status = 0;  // 0 ok, 1 slack used, 2 failed, −1 not run
   int missed_max = 0;  // the most consecutive periods a motor has missed
   bool all_answered = false;

@@ -61,11 +61,11 @@ void FrictionPyramids::fill(const TaskInputs& in, TaskRows rows) const {
   Vector3d t1, t2;
   const Vector3d& n = in.ref->terrain_normal;
   tangents(n, t1, t2);
-  const double mu = g.friction;
   const double weight = in.model->total_mass * in.model->gravity_W.norm();
   for (int f = 0; f < in.feet; ++f) {
     const int s = (*in.stance_index)[f];
     if (s < 0) continue;
+    const double mu = g.friction * std::clamp(in.ref->friction_scale[f], 0.0, 1.0);
     const int c = nu + 3 * s, r = 6 * s;
     rows.D.block<1, 3>(r + 0, c) = (t1 - mu * n).transpose();
     rows.D.block<1, 3>(r + 1, c) = -(t1 + mu * n).transpose();

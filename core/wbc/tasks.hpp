@@ -79,8 +79,9 @@ class StanceFeetStill final : public Task {
   void fill(const TaskInputs& in, TaskRows rows) const override;
 };
 
-// Per stance foot: the friction pyramid about the terrain normal and the normal-force bounds,
-// both scaled by the foot's load (0..1) so forces rise and fall smoothly.
+// Per stance foot: the friction pyramid about the terrain normal (μ the gains' times the
+// reference's friction_scale) and the normal-force bounds, scaled by the foot's load (0..1) so
+// forces rise and fall smoothly.
 class FrictionPyramids final : public Task {
  public:
   const char* name() const override { return "friction pyramids"; }

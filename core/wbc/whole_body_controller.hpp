@@ -57,6 +57,8 @@ struct WbcReference {
   Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
   std::array<bool, model::kLegs> stance{true, true, true, true};
   std::array<double, model::kLegs> load{1.0, 1.0, 1.0, 1.0};  // stance feet: 0..1 of the force bounds
+  // Stance feet: the factor on the gains' μ (0..1), lowered where the ground has shown less grip.
+  std::array<double, model::kLegs> friction_scale{1.0, 1.0, 1.0, 1.0};
   std::array<Eigen::Vector3d, model::kLegs> p_foot =
       model::zeroPerLeg();  // swing feet: position, velocity, acceleration
   std::array<Eigen::Vector3d, model::kLegs> v_foot = model::zeroPerLeg();

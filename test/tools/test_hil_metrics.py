@@ -4,7 +4,7 @@ that ramp at known rates, with a touch-down (a jump) that the force rate must le
 stance centre: a base walking at a known speed and heading, its feet landing a known distance
 ahead of where they stand, gives the mean of a linear stance travel. And the CoM against its
 plans: a CoM on a straight line seen through a drifted base estimate, a plan 1 cm off it and the
-next on it.
+next on it. And the friction used and the feet's slide on a slope.
 
 usage: test_hil_metrics.py <source dir>
 """
@@ -123,12 +123,28 @@ if normal is None or np.linalg.norm(normal - [-np.sin(th), 0.0, np.cos(th)]) > 1
 weight = 300.0
 lean = list(60.0 * np.array([np.sin(np.radians(10.0)), 0.0, np.cos(np.radians(10.0))]))
 along = list(60.0 * np.array([-np.sin(th), 0.0, np.cos(th)]))
-truth4 = [types.SimpleNamespace(foot_force=lean + along + [0.0, 0.0, 0.5] + lean,
-                                foot_contact=[True, True, True, False]) for _ in range(100)]
-f4 = metrics.friction_metrics({"t": np.arange(100) * dt}, types.SimpleNamespace(truth=truth4),
+# The slide: foot 0 moves 1 mm a sample along the slope and 0.5 mm along its normal (pressed in,
+# not a slide), foot 1 stands, the light foot 2 and the foot 3 in the air move 1 cm a sample: 99
+# samples of 1 mm. The slips counted are the controller's last count.
+up_slope = np.array([np.cos(th), 0.0, np.sin(th)])
+
+
+def feet_at(i):
+    moving = list(1e-3 * i * up_slope + 5e-4 * i * normal)
+    return moving + [0.5, 0.2, 0.0] + [0.01 * i, 0.0, 0.0] + [0.0, 0.01 * i, 0.3]
+
+
+truth4 = [types.SimpleNamespace(foot_force=lean + along + [0.0, 0.0, 0.5] + lean, foot_position=feet_at(i),
+                                foot_contact=[True, True, True, False]) for i in range(100)]
+states4 = [types.SimpleNamespace(slips=min(i // 30, 2)) for i in range(100)]
+f4 = metrics.friction_metrics({"t": np.arange(100) * dt}, types.SimpleNamespace(truth=truth4, state=states4),
                               np.ones(100, dtype=bool), normal, weight)
 if f4["friction_use_p99"] is None or abs(f4["friction_use_p99"] - np.tan(np.radians(30.0))) > 1e-9:
     failures.append(f"friction use {f4['friction_use_p99']}, want {np.tan(np.radians(30.0))}")
+if f4["foot_slide"] is None or abs(f4["foot_slide"] - 99e-3) > 1e-9:
+    failures.append(f"foot slide {f4['foot_slide']}, want 0.099")
+if f4["slips"] != 2:
+    failures.append(f"slips {f4['slips']}, want 2")
 if metrics.ground_normal({"terrain": [{"rough": {"cell": 0.2}}, {"plane": {}}]}) is not None:
     failures.append("rough ground has no one normal")
 

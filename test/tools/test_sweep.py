@@ -6,7 +6,8 @@ saying what the parameters and the seed set, a sweep run again resuming (no poin
 the failed one reported again and not retried), a point removed run again, a sweep interrupted
 with Ctrl-C resuming, and the same point
 giving the same verdict and figures on Dask. Runs inside test/support/in-netns; each point gets
-a namespace of its own.
+a namespace of its own. And what a push's direction makes of a scenario's push, and that every
+bundled sweep file loads.
 
 usage: test_sweep.py <tools dir> <source dir> <build dir>
 """
@@ -39,7 +40,29 @@ def sweep(args, env=None):
     return r
 
 
+sys.path.insert(0, os.path.join(src, "tools"))
+from hil import sweep as sweep_module  # noqa: E402
+
 with tempfile.TemporaryDirectory() as tmp:
+    # What a point's world says, made without running it: push_direction alone turns the
+    # scenario's own push (100 N to the left in push_trot) and keeps its force; with push_force
+    # it makes that push; the bundled sweep files load.
+    for params, want in [({"push_direction": 180.0}, [-100.0, 0.0, 0.0]), ({"push_direction": 270.0}, [0.0, -100.0, 0.0]),
+                         ({"push_force": 50.0, "push_direction": 0.0}, [50.0, 0.0, 0.0])]:
+        point = {"id": "p", "scenario": "push_trot", "robot": "a30", "params": params, "seed": 1,
+                 "scenario_path": os.path.join(src, "config", "scenarios", "push_trot.yaml")}
+        made = os.path.join(tmp, "made")
+        sweep_module.prepare(point, made)
+        with open(os.path.join(made, "world.yaml")) as f:
+            pushes = yaml.safe_load(f)["disturbances"]
+        check(len(pushes) == 1 and all(abs(a - b) < 1e-9 for a, b in zip(pushes[0]["force"], want)),
+              f"{params}: pushes {pushes}, want one of {want} N")
+    for name in sorted(os.listdir(os.path.join(src, "config", "sweeps"))):
+        try:
+            sweep_module.load_sweep(os.path.join(src, "config", "sweeps", name))
+        except sweep_module.ScenarioError as e:
+            check(False, f"config/sweeps/{name}: {e}")
+
     spec = os.path.join(tmp, "small.yaml")
     with open(spec, "w") as f:
         yaml.safe_dump({"scenarios": ["trot_short"], "robots": ["m9"], "parameters": {"friction": [0.8, 0.5]},

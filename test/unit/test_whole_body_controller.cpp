@@ -254,6 +254,28 @@ TEST(WholeBodyController, TheFrictionPyramidsAreAboutTheTerrainNormal) {
   EXPECT_LT(out.u_dot[0], -0.5) << "the base gives way down the slope";
 }
 
+// A foot's friction_scale narrows its pyramid alone: asked for a shove, every stance foot's
+// tangential force stays within μ·scale of its normal force, and the scaled foot's goes to its
+// narrower edge while the others keep theirs.
+TEST(WholeBodyController, AFootsFrictionScaleNarrowsItsPyramid) {
+  Rig s("a30");
+  const Eigen::VectorXd q = s.robot.nominalConfiguration();
+  WbcReference ref = s.holdStill(q);
+  ref.a_WB = Eigen::Vector3d(20.0, 0.0, 0.0);  // far beyond what friction allows
+  const double mu = WbcGains{}.friction;
+  ref.friction_scale = {0.3, 1.0, 1.0, 1.0};
+  const WbcOutput& out = s.wbc.update(q, Eigen::VectorXd::Zero(s.robot.model.nu), ref);
+  ASSERT_NE(out.status, QpStatus::kFailed);
+  for (int f = 0; f < 4; ++f) {
+    const Eigen::Vector3d& F = out.force[f];
+    const double m = mu * ref.friction_scale[f];
+    EXPECT_LE(std::abs(F.x()), m * F.z() + 1e-6) << f;
+    EXPECT_LE(std::abs(F.y()), m * F.z() + 1e-6) << f;
+    // The shove takes every foot to its pyramid's forward edge.
+    EXPECT_NEAR(F.x(), m * F.z(), 1e-3 * F.z()) << f;
+  }
+}
+
 TEST(WholeBodyController, UpdateAllocatesNothing) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   Rig s("a30");

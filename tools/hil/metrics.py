@@ -23,6 +23,8 @@ UNITS = {
     "com_start_error_rms": "m (each plan's start, the controller's CoM, against the true CoM then)",
     "friction_use_p99": "1 (|tangential| / normal force of the loaded stance feet about the ground's normal, "
                         "while walking, 99th percentile; the world's friction caps it)",
+    "foot_slide": "m (how far the loaded stance feet slid along the ground while walking, summed over the feet)",
+    "slips": "count (stance feet the controller saw sliding, since the walk began)",
     "stance_centre": "m, heading frame (forward, lateral): where the stance feet sit while walking, time-averaged, "
                      "relative to where they stand before the walk; 0 is a stance centred under the hips",
     "plans": "count", "segments": "per command segment: t s, command m/s m/s rad/s, mean_velocity m/s m/s rad/s, "
@@ -337,15 +339,26 @@ def ground_normal(world):
 def friction_metrics(x, rec, judged, normal, weight):
     """How much of the ground's friction the stance feet use while walking: |f_t| / f_n about the
     ground's normal (the emulator's true contact forces), over the feet in contact carrying at
-    least 5 % of a quarter of the weight (lighter ones touch down or lift off)."""
+    least 5 % of a quarter of the weight (lighter ones touch down or lift off); how far those feet
+    slid along it; and how many slides the controller saw."""
+    # A log from a controller that did not publish slips has none to count.
+    slips = int(max(st.slips for st in rec.state)) if rec.state and hasattr(rec.state[0], "slips") else None
     if normal is None or not np.any(judged):
-        return {"friction_use_p99": None}
+        return {"friction_use_p99": None, "foot_slide": None, "slips": slips}
     force = np.array([np.array(g.foot_force).reshape(-1, 3) for g in rec.truth])[judged]
     contact = np.array([list(g.foot_contact) for g in rec.truth], dtype=bool)[judged]
     fn = force @ normal
     ft = np.linalg.norm(force - fn[..., None] * normal, axis=2)
     loaded = contact & (fn > 0.05 * weight / 4)
-    return {"friction_use_p99": float(np.percentile(ft[loaded] / fn[loaded], 99)) if np.any(loaded) else None}
+    m = {"friction_use_p99": float(np.percentile(ft[loaded] / fn[loaded], 99)) if np.any(loaded) else None}
+    # How far the loaded feet slid along the ground (the truth), against what the controller saw.
+    p = np.array([np.array(g.foot_position).reshape(-1, 3) for g in rec.truth])[judged]
+    both = loaded[1:] & loaded[:-1]
+    dp = p[1:] - p[:-1]
+    dp_t = dp - (dp @ normal)[..., None] * normal
+    m["foot_slide"] = float(np.sum(np.linalg.norm(dp_t, axis=2)[both]))
+    m["slips"] = slips
+    return m
 
 
 def com_metrics(x, rec, judged):

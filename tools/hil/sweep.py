@@ -100,9 +100,19 @@ def _set_in(section, key):
 
 def _push(world, params):
     # One push on the base: push_force N for push_duration s from push_start s, towards
-    # push_direction degrees (0: +x, the way the robot faces at the start; 90: its left).
+    # push_direction degrees (0: +x, the way the robot faces at the start; 90: its left). Without
+    # push_force, push_direction turns the scenario's own pushes (a sweep over the robots'
+    # scenarios pushes each robot as hard as its scenario does).
     f = params.get("push_force")
     if f is None:
+        if "push_direction" in params:
+            pushes = world.get("disturbances") or []
+            if not pushes:
+                raise ScenarioError("push_direction: no push_force and the world has no push to turn")
+            a = math.radians(params["push_direction"])
+            for d in pushes:
+                fx, fy, fz = d["force"]
+                d["force"] = [math.hypot(fx, fy) * math.cos(a), math.hypot(fx, fy) * math.sin(a), fz]
         return
     a = math.radians(params.get("push_direction", 0.0))
     world["disturbances"] = [{"start": params.get("push_start", 6.0), "duration": params.get("push_duration", 0.2),
