@@ -8,8 +8,8 @@
 // goes to the feet that hold; it does not by default. Measured (docs/method.md §7): the m9 slides
 // a foot now and then on ground of 0.8, and its bound, flying trot, trot down a slope and the push
 // from its left need the tangential forces a narrowed pyramid takes away. On every foot at 0.3
-// for 2 s they fell; at the sliding foot alone at 0.3 for 0.3 s the flying trot and the trot down
-// 10° fell; at 0.5 and 0.8 for 50 ms the push passed 4 of 10 and 2 of 5 seeds (5 of 5 at 1).
+// for 2 s they fell; at the sliding foot alone at 0.3 for 0.3 s the flying trot fell; at 0.5
+// and 0.8 for 50 ms the push passed 4 of 10 and 2 of 5 seeds (5 of 5 at 1).
 //
 // Every foot the WBC has down is judged, through its load ramps too: on a patch of friction 0.2
 // half the slides come 15 to 25 ms after touch-down, while the foot is being loaded, and most of

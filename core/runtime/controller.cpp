@@ -328,9 +328,8 @@ void Controller::recordTick(Mode mode) {
   rec_.normal_force = state_.legs.normal_force;
   rec_.planned_stance = locomotion_.plannedStance();
   for (int f = 0; f < model::kLegs; ++f) rec_.slipping[f] = locomotion_.slipping(f);
-  rec_.friction_scale = 1.0;
-  for (int f = 0; f < model::kLegs && locomotion_.walking(); ++f)
-    rec_.friction_scale = std::min(rec_.friction_scale, locomotion_.slip().frictionScale(f));
+  const std::array<double, model::kLegs>& scale = locomotion_.slip().frictionScale();
+  rec_.friction_scale = locomotion_.walking() ? *std::min_element(scale.begin(), scale.end()) : 1.0;
   rec_.slips = locomotion_.slip().slips();
   const wbc::WbcReference& ref = body_.reference();
   for (int i = 0; i < 3; ++i) {

@@ -153,10 +153,8 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   }
   slip_.update(dt_, ref.terrain_normal, ref.stance, sensed_.v_WF);
   ref.friction_scale = slip_.frictionScale();
-  if (!tracked) {
-    body_.track(s, cmd);
-  } else if (body_.track(s, cmd) != wbc::QpStatus::kFailed &&
-             tracker_.jointTargets(*p, s.time, knot_q_, knot_q_next_)) {
+  const wbc::QpStatus status = body_.track(s, cmd);
+  if (tracked && status != wbc::QpStatus::kFailed && tracker_.jointTargets(*p, s.time, knot_q_, knot_q_next_)) {
     // Swing legs: the joint PD on the plan's IK targets. A foot searching for the ground below
     // its planned foothold has none: the WBC's swing task takes it down.
     for (int f = 0; f < model::kLegs; ++f) {
