@@ -9,6 +9,10 @@
 # fore-aft distance from the CoM. A bound's pair in stance carries the robot alone; from under the
 # hips that would take more friction than the feet have to hold the base level, so they land
 # inward.
+# foothold_phase (optional, default 0.25): the default foothold is the hip this fraction of the
+# stance after touch-down. At 0.5 steady walking centres the stance under the hips, but the m9
+# stepped off 8-10 cm steps in 18 of 30 runs against 29 at 0.25 (docs/method.md §4). The bound
+# keeps the hip at touch-down: its pairs, placed by stance_length, fell with it moved.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
   static_walk:  {cycle: 1.6,  legs: {hind_left: [0.00, 0.20], front_left: [0.25, 0.45], hind_right: [0.50, 0.70], front_right: [0.75, 0.95]}}
@@ -16,6 +20,6 @@ gaits:
   trot:         {cycle: 0.5,  legs: {front_left: [0.00, 0.50], hind_right: [0.00, 0.50], front_right: [0.50, 0.00], hind_left: [0.50, 0.00]}}
   flying_trot:  {cycle: 0.5,  legs: {front_left: [0.10, 0.70], hind_right: [0.10, 0.70], front_right: [0.60, 0.20], hind_left: [0.60, 0.20]}}
   pace:         {cycle: 0.6,  legs: {front_left: [0.00, 0.50], hind_left: [0.00, 0.50], front_right: [0.50, 0.00], hind_right: [0.50, 0.00]}}
-  bound:        {cycle: 0.5,  legs: {front_left: [0.00, 0.40], front_right: [0.00, 0.40], hind_left: [0.50, 0.90], hind_right: [0.50, 0.90]}, stance_length: 0.75}
+  bound:        {cycle: 0.5,  legs: {front_left: [0.00, 0.40], front_right: [0.00, 0.40], hind_left: [0.50, 0.90], hind_right: [0.50, 0.90]}, stance_length: 0.75, foothold_phase: 0.0}
   pronk:        {cycle: 0.5,  legs: {front_left: [0.00, 0.30], front_right: [0.00, 0.30], hind_left: [0.00, 0.30], hind_right: [0.00, 0.30]}}
 full_stance_min: 0.15

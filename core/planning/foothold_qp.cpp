@@ -10,9 +10,9 @@ namespace pronk::planning {
 FootholdReferences footholdReferences(const FootholdProblem& p, int leg) {
   const FootholdLeg& l = p.legs[leg];
   FootholdReferences r;
-  r.default_foothold = l.hip_xy + l.stance_offset;
-  // Symmetric about the default over the stance: the foot lands half a stance ahead.
-  r.velocity = r.default_foothold + 0.5 * l.stance_duration * l.v_ref;
+  r.default_foothold = l.hip_xy + l.stance_offset + l.default_shift;
+  // Symmetric about the hip over the stance: the foot lands half a stance ahead of it.
+  r.velocity = l.hip_xy + l.stance_offset + 0.5 * l.stance_duration * l.v_ref;
   // Capture-point style: faster than asked, step further.
   r.pendulum = r.default_foothold + p.pendulum_gain * (l.hip_velocity - l.v_ref) * std::sqrt(p.pendulum_height / p.gravity);
   return r;

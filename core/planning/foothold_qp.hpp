@@ -1,7 +1,8 @@
 // Foothold optimization (docs/method.md §4): one QP per re-plan over the next foothold (x, y) of every
 // leg. Cost: weighted squared distances to the default foothold (the hip projected on the
-// ground at touch-down, moved by the gait's stance offset), to the foothold the hip's reference
-// velocity implies, to the previous solution, and to the inverted-pendulum stabilizer
+// ground at the gait's foothold phase of the stance, moved by the gait's stance offset), to the
+// foothold the hip's reference velocity implies, to the previous solution, and to the
+// inverted-pendulum stabilizer
 // p_default + k (v_hip − v_ref) √(h/g), with v_hip and v_ref the hip's own (a turn moves every
 // hip differently). Constraint: each foothold inside the leg's reachability
 // polygon, n_p vertices on a circle of radius √(l_max² − h²) around the projected hip.
@@ -28,9 +29,13 @@ struct FootholdWeights {
 };
 
 struct FootholdLeg {
-  Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();  // hip projected on the ground at touch-down
+  Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();  // hip projected on the ground at touch-down: the reach's centre
   // The default foothold from hip_xy (a bound's feet land inward); the reach stays about the hip.
   Eigen::Vector2d stance_offset = Eigen::Vector2d::Zero();
+  // The hip's travel from touch-down to the time of the stance the default foothold takes it at
+  // (PlannerConfig::default_foothold_phase); the velocity reference stays half a stance of v_ref
+  // ahead of the hip at touch-down.
+  Eigen::Vector2d default_shift = Eigen::Vector2d::Zero();
   // The hip's commanded velocity at touch-down (the CoM's, and the turn's ω × r), and its
   // velocity as measured: that plus the CoM's velocity error, turned with the heading to then.
   // Both ground plane.

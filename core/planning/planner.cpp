@@ -343,8 +343,10 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
     }
     FootholdLeg& fl = fp.legs[leg];
     fl.hip_xy = hipAt(c, leg, lt.touch[leg]);
+    fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     // The gait the foot lands in: a pending one once the current cycle is done.
     const Gait& lands_in = in.next != nullptr && lt.touch[leg] >= h.cycle_end - 1e-9 ? *in.next : gait;
+    fl.default_shift = hipAt(c, leg, lt.touch[leg] + lands_in.foothold_phase * fl.stance_duration) - fl.hip_xy;
     fl.stance_offset = Eigen::Rotation2Dd(in.yaw + c.yaw_rate * lt.touch[leg]) *
                        Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CN_[leg].x(), 0.0);
     // The hip's own velocities: the CoM's and the turn's ω × r about it, commanded at touch-down,
@@ -354,7 +356,6 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
     fl.v_ref = hipVelocityAt(c, leg, lt.touch[leg]);
     fl.hip_velocity =
         fl.v_ref + Eigen::Rotation2Dd(c.yaw_rate * lt.touch[leg]) * (in.v_com.head<2>() - out.v_ref_world);
-    fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
     if (previous != nullptr && previous->valid && previous->legs[leg].swings &&
         std::abs(previous->t0 + previous->legs[leg].swing.t_touch - (in.time + lt.touch[leg])) < 0.05)
       fl.previous = previous->legs[leg].foothold.head<2>();
@@ -441,11 +442,10 @@ bool Planner::comStage(const PlannerInput& in, const Plan* previous, const Motio
   setSegments(out.schedule, feet, config_.max_segment, cp);
   cp.p0 = in.p_com;
   cp.v0 = in.v_com;
-  // The regularizer starts at the CoM, not (as the method notes have it) at the footprint centre. The
-  // centre of the feet in stance is behind the CoM whenever the legs step short to speed up (the
-  // pendulum term), so a path from there holds the robot back: a trot asked for 1 m/s settled
-  // at 0.84. The footprint averaged over the horizon instead runs ahead by about v τ / 2. The
-  // hard ZMP rows keep the CoM over its support either way.
+  // The regularizer starts at the CoM, not (as the method notes have it) at the footprint centre.
+  // From the centre of the four feet less their nominal offsets, with the stance centred, the
+  // trot tracked 1 m/s at 0.022 m/s RMS instead of 0.013 and the flying trots at 0.10-0.11 instead
+  // of 0.065-0.082. The hard ZMP rows keep the CoM over its support either way.
   cp.path_start = in.p_com.head<2>();
   cp.v_ref = out.v_ref_world;
   cp.yaw_rate = c.yaw_rate;

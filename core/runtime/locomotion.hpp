@@ -29,7 +29,8 @@ struct LocomotionOptions {
   double load_ramp = 0.04;      // s over which a foot is loaded after touch-down and unloaded before lift-off
   double plan_max_age = 0.3;    // s: an older plan is not tracked (the feet hold where they are)
   // Each re-plan starts from the measured state; without an integral of the velocity error
-  // (heading frame v_x, v_y and yaw rate) a trot settles at about 80 % of the speed asked for.
+  // (heading frame v_x, v_y and yaw rate) a trot asked for 1 m/s settles at 0.96-0.97 m/s even
+  // with its stance centred (velocity RMS 0.035-0.038 m/s against 0.013-0.017 with it).
   // The integral runs only once the acceleration ramp is done and, per axis, while the error is
   // below integral_band (it is there for the steady-state deficit, not for transients).
   double velocity_integral_gain = 0.6;   // 1/s

@@ -47,7 +47,7 @@ try:
     rc, out = sim("push", "--force", "0", "100", "0", "--duration", "0.1")
     assert rc == 0 and "accepted" in out, (rc, out)
     pushed = lateral_speed(1.0)
-    assert pushed > 0.1, f"pushed sideways at 250 N for 0.2 s, the base moved at most {pushed:.3f} m/s"
+    assert pushed > 0.1, f"pushed sideways at 100 N for 0.1 s, the base moved at most {pushed:.3f} m/s"
 
     for args, reason in [(("frame_loss", "--value", "2"), "value out of range"),
                          (("silence", "--joint", "NO_SUCH_JOINT"), "unknown joint"),

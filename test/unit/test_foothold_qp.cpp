@@ -47,28 +47,37 @@ TEST(FootholdQp, InReachItIsTheWeightedMeanOfTheReferences) {
   EXPECT_NEAR(r.pendulum.x() - p.legs[0].hip_xy.x(), 0.1 * std::sqrt(0.45 / 9.81), 1e-12);
 }
 
-// Steady walking (docs/method.md §4): the hip at touch-down H, at v = v_ref, a stance of T.
-// Re-planned with the last solution as the previous one, the footholds converge to the fixed
-// point of 4.5 x = H + (H + T v / 2) + 2 H + ½ x (weights 1 default, 1 velocity, 2 pendulum, ½
-// previous), x = H + T v / 8: the foot lands T v / 8 ahead of its hip at touch-down, where a
-// stance centred under the hip would need T v / 2, so the stance trails the hip by 3 T v / 8.
-TEST(FootholdQp, SteadyWalkingFixedPointIsAnEighthOfAStanceAhead) {
+// In steady walking (v_hip = v_ref, the pendulum term at the default) the re-plans converge to the
+// fixed point of 4.5 x = D + V + 2 D + ½ x (weights 1 default, 1 velocity, 2 pendulum, ½
+// previous). With the default D the hip a fraction f of the stance after touch-down (default_shift
+// f T v) and V = H + T v / 2: x = H + (3 f + ½) T v / 4. At f = 0 the foot lands T v / 8 ahead of
+// its hip at touch-down, the stance trailing by 3 T v / 8; at f = ½ it is centred under the hip.
+TEST(FootholdQp, SteadyWalkingFixedPointFollowsTheFootholdPhase) {
   const double T = 0.25;
   const Eigen::Vector2d v(0.8, 0.2);
-  FootholdProblem p = standing();
-  for (auto& l : p.legs) {
-    l.v_ref = v;
-    l.hip_velocity = v;
-    l.stance_duration = T;
-  }
-  FootholdOptimizer opt;
-  for (int k = 0; k < 60; ++k) {
-    ASSERT_TRUE(opt.solve(p));
-    for (int leg = 0; leg < 4; ++leg) p.legs[leg].previous = opt.footholds()[leg];
-  }
-  for (int leg = 0; leg < 4; ++leg) {
-    const Eigen::Vector2d ahead = opt.footholds()[leg] - p.legs[leg].hip_xy;
-    EXPECT_LT((ahead - T * v / 8.0).norm(), 1e-9) << ahead.transpose();
+  for (const double f : {0.0, 0.25, 0.5}) {
+    FootholdProblem p = standing();
+    for (auto& l : p.legs) {
+      l.v_ref = v;
+      l.hip_velocity = v;
+      l.stance_duration = T;
+      l.default_shift = f * T * v;
+    }
+    FootholdOptimizer opt;
+    for (int k = 0; k < 60; ++k) {
+      ASSERT_TRUE(opt.solve(p));
+      for (int leg = 0; leg < 4; ++leg) p.legs[leg].previous = opt.footholds()[leg];
+    }
+    for (int leg = 0; leg < 4; ++leg) {
+      const Eigen::Vector2d ahead = opt.footholds()[leg] - p.legs[leg].hip_xy;
+      EXPECT_LT((ahead - (3.0 * f + 0.5) / 4.0 * T * v).norm(), 1e-9) << f << ": " << ahead.transpose();
+      if (f == 0.5) {
+        EXPECT_LT((ahead - T * v / 2.0).norm(), 1e-9);
+      }
+      // The reach stays about the hip at touch-down, where the swing puts the foot down.
+      const FootholdProblem still = standing();
+      EXPECT_EQ(opt.reachMargin(p, leg, p.legs[leg].hip_xy), opt.reachMargin(still, leg, still.legs[leg].hip_xy));
+    }
   }
 }
 

@@ -149,6 +149,7 @@ TEST(Gaits, BadFilesAreNamed) {
   expect("gaits: {trot: {cycle: 0, legs: {}}}\n", "gaits.trot.cycle");
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
   expect("gaits: {bound: {cycle: 0.5, legs: {}, stance_length: 0.1}}\n", "gaits.bound.stance_length");
+  expect("gaits: {bound: {cycle: 0.5, legs: {}, foothold_phase: 1.5}}\n", "gaits.bound.foothold_phase");
   std::filesystem::remove(path);
 }
 
@@ -174,14 +175,17 @@ TEST(Gaits, TheLibrarysFullStanceMinIsThePause) {
   EXPECT_DOUBLE_EQ(gait("trot").full_stance_min, library().full_stance_min);
 }
 
-// Footholds under the hips for every gait but the bound, whose pairs land inward.
+// Footholds under the hips a quarter of the stance after touch-down for every gait but the bound,
+// whose pairs land inward of the hips at touch-down.
 TEST(Gaits, OnlyTheBoundStepsInward) {
   for (const Gait& g : library().gaits) {
     if (g.name == "bound") {
       EXPECT_GT(g.stance_length, 0.5);
       EXPECT_LT(g.stance_length, 1.0);
+      EXPECT_EQ(g.foothold_phase, 0.0);
     } else {
       EXPECT_EQ(g.stance_length, 1.0) << g.name;
+      EXPECT_EQ(g.foothold_phase, 0.25) << g.name;
     }
   }
 }

@@ -34,6 +34,15 @@ const GaitLibrary& library() {
 const Gait& gait(const char* name) {
   return *library().find(name);
 }
+// The hip at p_CN from the CoM after t on the exact arc of a CoM starting at p_com with velocity v
+// (heading frame at yaw 0) and yaw rate w: the CoM's path integrated numerically.
+Eigen::Vector2d hipOnArc(const Eigen::Vector2d& p_com, const Eigen::Vector2d& p_CN, const Eigen::Vector2d& v, double w,
+                         double t) {
+  Eigen::Vector2d com = p_com;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) com += Eigen::Rotation2Dd(w * (i + 0.5) * t / n) * v * (t / n);
+  return com + Eigen::Rotation2Dd(w * t) * p_CN;
+}
 
 // --- swing ------------------------------------------------------------------------------------
 
@@ -308,38 +317,40 @@ TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
 // Turning while walking: every swing's foothold is the weighted mean of its references, computed
 // here independently on the exact arc (hips by quadrature of the turning velocity, each hip's
 // commanded velocity R(ωt)(v + ω × p_CN)). The robot turns as asked, so the pendulum term is the
-// default foothold.
+// default foothold: the hip the gait's foothold_phase f of the stance after touch-down; the velocity
+// reference is half a stance of the hip's velocity ahead of the hip at touch-down.
 TEST(Planner, TurningFootholdsFollowTheHipsOnTheExactArc) {
   Planner planner(robot());
-  const Gait& trot = gait("trot");
-  PlannerInput in = standingInput(robot(), trot);
   const Eigen::Vector2d v(0.4, 0.05);
   const double w = 1.0;
-  in.v_ref = v;
-  in.yaw_rate = w;
-  in.v_com = Eigen::Vector3d(v.x(), v.y(), 0.0);
-  Plan plan;
-  planner.plan(in, nullptr, plan);
-  ASSERT_TRUE(plan.valid);
-  const FootholdWeights& fw = planner.config().foothold_weights;
-  int checked = 0;
-  for (int leg = 0; leg < kLegs; ++leg) {
-    if (!plan.legs[leg].swings) continue;
-    const double t = plan.legs[leg].swing.t_touch;
-    Eigen::Vector2d com = in.p_com.head<2>();
-    const int n = 4000;
-    for (int i = 0; i < n; ++i) com += Eigen::Rotation2Dd(w * (i + 0.5) * t / n) * v * (t / n);
-    const Eigen::Vector2d p_CN = in.feet[leg].head<2>() - in.p_com.head<2>();
-    const Eigen::Rotation2Dd R(w * t);
-    const Eigen::Vector2d hip = com + R * p_CN;
-    const Eigen::Vector2d v_hip = R * (v + w * Eigen::Vector2d(-p_CN.y(), p_CN.x()));
+  for (const double f : {0.0, 0.25, 0.5}) {
+    Gait trot = gait("trot");
+    trot.foothold_phase = f;
+    PlannerInput in = standingInput(robot(), trot);
+    in.v_ref = v;
+    in.yaw_rate = w;
+    in.v_com = Eigen::Vector3d(v.x(), v.y(), 0.0);
+    Plan plan;
+    planner.plan(in, nullptr, plan);
+    ASSERT_TRUE(plan.valid);
+    const FootholdWeights& fw = planner.config().foothold_weights;
     const double stance = 0.5 * trot.cycle;
-    const Eigen::Vector2d expected =
-        hip + fw.velocity * 0.5 * stance * v_hip / (fw.default_foothold + fw.velocity + fw.pendulum);
-    EXPECT_LT((plan.legs[leg].foothold.head<2>() - expected).norm(), 1e-6) << robot().config.legs[leg].name;
-    ++checked;
+    int checked = 0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      if (!plan.legs[leg].swings) continue;
+      const Eigen::Vector2d p_CN = in.feet[leg].head<2>() - in.p_com.head<2>();
+      auto hipAt = [&](double t) { return hipOnArc(in.p_com.head<2>(), p_CN, v, w, t); };
+      const double t = plan.legs[leg].swing.t_touch;
+      const Eigen::Vector2d v_hip = Eigen::Rotation2Dd(w * t) * (v + w * Eigen::Vector2d(-p_CN.y(), p_CN.x()));
+      const Eigen::Vector2d at_phase = hipAt(t + f * stance), velocity = hipAt(t) + 0.5 * stance * v_hip;
+      const Eigen::Vector2d expected = ((fw.default_foothold + fw.pendulum) * at_phase + fw.velocity * velocity) /
+                                       (fw.default_foothold + fw.velocity + fw.pendulum);
+      EXPECT_LT((plan.legs[leg].foothold.head<2>() - expected).norm(), 1e-6)
+          << f << " " << robot().config.legs[leg].name;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 4);
   }
-  EXPECT_EQ(checked, 4);
 }
 
 // Re-plans come at any phase (in real time always; in lockstep once the submission clock slips a
