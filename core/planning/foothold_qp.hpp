@@ -32,9 +32,9 @@ struct FootholdLeg {
   Eigen::Vector2d hip_xy = Eigen::Vector2d::Zero();  // hip projected on the ground at touch-down: the reach's centre
   // The default foothold from hip_xy (a bound's feet land inward); the reach stays about the hip.
   Eigen::Vector2d stance_offset = Eigen::Vector2d::Zero();
-  // The hip's travel from touch-down to the time of the stance the default foothold takes it at
-  // (PlannerConfig::default_foothold_phase); the velocity reference stays half a stance of v_ref
-  // ahead of the hip at touch-down.
+  // The hip's travel from touch-down to the point of the stance where the default foothold takes
+  // it (the gait's foothold_phase); the velocity reference stays half a stance of v_ref ahead of
+  // the hip at touch-down.
   Eigen::Vector2d default_shift = Eigen::Vector2d::Zero();
   // The hip's commanded velocity at touch-down (the CoM's, and the turn's ω × r), and its
   // velocity as measured: that plus the CoM's velocity error, turned with the heading to then.

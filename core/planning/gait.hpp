@@ -25,7 +25,8 @@ struct Gait {
   // friction than the feet have (d / h = 0.67-0.88 on the a30), so its feet land inward.
   double stance_length = 1.0;
   // The default foothold is the hip this fraction f of the stance after touch-down: steady walking
-  // puts the stance (1 − 2 f) 3/8 of a stride behind the hips, centred at ½ (docs/method.md §4).
+  // puts the stance (1 − 2 f) 3 T v / 8 behind the hips (T the stance, v the speed), centred at ½
+  // (docs/method.md §4).
   double foothold_phase = 0.25;
   // The library's full_stance_min: the shortest all-feet-down pause of a change to or from it, s.
   double full_stance_min = 0.15;
