@@ -11,8 +11,8 @@
 # inward.
 # foothold_phase (optional, default 0.25): the default foothold is the hip this fraction of the
 # stance after touch-down. At 0.5 steady walking centres the stance under the hips, but the m9
-# stepped off 8-10 cm steps in 18 of 30 runs against 29 at 0.25 (docs/method.md §4). The bound
-# keeps the hip at touch-down: its pairs, placed by stance_length, fell at 0.5.
+# passed 18 of 30 runs off 6-10 cm steps, against 28 at 0.25 and 29 at 0 (docs/method.md §4).
+# The bound keeps the hip at touch-down: its pairs, placed by stance_length, fell at 0.5.
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
   static_walk:  {cycle: 1.6,  legs: {hind_left: [0.00, 0.20], front_left: [0.25, 0.45], hind_right: [0.50, 0.70], front_right: [0.75, 0.95]}}

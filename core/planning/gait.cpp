@@ -75,15 +75,16 @@ GaitLibrary loadGaits(const std::string& path) {
   });
   const YAML::Node gaits = r.require(root, "gaits", "");
   if (!gaits.IsMap() || gaits.size() == 0) r.fail("gaits", "must map gait names to their parameters");
+  const Gait defaults;
   for (const auto& kv : gaits) {
     Gait g;
     g.name = kv.first.as<std::string>();
     const std::string where = "gaits." + g.name;
     r.onlyKeys(kv.second, where, {"cycle", "legs", "stance_length", "foothold_phase"});
     g.cycle = r.inRange(r.require(kv.second, "cycle", where), where + ".cycle", 0.1, 10.0);
-    g.stance_length = r.optional(kv.second, "stance_length", where, 1.0,
+    g.stance_length = r.optional(kv.second, "stance_length", where, defaults.stance_length,
                                  [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.3, 1.5); });
-    g.foothold_phase = r.optional(kv.second, "foothold_phase", where, 0.25,
+    g.foothold_phase = r.optional(kv.second, "foothold_phase", where, defaults.foothold_phase,
                                   [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.0, 1.0); });
     const YAML::Node legs = r.require(kv.second, "legs", where);
     if (!legs.IsMap()) r.fail(where + ".legs", "must map leg roles to [lift_off, touch_down]");
