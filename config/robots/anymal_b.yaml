@@ -57,7 +57,7 @@ gains:
   stand_up_time: 2.065
   contact_force: 30.47
   touch_down_speed: 2.065
-  touch_down_depth: 0.1599
+  touch_down_depth: 0.2133
   slip_speed: 0.2065
   base_kp: [93.78, 93.78, 140.7]
   base_kd: [19.37, 19.37, 24.21]

@@ -57,7 +57,7 @@ gains:
   stand_up_time: 1.76
   contact_force: 13.1
   touch_down_speed: 1.76
-  touch_down_depth: 0.1162
+  touch_down_depth: 0.1549
   slip_speed: 0.176
   base_kp: [129.1, 129.1, 193.7]
   base_kd: [22.73, 22.73, 28.41]

@@ -57,7 +57,7 @@ gains:
   stand_up_time: 1.526
   contact_force: 2.5
   touch_down_speed: 1.526
-  touch_down_depth: 0.08727
+  touch_down_depth: 0.1164
   slip_speed: 0.1526
   base_kp: [171.9, 171.9, 257.8]
   base_kd: [26.22, 26.22, 32.78]

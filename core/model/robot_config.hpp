@@ -85,7 +85,7 @@ struct RobotGains {
   // this far below its planned foothold, before it is loaded (planning::PlanTracker); depth 0
   // loads it where the plan has it.
   double touch_down_speed = 2.0;  // m/s
-  double touch_down_depth = 0.15;  // m
+  double touch_down_depth = 0.2;  // m: off 14 cm the a30's foot ran 2 cm behind its search and used up 0.15
   // A loaded stance foot moving along the ground faster than this slides (estimation::SlipDetector):
   // the WBC's friction pyramids are lowered.
   double slip_speed = 0.2;  // m/s

@@ -21,6 +21,8 @@ void PlanTracker::reset() {
 void PlanTracker::holdStance() {
   plan_stance_ = {true, true, true, true};
   searching_ = {false, false, false, false};
+  reaching_ = searching_;
+  lower_ = 0.0;
 }
 
 bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc::WbcReference& ref) {
@@ -33,6 +35,12 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
   const Eigen::Vector3d w(0, 0, p->yaw_rate);
   const Eigen::Vector3d r_BC = R * p_BC_;
   ref.p_WB = c.p - r_BC;
+  if (p->t0 != plan_t0_) {
+    // A new plan starts from the state measured, which has the base as far down as it came:
+    // the lowering goes on from where the base's reference was, never above the plan.
+    plan_t0_ = p->t0;
+    lower_ = std::clamp(ref.p_WB.z() - ref_z_, 0.0, lower_);
+  }
   ref.v_WB = c.v - w.cross(r_BC);
   ref.a_WB = c.a - w.cross(w.cross(r_BC));
   ref.q_WB = Eigen::Quaterniond(R);
@@ -60,17 +68,27 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
         if (depth >= within) moving = false;
         depth = std::clamp(within, 0.0, depth);
       }
-      const bool stopped = searched >= search_.settle && feet.v_WF[f].z() > -search_.stall * search_.speed;
+      bool stopped = searched >= search_.settle && feet.v_WF[f].z() > -search_.stall * search_.speed;
+      if (!moving && depth > 0.0 && search_.lower_speed > 0.0 && lower_ < search_.lower_max) {
+        // At its reach below the foothold: held there while the base comes down. The foot moves
+        // with its hip, as slowly as a foot at rest would, so only the ground holding it above
+        // its target says it has landed (a foot still catching up with it moves down faster).
+        // A foothold already out of reach is loaded at once, as without lowering.
+        reaching_[f] = true;
+        moving = true;
+        stopped = stopped && feet.p_WF[f].z() - (search_from_[f].z() - depth) > search_.landed_gap;
+      }
       if (!st || stopped || !moving || depth >= search_.depth) {  // lifted again, found the ground, or gave up
         searching_[f] = false;
         touch_down_s_[f] = now_s;
       }
       if (searching_[f]) {
         ref.p_foot[f] = search_from_[f] - Eigen::Vector3d(0, 0, depth);
-        ref.v_foot[f] = Eigen::Vector3d(0, 0, moving ? -search_.speed : 0.0);
+        ref.v_foot[f] = Eigen::Vector3d(0, 0, reaching_[f] ? -search_.lower_speed : moving ? -search_.speed : 0.0);
         ref.a_foot[f].setZero();
       }
     }
+    if (!searching_[f]) reaching_[f] = false;
     const bool down = st && !searching_[f];
     ref.stance[f] = down;
     if (down) {
@@ -83,6 +101,12 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
       ref.a_foot[f] = fs.a;
     }
   }
+  // The position only: each re-plan starts from the velocity measured and carries a descent on,
+  // so a velocity feed-forward here compounds into a fall.
+  if (std::any_of(reaching_.begin(), reaching_.end(), [](bool r) { return r; }))
+    lower_ = std::min(search_.lower_max, lower_ + search_.lower_speed * dt_);
+  ref.p_WB.z() -= lower_;
+  ref_z_ = ref.p_WB.z();
   return true;
 }
 

@@ -10,7 +10,10 @@
 // it goes on straight down from where its swing left it at TouchDownSearch::speed, a swing foot
 // in the reference, and its stance and load ramp start when it stops moving down (slower than
 // stall × speed, once `settle` has shown it), when its hip is `reach` of the leg's length away,
-// or when it has gone `depth` below the foothold. The contact detector cannot tell: an unloaded
+// or when it has gone `depth` below the foothold. A leg at its reach below its foothold with no
+// ground under it yet takes the base down (`lower_speed`, up to `lower_max`): the hip brings the
+// foot on down, held at the reach, and it has landed when the ground holds it `landed_gap` above
+// where the reach would put it. The contact detector cannot tell: an unloaded
 // foot on the ground shows little force, and a leg the WBC swings shows forces its own joints
 // make. Loaded where the plan had it, a foot in the air lets the base fall onto it and drives
 // the leg into its knee's stretch limit.
@@ -32,12 +35,16 @@ struct TouchDownSearch {
   double stall = 0.25;          // of speed
   double max_leg_length = 0.0;  // m (maxLegLength); 0: no reach limit
   double reach = 0.97;          // of max_leg_length, hip pitch joint to foot centre
+  double lower_speed = 0.0;     // m/s of the base's reference while a foot is at its reach; 0: loaded there
+  double lower_max = 0.0;       // m, the most the base goes below its plan
+  double landed_gap = 0.02;     // m above its target that a foot held at its reach has landed
 };
 
 // What a tick measured of the feet, world frame.
 struct FeetSensed {
   std::array<Eigen::Vector3d, model::kLegs> v_WF = model::zeroPerLeg();  // foot velocities
   std::array<Eigen::Vector3d, model::kLegs> p_WH = model::zeroPerLeg();  // hip pitch joints
+  std::array<Eigen::Vector3d, model::kLegs> p_WF = model::zeroPerLeg();  // foot centres
 };
 
 class PlanTracker {
@@ -60,6 +67,8 @@ class PlanTracker {
   std::array<bool, model::kLegs> plannedStance() const;
   // A foot the plan has down that has not landed yet (a swing foot in the reference).
   bool searching(int foot) const { return searching_[foot]; }
+  // How far the base's reference is below its plan, for legs that reached for the ground.
+  double lowered() const { return lower_; }
   // Every foot down (what a hold reference has), as if no plan were tracked.
   void holdStance();
 
@@ -69,7 +78,8 @@ class PlanTracker {
   double load_ramp_, max_age_, dt_;
   TouchDownSearch search_;
   std::array<bool, model::kLegs> plan_stance_{};  // the plan's, last tick
-  std::array<bool, model::kLegs> searching_{};
+  std::array<bool, model::kLegs> searching_{}, reaching_{};
+  double lower_ = 0.0, ref_z_ = 0.0, plan_t0_ = 0.0;  // the lowering; last tick's base z and plan
   std::array<double, model::kLegs> touch_down_s_{}, search_start_s_{};
   std::array<Eigen::Vector3d, model::kLegs> search_from_ = model::zeroPerLeg();  // foot centre, W
 };

@@ -20,6 +20,11 @@ planning::TouchDownSearch touchDownSearch(const model::Robot& robot) {
   s.speed = robot.config.gains.touch_down_speed;
   s.depth = robot.config.gains.touch_down_depth;
   s.max_leg_length = planning::maxLegLength(robot);
+  // A leg that reaches its length before the ground takes the base down by up to half the
+  // depth, at a twentieth of the search's speed (0.1 m/s on the a30): at a fifth the a30 passed
+  // a 14 cm step down 5 times in 10 (at a twentieth 10 in 10), the base falling with the search.
+  s.lower_speed = s.speed / 20;
+  s.lower_max = s.depth / 2;
   return s;
 }
 
@@ -134,11 +139,12 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();
   plan_age_ = p != nullptr ? s.time - p->t0 : -1.0;
-  // The feet as measured, for the touch-down search and the slip detector: velocities from the
-  // tick's model pass at the estimate, and hips.
+  // The feet as measured, for the touch-down search and the slip detector: velocities and
+  // centres from the tick's model pass at the estimate, and hips.
   for (int f = 0; f < model::kLegs; ++f) {
     const int frame = robot_.config.legs[static_cast<std::size_t>(f)].foot_frame;
     sensed_.v_WF[f] = model::frameVelocity(robot_.model, *s.kin, frame).head<3>();
+    sensed_.p_WF[f] = s.p_WF[f];
   }
   sensed_.p_WH = planning::hipPitchJoints(robot_, *s.kin);
   const bool tracked = tracker_.track(p, s.time, sensed_, ref);

@@ -608,17 +608,22 @@ TEST(Planner, NextLiftOffIsWhereTheScheduleFirstHasTheLegUp) {
   }
 }
 
+// A trot planned from standing; returns a leg that lands early in it (and stays down 0.3 s), -1 if none.
+int trotFromStanding(Plan& plan) {
+  Planner planner(robot());
+  planner.plan(standingInput(robot(), gait("trot")), nullptr, plan);
+  if (!plan.valid) return -1;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (plan.legs[leg].swings && plan.inStance(leg, plan.legs[leg].swing.t_touch + 0.3)) return leg;
+  return -1;
+}
+
 // A foot the plan puts down that has not landed searches for the ground below its foothold:
 // unloaded (a swing foot in the reference), straight down at the search speed, until it stops
 // moving down, its leg's reach ends, or it has gone the whole depth; then it is loaded from zero.
 TEST(PlanTracker, AFootPlannedDownThatHasNotLandedSearchesStraightDownUntilItStops) {
-  Planner planner(robot());
   Plan plan;
-  planner.plan(standingInput(robot(), gait("trot")), nullptr, plan);
-  ASSERT_TRUE(plan.valid);
-  int f = -1;
-  for (int leg = 0; leg < kLegs && f < 0; ++leg)  // a leg that lands early in the plan
-    if (plan.legs[leg].swings && plan.inStance(leg, plan.legs[leg].swing.t_touch + 0.3)) f = leg;
+  const int f = trotFromStanding(plan);
   ASSERT_GE(f, 0);
   const double t_touch = plan.legs[f].swing.t_touch, dt = 0.001;
   const Eigen::Vector3d p_foothold = model::footCentre(robot().config, plan.legs[f].swing.to);
@@ -675,6 +680,111 @@ TEST(PlanTracker, AFootPlannedDownThatHasNotLandedSearchesStraightDownUntilItSto
   // No search: down at the planned touch-down.
   search.depth = 0.0;
   EXPECT_NEAR(landing(search, 1.0, far), t_touch, 1.5 * dt);
+}
+
+// A leg that reaches its length before the ground takes the base down: its foot is held at the
+// reach (moving down with its hip), the base's reference goes below the plan at lower_speed, and
+// the foot has landed once the ground holds it landed_gap above where the reach would put it.
+// The hips here follow the base's reference exactly; the ground is 4 cm below the foothold and
+// the reach ends 2 cm below it.
+TEST(PlanTracker, ALegAtItsReachTakesTheBaseDownUntilTheGroundHoldsItsFoot) {
+  Plan plan;
+  const int f = trotFromStanding(plan);
+  ASSERT_GE(f, 0);
+  const double t_touch = plan.legs[f].swing.t_touch, dt = 0.001;
+  const Eigen::Vector3d p_foothold = model::footCentre(robot().config, plan.legs[f].swing.to);
+  TouchDownSearch search;
+  search.speed = 1.0;
+  search.depth = 0.2;
+  search.max_leg_length = 0.5;
+  search.reach = 1.0;
+  search.lower_speed = 0.5;
+
+  // Returns the time the foot is first down in the reference, checking the reference on the way.
+  auto landing = [&](double lower_max, double ground_below, PlanTracker& tracker, Plan& tracked) {
+    tracker.reset();
+    wbc::WbcReference ref;
+    FeetSensed feet;
+    const double hip_above = 0.48, z_ground = p_foothold.z() - ground_below;
+    double z_foot = p_foothold.z(), reached_at = std::numeric_limits<double>::infinity();
+    double z_from = p_foothold.z();  // the swing's last target, where the search starts
+    for (double t = 0.0; t < t_touch + 0.3; t += dt) {
+      // The other feet land where planned, at rest under hips well within reach.
+      for (int leg = 0; leg < kLegs; ++leg) {
+        feet.p_WF[leg] = model::footCentre(robot().config, tracked.legs[leg].swing.to);
+        feet.p_WH[leg] = feet.p_WF[leg] + Eigen::Vector3d(0, 0, 0.3);
+      }
+      feet.p_WH[f] = p_foothold + Eigen::Vector3d(0, 0, hip_above - tracker.lowered());
+      feet.p_WF[f] = Eigen::Vector3d(p_foothold.x(), p_foothold.y(), z_foot);
+      const double lowered_before = tracker.lowered();
+      EXPECT_TRUE(tracker.track(&tracked, tracked.t0 + t, feet, ref));
+      const double z_plan = tracked.com.at(t).p.z();  // p_BC = 0: the base is the CoM
+      EXPECT_NEAR(ref.p_WB.z(), z_plan - tracker.lowered(), 1e-12) << t;
+      if (ref.stance[f] && t >= t_touch - 1e-9) {
+        EXPECT_LT(ref.load[f], 1e-9) << "loaded from zero";
+        return t;
+      }
+      if (t >= t_touch + 1e-9) {
+        EXPECT_TRUE(tracker.searching(f)) << t;
+        if (!tracker.searching(f)) return -1.0;
+        const double z_free = z_from - search.speed * (t - t_touch);
+        const double z_reach = p_foothold.z() - 0.02 - lowered_before;  // the hip came down by the lowering
+        if (z_free > z_reach + 1e-9) {
+          EXPECT_NEAR(ref.p_foot[f].z(), z_free, 1e-9) << t;
+          EXPECT_EQ(tracker.lowered(), 0.0) << "no lowering before the reach ends " << t;
+        } else {
+          reached_at = std::min(reached_at, t);
+          EXPECT_NEAR(ref.p_foot[f].z(), z_reach, 1e-9) << "held at the reach " << t;
+          EXPECT_NEAR(tracker.lowered(), std::min(lower_max, search.lower_speed * (t - reached_at + dt)), 1e-9) << t;
+        }
+        // The foot follows its target down to the ground; its velocity from the step it made.
+        const double z_next = std::max(ref.p_foot[f].z(), z_ground);
+        feet.v_WF[f].z() = (z_next - z_foot) / dt;
+        z_foot = z_next;
+      } else if (!ref.stance[f]) {
+        z_from = ref.p_foot[f].z();
+        z_foot = z_from;
+      }
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  search.lower_max = 0.1;
+  PlanTracker tracker(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
+  // The reach ends at 2 cm, the ground is at 4: the hip must come down 2 cm for the foot to meet
+  // it (40 ms at 0.5 m/s) and 2 cm more for the ground to hold the foot landed_gap up (40 ms).
+  const double t_reach = t_touch + 0.02;
+  EXPECT_NEAR(landing(0.1, 0.04, tracker, plan), t_reach + 0.04 + search.landed_gap / search.lower_speed, 2.5 * dt);
+  const double lowered = tracker.lowered();
+  EXPECT_NEAR(lowered, 0.02 + search.landed_gap, 2 * search.lower_speed * dt);
+  // Down, the lowering holds; a new plan that reads the same motion carries it on unchanged, and
+  // one that starts where the base's reference is (a re-plan from the state measured) ends it.
+  wbc::WbcReference ref;
+  FeetSensed feet;
+  const double now = plan.t0 + t_touch + 0.2;
+  ASSERT_TRUE(tracker.track(&plan, now, feet, ref));
+  EXPECT_EQ(tracker.lowered(), lowered);
+  const double z_ref = ref.p_WB.z();
+  Plan same = plan;
+  same.t0 += 1e-9;
+  ASSERT_TRUE(tracker.track(&same, now, feet, ref));
+  EXPECT_NEAR(tracker.lowered(), lowered, 1e-6);
+  EXPECT_NEAR(ref.p_WB.z(), z_ref, 1e-6);
+  Plan below = plan;
+  below.t0 += 2e-9;
+  for (ComPlanSegment& seg : below.com.segments) seg.alpha(2, 5) -= lowered;  // η(t) = [t⁵ … t 1]
+  below.com.p0.z() -= lowered;
+  ASSERT_TRUE(tracker.track(&below, now, feet, ref));
+  EXPECT_NEAR(tracker.lowered(), 0.0, 1e-6);
+  EXPECT_NEAR(ref.p_WB.z(), z_ref, 1e-6);
+  // With at most 1 cm of lowering and the ground out of reach, the foot is loaded where the
+  // lowering ends, as without one: at the reach once the base is 1 cm down.
+  search.lower_max = 0.01;
+  PlanTracker short_lowering(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
+  EXPECT_NEAR(landing(0.01, 1.0, short_lowering, plan), t_reach + 0.01 / search.lower_speed + dt, 2.5 * dt);
+  // Without lowering it is loaded where the reach ends.
+  search.lower_speed = 0.0;
+  PlanTracker plain(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
+  EXPECT_NEAR(landing(0.0, 0.04, plain, plan), t_reach, 1.5 * dt);
 }
 
 // The gait clock: phase advances by dt / cycle; a requested gait starts after the transition's

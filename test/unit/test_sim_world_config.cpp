@@ -11,10 +11,14 @@ namespace pronk::sim {
 namespace {
 
 TEST(WorldConfig, BundledWorldsLoad) {
-  for (const char* w : {"flat", "slope10", "step_down", "rough", "faults_demo", "badly_set_up"}) {
-    const WorldConfig c = loadWorldConfig(test::sourceDir() + "/config/worlds/" + w + ".yaml");
-    EXPECT_FALSE(c.terrain.empty()) << w;
+  int worlds = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() + "/config/worlds")) {
+    if (e.path().extension() != ".yaml") continue;
+    const WorldConfig c = loadWorldConfig(e.path().string());
+    EXPECT_FALSE(c.terrain.empty()) << e.path();
+    ++worlds;
   }
+  EXPECT_GE(worlds, 16);
   const WorldConfig slope = loadWorldConfig(test::sourceDir() + "/config/worlds/slope10.yaml");
   EXPECT_NEAR(slope.terrain[0].slope_rad, 10 * M_PI / 180, 1e-12);
   const WorldConfig rough = loadWorldConfig(test::sourceDir() + "/config/worlds/rough.yaml");
