@@ -4,5 +4,5 @@ description: >
 scenarios: [step_up]
 robots: [a30, m9]
 parameters:
-  step_height: {from: 0.02, to: 0.08, step: 0.02}
+  step_height: [0.02, 0.04, 0.045, 0.06, 0.073, 0.08]   # 0.045 and 0.073: 15 % of the m9's and the a30's base height
 seeds: {from: 1, to: 10, step: 1}
