@@ -21,7 +21,6 @@ void PlanTracker::reset() {
 void PlanTracker::holdStance() {
   plan_stance_ = {true, true, true, true};
   searching_ = {false, false, false, false};
-  reaching_ = searching_;
   lower_ = 0.0;
 }
 
@@ -46,6 +45,7 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
   ref.q_WB = Eigen::Quaterniond(R);
   ref.w_WB = w;
   ref.dw_WB.setZero();
+  bool lowering = false;  // a foot searching at its reach this tick
   for (int f = 0; f < model::kLegs; ++f) {
     const bool st = p->inStance(f, t);
     if (st && !plan_stance_[f]) {  // the planned touch-down
@@ -59,7 +59,7 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
     if (searching_[f]) {
       const double searched = now_s - search_start_s_[f];
       depth = std::min(search_.speed * searched, search_.depth);
-      bool moving = true;  // the target
+      bool moving = true, at_reach = false;  // the target: moving down; held at the reach
       if (search_.max_leg_length > 0.0) {
         // Within reach: (Δz + depth)² + |Δxy|² ≤ L², Δ the planned foot from the hip.
         const Eigen::Vector3d d = search_from_[f] - feet.p_WH[f];
@@ -74,7 +74,7 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
         // with its hip, as slowly as a foot at rest would, so only the ground holding it above
         // its target says it has landed (a foot still catching up with it moves down faster).
         // A foothold already out of reach is loaded at once, as without lowering.
-        reaching_[f] = true;
+        at_reach = true;
         moving = true;
         stopped = stopped && feet.p_WF[f].z() - (search_from_[f].z() - depth) > search_.landed_gap;
       }
@@ -84,11 +84,11 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
       }
       if (searching_[f]) {
         ref.p_foot[f] = search_from_[f] - Eigen::Vector3d(0, 0, depth);
-        ref.v_foot[f] = Eigen::Vector3d(0, 0, reaching_[f] ? -search_.lower_speed : moving ? -search_.speed : 0.0);
+        ref.v_foot[f] = Eigen::Vector3d(0, 0, at_reach ? -search_.lower_speed : -search_.speed);
         ref.a_foot[f].setZero();
+        lowering = lowering || at_reach;
       }
     }
-    if (!searching_[f]) reaching_[f] = false;
     const bool down = st && !searching_[f];
     ref.stance[f] = down;
     if (down) {
@@ -103,8 +103,7 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
   }
   // The position only: each re-plan starts from the velocity measured and carries a descent on,
   // so a velocity feed-forward here compounds into a fall.
-  if (std::any_of(reaching_.begin(), reaching_.end(), [](bool r) { return r; }))
-    lower_ = std::min(search_.lower_max, lower_ + search_.lower_speed * dt_);
+  if (lowering) lower_ = std::min(search_.lower_max, lower_ + search_.lower_speed * dt_);
   ref.p_WB.z() -= lower_;
   ref_z_ = ref.p_WB.z();
   return true;

@@ -78,7 +78,7 @@ class PlanTracker {
   double load_ramp_, max_age_, dt_;
   TouchDownSearch search_;
   std::array<bool, model::kLegs> plan_stance_{};  // the plan's, last tick
-  std::array<bool, model::kLegs> searching_{}, reaching_{};
+  std::array<bool, model::kLegs> searching_{};
   double lower_ = 0.0, ref_z_ = 0.0, plan_t0_ = 0.0;  // the lowering; last tick's base z and plan
   std::array<double, model::kLegs> touch_down_s_{}, search_start_s_{};
   std::array<Eigen::Vector3d, model::kLegs> search_from_ = model::zeroPerLeg();  // foot centre, W

@@ -21,8 +21,8 @@ planning::TouchDownSearch touchDownSearch(const model::Robot& robot) {
   s.depth = robot.config.gains.touch_down_depth;
   s.max_leg_length = planning::maxLegLength(robot);
   // A leg that reaches its length before the ground takes the base down by up to half the
-  // depth, at a twentieth of the search's speed (0.1 m/s on the a30): at a fifth the a30 passed
-  // a 14 cm step down 5 times in 10 (at a twentieth 10 in 10), the base falling with the search.
+  // depth, at a twentieth of the search's speed (0.1 m/s on the a30): off a 14 cm step the a30
+  // passed 5 times in 10 at a fifth and 9 at a twentieth (landing at a 1 cm gap; 10 at 2 cm).
   s.lower_speed = s.speed / 20;
   s.lower_max = s.depth / 2;
   return s;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <chrono>
@@ -699,10 +700,12 @@ TEST(PlanTracker, ALegAtItsReachTakesTheBaseDownUntilTheGroundHoldsItsFoot) {
   search.max_leg_length = 0.5;
   search.reach = 1.0;
   search.lower_speed = 0.5;
+  search.lower_max = 0.1;
 
-  // Returns the time the foot is first down in the reference, checking the reference on the way.
-  auto landing = [&](double lower_max, double ground_below, PlanTracker& tracker, Plan& tracked) {
-    tracker.reset();
+  // Tracks the plan with `s` (into `tracker`) across the touch-down; returns the time the foot is
+  // first down in the reference, checking the reference on the way.
+  auto landing = [&](const TouchDownSearch& s, double ground_below, std::optional<PlanTracker>& tracker) {
+    tracker.emplace(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, s);
     wbc::WbcReference ref;
     FeetSensed feet;
     const double hip_above = 0.48, z_ground = p_foothold.z() - ground_below;
@@ -711,31 +714,31 @@ TEST(PlanTracker, ALegAtItsReachTakesTheBaseDownUntilTheGroundHoldsItsFoot) {
     for (double t = 0.0; t < t_touch + 0.3; t += dt) {
       // The other feet land where planned, at rest under hips well within reach.
       for (int leg = 0; leg < kLegs; ++leg) {
-        feet.p_WF[leg] = model::footCentre(robot().config, tracked.legs[leg].swing.to);
+        feet.p_WF[leg] = model::footCentre(robot().config, plan.legs[leg].swing.to);
         feet.p_WH[leg] = feet.p_WF[leg] + Eigen::Vector3d(0, 0, 0.3);
       }
-      feet.p_WH[f] = p_foothold + Eigen::Vector3d(0, 0, hip_above - tracker.lowered());
+      feet.p_WH[f] = p_foothold + Eigen::Vector3d(0, 0, hip_above - tracker->lowered());
       feet.p_WF[f] = Eigen::Vector3d(p_foothold.x(), p_foothold.y(), z_foot);
-      const double lowered_before = tracker.lowered();
-      EXPECT_TRUE(tracker.track(&tracked, tracked.t0 + t, feet, ref));
-      const double z_plan = tracked.com.at(t).p.z();  // p_BC = 0: the base is the CoM
-      EXPECT_NEAR(ref.p_WB.z(), z_plan - tracker.lowered(), 1e-12) << t;
+      const double lowered_before = tracker->lowered();
+      EXPECT_TRUE(tracker->track(&plan, plan.t0 + t, feet, ref));
+      const double z_plan = plan.com.at(t).p.z();  // p_BC = 0: the base is the CoM
+      EXPECT_NEAR(ref.p_WB.z(), z_plan - tracker->lowered(), 1e-12) << t;
       if (ref.stance[f] && t >= t_touch - 1e-9) {
         EXPECT_LT(ref.load[f], 1e-9) << "loaded from zero";
         return t;
       }
       if (t >= t_touch + 1e-9) {
-        EXPECT_TRUE(tracker.searching(f)) << t;
-        if (!tracker.searching(f)) return -1.0;
-        const double z_free = z_from - search.speed * (t - t_touch);
+        EXPECT_TRUE(tracker->searching(f)) << t;
+        if (!tracker->searching(f)) return -1.0;
+        const double z_free = z_from - s.speed * (t - t_touch);
         const double z_reach = p_foothold.z() - 0.02 - lowered_before;  // the hip came down by the lowering
         if (z_free > z_reach + 1e-9) {
           EXPECT_NEAR(ref.p_foot[f].z(), z_free, 1e-9) << t;
-          EXPECT_EQ(tracker.lowered(), 0.0) << "no lowering before the reach ends " << t;
+          EXPECT_EQ(tracker->lowered(), 0.0) << "no lowering before the reach ends " << t;
         } else {
           reached_at = std::min(reached_at, t);
           EXPECT_NEAR(ref.p_foot[f].z(), z_reach, 1e-9) << "held at the reach " << t;
-          EXPECT_NEAR(tracker.lowered(), std::min(lower_max, search.lower_speed * (t - reached_at + dt)), 1e-9) << t;
+          EXPECT_NEAR(tracker->lowered(), std::min(s.lower_max, s.lower_speed * (t - reached_at + dt)), 1e-9) << t;
         }
         // The foot follows its target down to the ground; its velocity from the step it made.
         const double z_next = std::max(ref.p_foot[f].z(), z_ground);
@@ -748,43 +751,42 @@ TEST(PlanTracker, ALegAtItsReachTakesTheBaseDownUntilTheGroundHoldsItsFoot) {
     }
     return std::numeric_limits<double>::infinity();
   };
-  search.lower_max = 0.1;
-  PlanTracker tracker(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
+  std::optional<PlanTracker> tracker;
   // The reach ends at 2 cm, the ground is at 4: the hip must come down 2 cm for the foot to meet
   // it (40 ms at 0.5 m/s) and 2 cm more for the ground to hold the foot landed_gap up (40 ms).
   const double t_reach = t_touch + 0.02;
-  EXPECT_NEAR(landing(0.1, 0.04, tracker, plan), t_reach + 0.04 + search.landed_gap / search.lower_speed, 2.5 * dt);
-  const double lowered = tracker.lowered();
+  EXPECT_NEAR(landing(search, 0.04, tracker), t_reach + 0.04 + search.landed_gap / search.lower_speed, 2.5 * dt);
+  const double lowered = tracker->lowered();
   EXPECT_NEAR(lowered, 0.02 + search.landed_gap, 2 * search.lower_speed * dt);
   // Down, the lowering holds; a new plan that reads the same motion carries it on unchanged, and
   // one that starts where the base's reference is (a re-plan from the state measured) ends it.
   wbc::WbcReference ref;
   FeetSensed feet;
   const double now = plan.t0 + t_touch + 0.2;
-  ASSERT_TRUE(tracker.track(&plan, now, feet, ref));
-  EXPECT_EQ(tracker.lowered(), lowered);
+  ASSERT_TRUE(tracker->track(&plan, now, feet, ref));
+  EXPECT_EQ(tracker->lowered(), lowered);
   const double z_ref = ref.p_WB.z();
   Plan same = plan;
   same.t0 += 1e-9;
-  ASSERT_TRUE(tracker.track(&same, now, feet, ref));
-  EXPECT_NEAR(tracker.lowered(), lowered, 1e-6);
+  ASSERT_TRUE(tracker->track(&same, now, feet, ref));
+  EXPECT_NEAR(tracker->lowered(), lowered, 1e-6);
   EXPECT_NEAR(ref.p_WB.z(), z_ref, 1e-6);
   Plan below = plan;
   below.t0 += 2e-9;
   for (ComPlanSegment& seg : below.com.segments) seg.alpha(2, 5) -= lowered;  // η(t) = [t⁵ … t 1]
   below.com.p0.z() -= lowered;
-  ASSERT_TRUE(tracker.track(&below, now, feet, ref));
-  EXPECT_NEAR(tracker.lowered(), 0.0, 1e-6);
+  ASSERT_TRUE(tracker->track(&below, now, feet, ref));
+  EXPECT_NEAR(tracker->lowered(), 0.0, 1e-6);
   EXPECT_NEAR(ref.p_WB.z(), z_ref, 1e-6);
   // With at most 1 cm of lowering and the ground out of reach, the foot is loaded where the
   // lowering ends, as without one: at the reach once the base is 1 cm down.
-  search.lower_max = 0.01;
-  PlanTracker short_lowering(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
-  EXPECT_NEAR(landing(0.01, 1.0, short_lowering, plan), t_reach + 0.01 / search.lower_speed + dt, 2.5 * dt);
+  TouchDownSearch short_lowering = search;
+  short_lowering.lower_max = 0.01;
+  EXPECT_NEAR(landing(short_lowering, 1.0, tracker), t_reach + 0.01 / search.lower_speed + dt, 2.5 * dt);
   // Without lowering it is loaded where the reach ends.
-  search.lower_speed = 0.0;
-  PlanTracker plain(robot(), Eigen::Vector3d::Zero(), 0.04, 10.0, dt, search);
-  EXPECT_NEAR(landing(0.0, 0.04, plain, plan), t_reach, 1.5 * dt);
+  TouchDownSearch plain = search;
+  plain.lower_speed = 0.0;
+  EXPECT_NEAR(landing(plain, 0.04, tracker), t_reach, 1.5 * dt);
 }
 
 // The gait clock: phase advances by dt / cycle; a requested gait starts after the transition's
