@@ -13,6 +13,9 @@
 # stance after touch-down. At 0.5 steady walking centres the stance under the hips, but the m9
 # passed 18 of 30 runs off 6-10 cm steps, against 28 at 0.25 and 29 at 0 (docs/method.md §4).
 # The bound keeps the hip at touch-down: its pairs, placed by stance_length, fell at 0.5.
+# swing_height (optional, default 1): the swings' apex, of the robot's swing height (its gains').
+# The bound's pair lifts together in 0.2 s: on the a30 at 0.1 m it fell in 2 of 7 runs, at 0.08 in
+# none (docs/method.md §5).
 gaits:
   stand:        {cycle: 1.0,  legs: {}}
   static_walk:  {cycle: 1.6,  legs: {hind_left: [0.00, 0.20], front_left: [0.25, 0.45], hind_right: [0.50, 0.70], front_right: [0.75, 0.95]}}
@@ -20,6 +23,6 @@ gaits:
   trot:         {cycle: 0.5,  legs: {front_left: [0.00, 0.50], hind_right: [0.00, 0.50], front_right: [0.50, 0.00], hind_left: [0.50, 0.00]}}
   flying_trot:  {cycle: 0.5,  legs: {front_left: [0.10, 0.70], hind_right: [0.10, 0.70], front_right: [0.60, 0.20], hind_left: [0.60, 0.20]}}
   pace:         {cycle: 0.6,  legs: {front_left: [0.00, 0.50], hind_left: [0.00, 0.50], front_right: [0.50, 0.00], hind_right: [0.50, 0.00]}}
-  bound:        {cycle: 0.5,  legs: {front_left: [0.00, 0.40], front_right: [0.00, 0.40], hind_left: [0.50, 0.90], hind_right: [0.50, 0.90]}, stance_length: 0.75, foothold_phase: 0.0}
+  bound:        {cycle: 0.5,  legs: {front_left: [0.00, 0.40], front_right: [0.00, 0.40], hind_left: [0.50, 0.90], hind_right: [0.50, 0.90]}, stance_length: 0.75, foothold_phase: 0.0, swing_height: 0.8}
   pronk:        {cycle: 0.5,  legs: {front_left: [0.00, 0.30], front_right: [0.00, 0.30], hind_left: [0.00, 0.30], hind_right: [0.00, 0.30]}}
 full_stance_min: 0.15

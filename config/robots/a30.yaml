@@ -61,3 +61,10 @@ calibration:
     LH: [0.0, 0.8, -1.6]
     RH: [0.0, 0.8, -1.6]
   tolerance: 0.01   # rad: how closely the cradles hold each joint
+
+# Its gains are the scaled defaults (the a30 is their reference robot) but for the swing's apex:
+# at 0.08 m a front foot that came down against the riser of a 7.3 cm step (15 % of its base
+# height) swung into it again and again, and the a30 climbed it in 7 of 10 runs; at 0.1 m in 10.
+# The bound's swings are lower (config/gaits.yaml).
+gains:
+  swing_height: 0.10

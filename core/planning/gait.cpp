@@ -80,12 +80,14 @@ GaitLibrary loadGaits(const std::string& path) {
     Gait g;
     g.name = kv.first.as<std::string>();
     const std::string where = "gaits." + g.name;
-    r.onlyKeys(kv.second, where, {"cycle", "legs", "stance_length", "foothold_phase"});
+    r.onlyKeys(kv.second, where, {"cycle", "legs", "stance_length", "foothold_phase", "swing_height"});
     g.cycle = r.inRange(r.require(kv.second, "cycle", where), where + ".cycle", 0.1, 10.0);
     g.stance_length = r.optional(kv.second, "stance_length", where, defaults.stance_length,
                                  [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.3, 1.5); });
     g.foothold_phase = r.optional(kv.second, "foothold_phase", where, defaults.foothold_phase,
                                   [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.0, 1.0); });
+    g.swing_height = r.optional(kv.second, "swing_height", where, defaults.swing_height,
+                                [&](const YAML::Node& v, const std::string& w) { return r.inRange(v, w, 0.2, 2.0); });
     const YAML::Node legs = r.require(kv.second, "legs", where);
     if (!legs.IsMap()) r.fail(where + ".legs", "must map leg roles to [lift_off, touch_down]");
     for (const auto& leg : legs) {

@@ -367,7 +367,8 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
 }
 
 // Swing trajectories to the footholds; a swing under way keeps where and when it started.
-void Planner::swingStage(const PlannerInput& in, const Plan* previous, const LegTimes& lt, Plan& out) const {
+void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const LegTimes& lt,
+                         Plan& out) const {
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     if (!lp.swings) continue;
@@ -375,7 +376,9 @@ void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Leg
     lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), out.terrain.heightAt(xy));
     lp.swing.to = lp.foothold;
     lp.swing.t_touch = lt.touch[leg];
-    lp.swing.height = config_.swing_height;
+    // The gait the foot lifts off in: a pending one once the current cycle is done.
+    const Gait& lifts_in = in.next != nullptr && lt.lift[leg] >= h.cycle_end - 1e-9 ? *in.next : *in.gait;
+    lp.swing.height = lifts_in.swing_height * config_.swing_height;
     // A swing under way keeps where and when it started, so the foot target does not jump.
     const bool under_way = lt.lift[leg] <= 0.0 && previous != nullptr && previous->valid &&
                            previous->legs[leg].swings && previous->t0 + previous->legs[leg].swing.t_lift <= in.time;
@@ -383,6 +386,7 @@ void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Leg
       const SwingSpec& was = previous->legs[leg].swing;
       lp.swing.t_lift = previous->t0 + was.t_lift - in.time;
       lp.swing.t_touch = previous->t0 + was.t_touch - in.time;
+      lp.swing.height = was.height;
       const double s = std::clamp(-lp.swing.t_lift / std::max(lp.swing.t_touch - lp.swing.t_lift, 1e-6), 0.0, 1.0);
       if (s > config_.foothold_freeze) {
         // Late in the swing the foothold is kept: the foot is committed.
@@ -499,7 +503,7 @@ void Planner::plan(const PlannerInput& in, const Plan* previous, Plan& out) {
   FootholdProblem fp = footholdProblem(in, out);
   const MotionCommand command = commandStage(in, fp, out);
   const LegTimes times = footholdStage(in, previous, horizon, command, fp, out);
-  swingStage(in, previous, times, out);
+  swingStage(in, previous, horizon, times, out);
   supportStage(in, command, times, fp, out, phase_feet_);
   if (!comStage(in, previous, command, ground, phase_feet_, out)) return;
   jointTargetStage(in, out);

@@ -194,7 +194,7 @@ class Planner {
   MotionCommand commandStage(const PlannerInput& in, const FootholdProblem& fp, Plan& out) const;
   LegTimes footholdStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const MotionCommand& c,
                          FootholdProblem& fp, Plan& out);
-  void swingStage(const PlannerInput& in, const Plan* previous, const LegTimes& lt, Plan& out) const;
+  void swingStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const LegTimes& lt, Plan& out) const;
   void supportStage(const PlannerInput& in, const MotionCommand& c, const LegTimes& lt, const FootholdProblem& fp,
                     Plan& out, std::vector<PhaseFeet>& feet) const;
   bool comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,

@@ -48,7 +48,7 @@ std::string boxStl(const double c[3], const double h[3]) {
 
 }  // namespace
 
-std::string writeA30Variant(const A30Variant& v, const std::string& tag) {
+std::string writeA30Variant(const A30Variant& v, const std::string& tag, const std::string& gains) {
   std::string urdf = readFile(sourceDir() + "/config/robots/a30.urdf");
   std::string cfg = readFile(robotConfigPath("a30"));
   const char* legs[] = {"LF", "RF", "LH", "RH"};
@@ -85,6 +85,13 @@ std::string writeA30Variant(const A30Variant& v, const std::string& tag) {
       replaceAll(cfg, std::string("    ") + leg + ": [0.0, 0.8, -1.6]",  // the calibration jig's, mirrored
                  std::string("    ") + leg + ": [0.0, -0.8, 1.6]");
     }
+  }
+  if (!gains.empty()) {
+    const std::size_t begin = cfg.find("\ngains:\n");
+    if (begin == std::string::npos) throw std::runtime_error("the a30's config has no gains: block");
+    std::size_t end = cfg.find("\n", begin + 8);  // its keys, indented, end at the next unindented line
+    while (end != std::string::npos && end + 1 < cfg.size() && cfg[end + 1] == ' ') end = cfg.find("\n", end + 1);
+    cfg.replace(begin + 1, (end == std::string::npos ? cfg.size() : end) - begin - 1, "gains: " + gains);
   }
   if (v.maker_leg_names) {
     for (int k = 0; k < 4; ++k) {

@@ -23,6 +23,8 @@ struct A30Variant {
 inline constexpr double kFootFrameRaise = 0.025;
 
 // Writes the variant's URDF and config into a folder of their own; returns the config's path.
-std::string writeA30Variant(const A30Variant& v, const std::string& tag);
+// `gains`, when not empty, is a flow map in place of the config's `gains:` (the a30's own swing
+// height): a second `gains:` is an error of its own.
+std::string writeA30Variant(const A30Variant& v, const std::string& tag, const std::string& gains = "");
 
 }  // namespace pronk::test

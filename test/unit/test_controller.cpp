@@ -133,10 +133,10 @@ struct Rig {
 
 // The robot config's gains reach the controller and the planner that pronk-controller builds.
 TEST(Controller, TheRobotConfigsGainsAreTheOptions) {
-  const std::string path = test::writeA30Variant({}, "options");
-  std::ofstream(path, std::ios::app)
-      << "gains: {swing_height: 0.07, stand_up_time: 1.5, contact_force: 25, base_kp: [90, 91, 140], "
-         "orientation_kd: [20, 21, 15], swing_kp: 500, swing_kd: 40, friction: 0.5}\n";
+  const std::string path = test::writeA30Variant({}, "options",
+                                                "{swing_height: 0.07, stand_up_time: 1.5, contact_force: 25, "
+                                                "base_kp: [90, 91, 140], orientation_kd: [20, 21, 15], swing_kp: 500, "
+                                                "swing_kd: 40, friction: 0.5}");
   const model::Robot robot = model::loadRobot(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
   const ControllerOptions o = ControllerOptions::forRobot(robot);

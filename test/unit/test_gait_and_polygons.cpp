@@ -150,6 +150,7 @@ TEST(Gaits, BadFilesAreNamed) {
   expect("gaits: {trot: {cycle: 0.5, legs: {}, duty: 3}}\n", "unknown key 'duty'");
   expect("gaits: {bound: {cycle: 0.5, legs: {}, stance_length: 0.1}}\n", "gaits.bound.stance_length");
   expect("gaits: {bound: {cycle: 0.5, legs: {}, foothold_phase: 1.5}}\n", "gaits.bound.foothold_phase");
+  expect("gaits: {bound: {cycle: 0.5, legs: {}, swing_height: 0.1}}\n", "gaits.bound.swing_height");
   std::filesystem::remove(path);
 }
 
@@ -176,16 +177,18 @@ TEST(Gaits, TheLibrarysFullStanceMinIsThePause) {
 }
 
 // Footholds under the hips a quarter of the stance after touch-down for every gait but the bound,
-// whose pairs land inward of the hips at touch-down.
+// whose pairs land inward of the hips at touch-down, and swing lower.
 TEST(Gaits, OnlyTheBoundStepsInward) {
   for (const Gait& g : library().gaits) {
     if (g.name == "bound") {
       EXPECT_GT(g.stance_length, 0.5);
       EXPECT_LT(g.stance_length, 1.0);
       EXPECT_EQ(g.foothold_phase, 0.0);
+      EXPECT_EQ(g.swing_height, 0.8);
     } else {
       EXPECT_EQ(g.stance_length, 1.0) << g.name;
       EXPECT_EQ(g.foothold_phase, 0.25) << g.name;
+      EXPECT_EQ(g.swing_height, 1.0) << g.name;
     }
   }
 }

@@ -293,6 +293,9 @@ TEST(UrdfLoading, PublishedQuadrupedUrdfsLoadAsShipped) {
 }
 
 // Robot config errors: each case edits one line of the bundled a30 config.
+// The a30's own gains block, which an edit replaces (a second `gains:` is an error of its own).
+constexpr const char* kA30Gains = "gains:\n  swing_height: 0.10";
+
 class RobotConfigErrors : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -374,10 +377,10 @@ TEST_F(RobotConfigErrors, EachFaultIsNamed) {
   expectError("imu: {bus: 4}", "imu: {bus: 4, rate: 5}", {"imu", "unknown key 'rate'"});
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: {trot: 0.01}", {"gait_cycles.trot", "0.1"});
   expectError("imu: {bus: 4}", "imu: {bus: 4}\ngait_cycles: [trot, 0.3]", {"gait_cycles", "must map"});
-  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {swing_hight: 0.1}", {"gains", "unknown key 'swing_hight'"});
-  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {swing_height: 2}", {"gains.swing_height", "must be in"});
-  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {base_kp: [100, -1, 150]}", {"gains.base_kp", "each must be in"});
-  expectError("imu: {bus: 4}", "imu: {bus: 4}\ngains: {base_kd: [1, 2]}", {"gains.base_kd"});
+  expectError(kA30Gains, "gains: {swing_hight: 0.1}", {"gains", "unknown key 'swing_hight'"});
+  expectError(kA30Gains, "gains: {swing_height: 2}", {"gains.swing_height", "must be in"});
+  expectError(kA30Gains, "gains: {base_kp: [100, -1, 150]}", {"gains.base_kp", "each must be in"});
+  expectError(kA30Gains, "gains: {base_kd: [1, 2]}", {"gains.base_kd"});
   expectError("legs:", "legs: [\nxlegs:", {"not valid YAML"});
   // Roles: each leg has one, each role one leg, and a role is where its name says.
   expectError("{name: LF, role: front_left, ", "{name: LF, ", {"legs[0]", "missing key 'role'"});
@@ -549,19 +552,19 @@ TEST(RobotGainsScaling, FollowsLengthAndMass) {
 // replace theirs one by one.
 TEST(RobotGainsScaling, TheConfigsGainsOverTheScaledOnes) {
   const Robot a30 = loadRobot(test::robotConfigPath("a30"));
-  EXPECT_NEAR(a30.config.gains.swing_height, RobotGains{}.swing_height, 1e-12);
+  EXPECT_EQ(a30.config.gains.swing_height, 0.10);  // its own: the one key its config gives
   EXPECT_TRUE(a30.config.gains.base_kp.isApprox(RobotGains{}.base_kp, 1e-12));
   const Robot m9 = loadRobot(test::robotConfigPath("m9"));
   EXPECT_EQ(m9.config.gains.swing_height, 0.08);
   EXPECT_EQ(m9.config.gains.contact_force, 30.0);
   // The a30 with one key given: that key, the scaled value of every other.
-  const std::string path = test::writeA30Variant({}, "gains");
-  { std::ofstream(path, std::ios::app) << "gains: {swing_kd: 44.0, touch_down_depth: 0}\n"; }
+  const std::string path = test::writeA30Variant({}, "gains", "{swing_kd: 44.0, touch_down_depth: 0}");
   const Robot edited = loadRobot(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
   EXPECT_EQ(edited.config.gains.swing_kd, 44.0);
   EXPECT_EQ(edited.config.gains.touch_down_depth, 0.0);
   EXPECT_NEAR(edited.config.gains.swing_kp, RobotGains{}.swing_kp, 1e-9);
+  EXPECT_NEAR(edited.config.gains.swing_height, RobotGains{}.swing_height, 1e-12);
 }
 
 TEST(RobotConfigFiles, MissingFilesAreNamed) {

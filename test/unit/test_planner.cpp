@@ -846,6 +846,50 @@ TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   EXPECT_GT(lead_seen, transitionPause(gait("trot"), gait("walking_trot")) - tau - 1e-9);
 }
 
+// A swing's apex is its gait's share of the robot's swing height, by the gait the foot lifts off
+// in: through a change from the trot to the bound, legs still swinging in the trot keep theirs
+// while the others' next swings, in the bound, are lower, and no foot target jumps.
+TEST(Planner, ASwingsHeightIsThatOfTheGaitItLiftsOffIn) {
+  Planner planner(robot());
+  const double h = robot().config.gains.swing_height;
+  const double trot = gait("trot").swing_height * h, bound = gait("bound").swing_height * h;
+  ASSERT_LT(bound, trot - 0.01);
+  PlannerInput in = standingInput(robot(), gait("trot"));
+  in.v_ref = Eigen::Vector2d(0.3, 0.0);
+  Plan prev, next;
+  planner.plan(in, nullptr, prev);
+  ASSERT_TRUE(prev.valid);
+  const double tau = 0.02;
+  double worst_foot = 0;
+  int mixed = 0, bounding = 0;
+  for (int i = 1; i <= 60; ++i) {
+    PlannerInput nin = advanceAlongPlan(prev, in, tau);
+    if (i == 3) nin.next = &gait("bound");
+    planner.plan(nin, &prev, next);
+    ASSERT_TRUE(next.valid) << i;
+    int high = 0, low = 0;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      worst_foot = std::max(worst_foot, (next.foot(leg, 0, nin.feet).p - nin.feet[leg]).norm());
+      if (!next.legs[leg].swings) continue;
+      const SwingSpec& sw = next.legs[leg].swing;
+      high += sw.height == trot;
+      low += sw.height == bound;
+      EXPECT_TRUE(sw.height == trot || sw.height == bound) << i << " leg " << leg << ": " << sw.height;
+      if (sw.t_lift <= 0.0 && prev.legs[leg].swings) { EXPECT_EQ(sw.height, prev.legs[leg].swing.height) << i; }
+      if (nin.next == nullptr && nin.gait == &gait("trot")) { EXPECT_EQ(sw.height, trot) << i; }
+      if (nin.gait == &gait("bound") && sw.t_lift > 0.0) { EXPECT_EQ(sw.height, bound) << i; }
+    }
+    mixed += high > 0 && low > 0;
+    bounding += nin.gait == &gait("bound") && low == 4;
+    std::swap(prev, next);
+    in = nin;
+  }
+  EXPECT_EQ(in.gait, &gait("bound")) << "the transition happened";
+  EXPECT_GT(mixed, 0) << "no plan had a trot swing under way beside the bound's next";
+  EXPECT_GT(bounding, 0);
+  EXPECT_LT(worst_foot, 1e-9);
+}
+
 // --- the thread ------------------------------------------------------------------------------
 
 struct Stamped {
