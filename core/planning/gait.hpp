@@ -28,8 +28,8 @@ struct Gait {
   // puts the stance (1 − 2 f) 3 T v / 8 behind the hips (T the stance, v the speed), centred at ½
   // (docs/method.md §4).
   double foothold_phase = 0.25;
-  // The swings' apex, of the robot's swing height. A bound's pair lifts together in 0.2 s, and its
-  // vertical acceleration, 32 h / T² at lift-off, pushes the base down with both legs at once.
+  // The swings' apex, of the robot's swing height. A bound's pair lifts together in 0.2 s (32 h / T²
+  // at lift-off): at the a30's 0.1 m its bound fell in 2 of 7 runs, at 0.08 in none.
   double swing_height = 1.0;
   // The library's full_stance_min: the shortest all-feet-down pause of a change to or from it, s.
   double full_stance_min = 0.15;

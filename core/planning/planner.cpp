@@ -206,6 +206,10 @@ bool Planner::acceptsInput(const PlannerInput& in) const {
   return true;
 }
 
+const Gait& Planner::gaitAt(const PlannerInput& in, const Horizon& h, double t) {
+  return in.next != nullptr && t >= h.cycle_end - 1e-9 ? *in.next : *in.gait;
+}
+
 // A transition's remaining full stance, then the gait, over the horizon.
 Planner::Horizon Planner::contactStage(const PlannerInput& in, Plan& out) const {
   const Gait& gait = *in.gait;
@@ -344,8 +348,7 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
     FootholdLeg& fl = fp.legs[leg];
     fl.hip_xy = hipAt(c, leg, lt.touch[leg]);
     fl.stance_duration = (1.0 - wrap01(gait.touch_down[leg] - gait.lift_off[leg])) * gait.cycle;
-    // The gait the foot lands in: a pending one once the current cycle is done.
-    const Gait& lands_in = in.next != nullptr && lt.touch[leg] >= h.cycle_end - 1e-9 ? *in.next : gait;
+    const Gait& lands_in = gaitAt(in, h, lt.touch[leg]);
     fl.default_shift = hipAt(c, leg, lt.touch[leg] + lands_in.foothold_phase * fl.stance_duration) - fl.hip_xy;
     fl.stance_offset = Eigen::Rotation2Dd(in.yaw + c.yaw_rate * lt.touch[leg]) *
                        Eigen::Vector2d((lands_in.stance_length - 1.0) * p_CN_[leg].x(), 0.0);
@@ -376,9 +379,7 @@ void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Hor
     lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), out.terrain.heightAt(xy));
     lp.swing.to = lp.foothold;
     lp.swing.t_touch = lt.touch[leg];
-    // The gait the foot lifts off in: a pending one once the current cycle is done.
-    const Gait& lifts_in = in.next != nullptr && lt.lift[leg] >= h.cycle_end - 1e-9 ? *in.next : *in.gait;
-    lp.swing.height = lifts_in.swing_height * config_.swing_height;
+    lp.swing.height = gaitAt(in, h, lt.lift[leg]).swing_height * config_.swing_height;  // the gait it lifts off in
     // A swing under way keeps where and when it started, so the foot target does not jump.
     const bool under_way = lt.lift[leg] <= 0.0 && previous != nullptr && previous->valid &&
                            previous->legs[leg].swings && previous->t0 + previous->legs[leg].swing.t_lift <= in.time;

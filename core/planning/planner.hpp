@@ -189,6 +189,8 @@ class Planner {
   using PhaseFeet = std::array<Eigen::Vector2d, kLegs>;
 
   bool acceptsInput(const PlannerInput& in) const;
+  // The gait in force at plan time t: a pending one once the running cycle is done.
+  static const Gait& gaitAt(const PlannerInput& in, const Horizon& h, double t);
   Horizon contactStage(const PlannerInput& in, Plan& out) const;
   double groundStage(const PlannerInput& in, const Plan* previous, Plan& out) const;
   MotionCommand commandStage(const PlannerInput& in, const FootholdProblem& fp, Plan& out) const;

@@ -87,9 +87,10 @@ std::string writeA30Variant(const A30Variant& v, const std::string& tag, const s
     }
   }
   if (!gains.empty()) {
-    const std::size_t begin = cfg.find("\ngains:\n");
+    const std::string key = "\ngains:\n";
+    const std::size_t begin = cfg.find(key);
     if (begin == std::string::npos) throw std::runtime_error("the a30's config has no gains: block");
-    std::size_t end = cfg.find("\n", begin + 8);  // its keys, indented, end at the next unindented line
+    std::size_t end = cfg.find("\n", begin + key.size());  // its keys, indented, end at the next unindented line
     while (end != std::string::npos && end + 1 < cfg.size() && cfg[end + 1] == ' ') end = cfg.find("\n", end + 1);
     cfg.replace(begin + 1, (end == std::string::npos ? cfg.size() : end) - begin - 1, "gains: " + gains);
   }

@@ -885,7 +885,7 @@ TEST(Planner, ASwingsHeightIsThatOfTheGaitItLiftsOffIn) {
     in = nin;
   }
   EXPECT_EQ(in.gait, &gait("bound")) << "the transition happened";
-  EXPECT_GT(mixed, 0) << "no plan had a trot swing under way beside the bound's next";
+  EXPECT_GT(mixed, 0) << "no plan had the trot's swings beside the bound's";
   EXPECT_GT(bounding, 0);
   EXPECT_LT(worst_foot, 1e-9);
 }
