@@ -372,11 +372,22 @@ Planner::LegTimes Planner::footholdStage(const PlannerInput& in, const Plan* pre
 // Swing trajectories to the footholds; a swing under way keeps where and when it started.
 void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const LegTimes& lt,
                          Plan& out) const {
+  // Footholds land on the ground plane, but not below the lowest foot continued along the base's
+  // slope (the plane low-passed). Straddling a step the plane tilts across it at once and runs on
+  // down ahead of the low feet: a foothold there lies under the ground, and the swing drives the
+  // foot into it and throws the base up (docs/method.md §5). On a slope the base has tilted to the
+  // plane and the footholds stay on it. One put too high only lands later: the touch-down search
+  // takes it on down.
+  int lowest = 0;
+  for (int leg = 1; leg < kLegs; ++leg)
+    if (in.ground_feet[leg].z() < in.ground_feet[lowest].z()) lowest = leg;
+  const Eigen::Vector3d& p_low = in.ground_feet[lowest];
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     if (!lp.swings) continue;
     const Eigen::Vector2d xy = footholds_.footholds()[leg];
-    lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), out.terrain.heightAt(xy));
+    const double floor = p_low.z() + out.base_slope.dot(xy - p_low.head<2>());
+    lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), std::max(out.terrain.heightAt(xy), floor));
     lp.swing.to = lp.foothold;
     lp.swing.t_touch = lt.touch[leg];
     lp.swing.height = gaitAt(in, h, lt.lift[leg]).swing_height * config_.swing_height;  // the gait it lifts off in

@@ -1,6 +1,7 @@
 // The ground as the planner sees it (no exteroception): a plane fitted through where the feet
-// last stood. Footholds land on it, the CoM height is measured from it under the CoM, and the
-// base is tilted to it so that front and hind legs keep the same reach on a slope.
+// last stood. Footholds land on it (not below the lowest of those feet continued along the base's
+// slope), the CoM height is measured from it under the CoM, and the base is tilted to it so that
+// front and hind legs keep the same reach on a slope.
 #pragma once
 
 #include <Eigen/Core>

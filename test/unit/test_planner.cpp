@@ -539,6 +539,57 @@ TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
     }
   }
 
+  // Straddling a step at 0.3 m/s, the front feet 10 cm down, 10 cm behind their nominal place,
+  // and the hind ones up: the four lie on one plane, tilted 10° (on a shorter robot more), that
+  // runs on down ahead of the front feet. The base's slope, low-passed, is still level from the
+  // plan before: a foothold is put no lower than the lowest foot along that slope. The touch-down
+  // search takes a foot on down to ground lower still; one the plan puts under the ground is
+  // driven into it.
+  PlannerInput straddle = standingInput(robot(), gait("trot"));
+  straddle.v_ref = Eigen::Vector2d(0.3, 0.0);
+  straddle.v_com.x() = 0.3;
+  double z_lowest = 0.0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (straddle.feet[leg].x() > straddle.p_com.x()) straddle.feet[leg] -= Eigen::Vector3d(0.1, 0.0, 0.1);
+    z_lowest = std::min(z_lowest, straddle.feet[leg].z());
+  }
+  straddle.ground_feet = straddle.feet;
+  auto footholdsAgainstThePlane = [](const Plan& p, double floor, int& below, int& on_plane) {
+    below = on_plane = 0;
+    for (const LegPlan& l : p.legs) {
+      if (!l.swings) continue;
+      const double on = p.terrain.heightAt(l.foothold.head<2>());
+      if (on < floor) {
+        EXPECT_LT(on, floor - 0.02) << "the plane lies well below the low ground there";
+        EXPECT_NEAR(l.foothold.z(), floor, 1e-12);
+        ++below;
+      } else {
+        EXPECT_NEAR(l.foothold.z(), on, 1e-12);
+        ++on_plane;
+      }
+    }
+  };
+  Plan across;
+  planner.plan(straddle, &on_step, across);  // on_step: level, and at the same time (no low-pass yet)
+  ASSERT_TRUE(across.valid);
+  ASSERT_LT(across.terrain.gradient.x(), -0.1) << "the feet fit one plane, rising to the hind feet";
+  EXPECT_LT(across.terrain.residual, 1e-3);
+  EXPECT_LT(across.base_slope.norm(), 1e-12);
+  int below = 0, on_plane = 0;
+  footholdsAgainstThePlane(across, z_lowest, below, on_plane);
+  EXPECT_EQ(below, 2) << "the front footholds lie ahead of the front feet";
+  EXPECT_EQ(on_plane, 2);
+  // The same plane from a stand on it (the base tilts to it at once): a slope, whose footholds
+  // stay on it, below the front feet.
+  Plan on_slope;
+  planner.plan(straddle, nullptr, on_slope);
+  ASSERT_TRUE(on_slope.valid);
+  EXPECT_LT((on_slope.base_slope - on_slope.terrain.gradient).norm(), 1e-12);
+  footholdsAgainstThePlane(on_slope, -1.0, below, on_plane);
+  int under_the_feet = 0;
+  for (const LegPlan& l : on_slope.legs) under_the_feet += l.swings && l.foothold.z() < z_lowest - 0.02;
+  EXPECT_EQ(under_the_feet, 2);
+
   // The next plan, 50 ms on, from ground that looks level: the tilt follows through the low-pass.
   PlannerInput level = advanceAlongPlan(plan, in, 0.05);
   for (Eigen::Vector3d& f : level.ground_feet) f.z() = 0.0;
