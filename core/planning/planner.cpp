@@ -381,13 +381,13 @@ void Planner::swingStage(const PlannerInput& in, const Plan* previous, const Hor
   int lowest = 0;
   for (int leg = 1; leg < kLegs; ++leg)
     if (in.ground_feet[leg].z() < in.ground_feet[lowest].z()) lowest = leg;
-  const Eigen::Vector3d& p_low = in.ground_feet[lowest];
+  const Eigen::Vector3d& p_WL = in.ground_feet[lowest];
+  const TerrainPlane floor_plane{p_WL.head<2>(), p_WL.z(), out.base_slope};
   for (int leg = 0; leg < kLegs; ++leg) {
     LegPlan& lp = out.legs[leg];
     if (!lp.swings) continue;
     const Eigen::Vector2d xy = footholds_.footholds()[leg];
-    const double floor = p_low.z() + out.base_slope.dot(xy - p_low.head<2>());
-    lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), std::max(out.terrain.heightAt(xy), floor));
+    lp.foothold = Eigen::Vector3d(xy.x(), xy.y(), std::max(out.terrain.heightAt(xy), floor_plane.heightAt(xy)));
     lp.swing.to = lp.foothold;
     lp.swing.t_touch = lt.touch[leg];
     lp.swing.height = gaitAt(in, h, lt.lift[leg]).swing_height * config_.swing_height;  // the gait it lifts off in

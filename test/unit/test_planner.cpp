@@ -586,6 +586,7 @@ TEST(Planner, OnASlopeTheFootholdsLandOnItAndTheBaseTiltsToIt) {
   ASSERT_TRUE(on_slope.valid);
   EXPECT_LT((on_slope.base_slope - on_slope.terrain.gradient).norm(), 1e-12);
   footholdsAgainstThePlane(on_slope, -1.0, below, on_plane);
+  EXPECT_EQ(on_plane, 4);
   int under_the_feet = 0;
   for (const LegPlan& l : on_slope.legs) under_the_feet += l.swings && l.foothold.z() < z_lowest - 0.02;
   EXPECT_EQ(under_the_feet, 2);
