@@ -52,6 +52,7 @@ void StateEstimator::reset(const EstimatorInput& in, const Eigen::Vector3d& p_WB
   P_.diagonal().segment<3>(3).setConstant(0.01);
   P_.diagonal().tail<3 * model::kLegs>().setConstant(noise_.kinematics * noise_.kinematics);
   was_contact_ = in.contact;
+  landed_s_.fill(noise_.settle);  // the feet down at the start are settled
   nis_filtered_ = 0.0;
   rejected_s_.fill(0.0);
   all_rejected_s_ = 0.0;
@@ -95,6 +96,9 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
       P_.middleRows<3>(i).setZero();
       P_.middleCols<3>(i).setZero();
       P_.block<3, 3>(i, i).diagonal().setConstant(noise_.kinematics * noise_.kinematics);
+      landed_s_[f] = 0.0;
+    } else if (in.contact[f]) {
+      landed_s_[f] += dt;
     }
   }
   was_contact_ = in.contact;
@@ -118,7 +122,8 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
   S_.diagonal() += r_;
 
   // Gate each stance foot on its own innovation (position and velocity rows together): a foot
-  // that slips, or a leg whose reply is broken, is left out rather than absorbed.
+  // that slips, or a leg whose reply is broken, is left out rather than absorbed; one that has
+  // just landed, within the tighter landing gate.
   bool any_rejected = false;
   int accepted = 0;
   double nis = 0.0;
@@ -133,7 +138,7 @@ void StateEstimator::update(const EstimatorInput& in, double dt) {
     Eigen::Matrix<double, 6, 1> yf;
     yf << y_.segment<3>(row), y_.segment<3>(vrow);
     const double nis_f = yf.dot(Sf.ldlt().solve(yf)) / 6.0;
-    if (!(nis_f <= noise_.gate)) {
+    if (!(nis_f <= (landed_s_[f] < noise_.settle ? noise_.landing_gate : noise_.gate))) {
       any_rejected = true;
       rejected_s_[f] += dt;
       r_.segment<3>(row).setConstant(std::pow(noise_.swing_measurement * noise_.kinematics, 2));

@@ -13,7 +13,10 @@
 // Absolute position is not observable: it drifts slowly, as on every legged robot without
 // exteroception; the velocity is what the controller needs.
 // A swing foot's process noise and measurement noise are made huge, so it neither drives nor
-// follows the base; a foot that lands re-enters with its kinematic position. Fixed-size
+// follows the base; a foot that lands re-enters with its kinematic position, and a tighter gate
+// while it settles: without a foot the velocity's variance grows, and a foot that grazed the
+// ground for one tick while its leg extended at 2.6 m/s passed the stance gate and threw the
+// estimate up by 2 m/s (the m9 off a 12 cm step). Fixed-size
 // matrices throughout: an update allocates nothing.
 #pragma once
 
@@ -83,6 +86,11 @@ struct EstimatorNoise {
   double foot_velocity = 0.05;     // m/s, stance foot velocity (the base velocity measurement)
   double swing_measurement = 1e3;  // the same measurements of a swing foot: ignored
   double gate = 100.0;             // a stance foot's normalized innovation beyond this: left out
+  // A foot that has just landed may not be still (it bounces, or grazed the ground for a tick
+  // with its leg still moving): for its first `settle` s it is taken only within landing_gate.
+  // Nine landings in ten show 0.1 or less (the a30's HIL trot, flying trot, bound, step down).
+  double landing_gate = 3.0;
+  double settle = 0.01;  // s
   double reject_time = 0.05;       // s out of the gate (one foot, or all) before `diverged`
 };
 
@@ -150,6 +158,7 @@ class StateEstimator {
   std::array<double, model::kLegs> rejected_s_{};
   double all_rejected_s_ = 0.0;
   std::array<bool, model::kLegs> was_contact_{};
+  std::array<double, model::kLegs> landed_s_{};  // s since each stance foot landed
   BaseEstimate est_;
 };
 

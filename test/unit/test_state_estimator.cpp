@@ -3,7 +3,8 @@
 // own), or trots with feet that lift and land; the feet are spheres that roll in stance, as the
 // emulator's do. The IMU and joints are sampled from the truth with noise. Checked: velocity and
 // position error, consistency, divergence detection, that rolling does not bias the velocity,
-// and that an update allocates nothing.
+// that a foot just down with its leg still moving is not taken in, and that an update allocates
+// nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -248,6 +249,67 @@ TEST(StateEstimator, FlagsDivergenceWhenALegsKinematicsBreak) {
   in.f_B = Eigen::Vector3d(0, 0, std::nan(""));
   est.update(in, 0.001);
   EXPECT_TRUE(est.estimate().diverged);
+}
+
+// Held at rest with no foot down for 60 ms, so that the velocity's variance has grown; then
+// one foot counts as down with its leg at `leg_velocity` relative to the base (base axes), for
+// `ticks` ticks, with the IMU reading `accel_error` more than the truth throughout. Returns the
+// base velocity estimate at the end (the truth is zero throughout).
+Eigen::Vector3d afterOneFootDown(const Eigen::Vector3d& leg_velocity, int ticks, double accel_error = 0.0) {
+  const model::Model& m = robot().model;
+  StateEstimator est(robot());
+  EstimatorInput in;
+  in.q_j = robot().config.nominal_joints;
+  in.qd_j = Eigen::VectorXd::Zero(12);
+  in.f_B = -m.gravity_W + Eigen::Vector3d(0, 0, accel_error);
+  in.contact = {true, true, true, true};
+  est.reset(in, Eigen::Vector3d(0, 0, 0.5));
+  const double dt = 0.001;
+  in.contact = {false, false, false, false};
+  for (int k = 0; k < 60; ++k) est.update(in, dt);
+  // The leg's joint rates that move its foot at leg_velocity: J_leg q̇ = v, from the model's
+  // Jacobian at the base origin and level.
+  model::Data d(m);
+  Eigen::VectorXd q = robot().nominalConfiguration();
+  q.head<3>().setZero();
+  model::forwardKinematics(m, d, q);
+  Eigen::MatrixXd J(3, m.nu);
+  const model::Leg& leg = robot().config.legs[0];
+  model::frameTranslationJacobian(m, d, leg.foot_frame, J);
+  Eigen::Matrix3d J_leg;
+  for (int i = 0; i < 3; ++i) J_leg.col(i) = J.col(6 + leg.joints[i]);
+  const Eigen::Vector3d qd_leg = J_leg.lu().solve(leg_velocity);
+  for (int i = 0; i < 3; ++i) in.qd_j[leg.joints[i]] = qd_leg[i];
+  in.contact[0] = true;
+  for (int k = 0; k < ticks; ++k) est.update(in, dt);
+  in.contact[0] = false;
+  in.qd_j.setZero();
+  for (int k = 0; k < 10; ++k) est.update(in, dt);
+  return est.estimate().v_WB;
+}
+
+TEST(StateEstimator, AFootThatGrazesTheGroundDoesNotThrowTheEstimate) {
+  // A leg extending at 2.5 m/s while its foot touches for a tick reads the base rising at
+  // 2.5 m/s: the m9 off a 12 cm step took that in (its normalized innovation was under the
+  // gate) and was thrown up by 2 m/s. A foot just down passes a tighter gate until it settles.
+  const Eigen::Vector3d extending(0, 0, -2.5);
+  for (int ticks : {1, 2, 5}) {
+    const Eigen::Vector3d v = afterOneFootDown(extending, ticks);
+    EXPECT_LT(v.norm(), 0.02) << ticks << " ticks down";
+    std::printf("%d ticks down at 2.5 m/s: base velocity read %.3f m/s\n", ticks, v.norm());
+  }
+  // Nor one whose leg has slowed to 0.7 m/s (as the m9's had, 5 ticks on): that is inside the
+  // stance gate, and outside the landing one.
+  const Eigen::Vector3d slowed = afterOneFootDown(Eigen::Vector3d(0, 0, -0.7), 5);
+  EXPECT_LT(slowed.norm(), 0.02);
+  std::printf("5 ticks down at 0.7 m/s: base velocity read %.3f m/s\n", slowed.norm());
+  // A foot that stays down and still does correct the velocity: after the 60 ms without feet
+  // with the IMU reading 2 m/s² high (0.12 m/s of error), 100 ms on one foot take most of it out.
+  const double drifted = afterOneFootDown(Eigen::Vector3d::Zero(), 0, 2.0).z();
+  const double corrected = afterOneFootDown(Eigen::Vector3d::Zero(), 100, 2.0).z();
+  EXPECT_GT(drifted, 0.1);
+  EXPECT_LT(std::abs(corrected), 0.3 * drifted);
+  std::printf("IMU 2 m/s² high: %.3f m/s without feet, %.3f m/s after 100 ms on one\n", drifted, corrected);
 }
 
 // The filter's products written out as sums (filter::) against the dense F and H they stand for.
