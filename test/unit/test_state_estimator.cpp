@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/estimation/contact_detector.hpp"
 #include "core/estimation/state_estimator.hpp"
 #include "core/model/algorithms.hpp"
 #include "core/planning/leg_ik.hpp"
@@ -267,18 +268,14 @@ Eigen::Vector3d afterOneFootDown(const Eigen::Vector3d& leg_velocity, int ticks,
   const double dt = 0.001;
   in.contact = {false, false, false, false};
   for (int k = 0; k < 60; ++k) est.update(in, dt);
-  // The leg's joint rates that move its foot at leg_velocity: J_leg q̇ = v, from the model's
-  // Jacobian at the base origin and level.
+  // The leg's joint rates that move its foot at leg_velocity: J_leg q̇ = v, with the leg's
+  // Jacobian the contact detector forms (world axes; the base is level).
   model::Data d(m);
-  Eigen::VectorXd q = robot().nominalConfiguration();
-  q.head<3>().setZero();
-  model::forwardKinematics(m, d, q);
-  Eigen::MatrixXd J(3, m.nu);
+  model::forwardKinematics(m, d, robot().nominalConfiguration());
+  LegContacts legs;
+  ContactDetector(robot(), 0.0).update(d, Eigen::VectorXd::Zero(m.nj), legs);
+  const Eigen::Vector3d qd_leg = legs.J_leg[0].lu().solve(leg_velocity);
   const model::Leg& leg = robot().config.legs[0];
-  model::frameTranslationJacobian(m, d, leg.foot_frame, J);
-  Eigen::Matrix3d J_leg;
-  for (int i = 0; i < 3; ++i) J_leg.col(i) = J.col(6 + leg.joints[i]);
-  const Eigen::Vector3d qd_leg = J_leg.lu().solve(leg_velocity);
   for (int i = 0; i < 3; ++i) in.qd_j[leg.joints[i]] = qd_leg[i];
   in.contact[0] = true;
   for (int k = 0; k < ticks; ++k) est.update(in, dt);
@@ -303,8 +300,8 @@ TEST(StateEstimator, AFootThatGrazesTheGroundDoesNotThrowTheEstimate) {
   const Eigen::Vector3d slowed = afterOneFootDown(Eigen::Vector3d(0, 0, -0.7), 5);
   EXPECT_LT(slowed.norm(), 0.02);
   std::printf("5 ticks down at 0.7 m/s: base velocity read %.3f m/s\n", slowed.norm());
-  // A foot that stays down and still does correct the velocity: after the 60 ms without feet
-  // with the IMU reading 2 m/s² high (0.12 m/s of error), 100 ms on one foot take most of it out.
+  // A foot that stays down and still does correct the velocity: with the IMU reading 2 m/s²
+  // high, the 70 ms without feet drift it by 0.14 m/s; 100 ms on one foot take most of it out.
   const double drifted = afterOneFootDown(Eigen::Vector3d::Zero(), 0, 2.0).z();
   const double corrected = afterOneFootDown(Eigen::Vector3d::Zero(), 100, 2.0).z();
   EXPECT_GT(drifted, 0.1);
