@@ -8,8 +8,14 @@
 namespace pronk::planning {
 
 PlanTracker::PlanTracker(const model::Robot& robot, const Eigen::Vector3d& p_BC, double load_ramp, double max_age,
-                         double dt, const TouchDownSearch& search)
-    : robot_(robot), p_BC_(p_BC), load_ramp_(load_ramp), max_age_(max_age), dt_(dt), search_(search) {
+                         double dt, const TouchDownSearch& search, bool track_com)
+    : robot_(robot),
+      p_BC_(p_BC),
+      load_ramp_(load_ramp),
+      max_age_(max_age),
+      dt_(dt),
+      search_(search),
+      track_com_(track_com) {
   reset();
 }
 
@@ -42,6 +48,12 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
   }
   ref.v_WB = c.v - w.cross(r_BC);
   ref.a_WB = c.a - w.cross(w.cross(r_BC));
+  // The CoM the plan is made for, if the WBC tracks it; the base's reference, at the nominal
+  // offset from it, is what the lowering and the telemetry read either way.
+  ref.track_com = track_com_;
+  ref.p_WC = c.p;
+  ref.v_WC = c.v;
+  ref.a_WC = c.a;
   ref.q_WB = Eigen::Quaterniond(R);
   ref.w_WB = w;
   ref.dw_WB.setZero();
@@ -105,6 +117,7 @@ bool PlanTracker::track(const Plan* p, double now_s, const FeetSensed& feet, wbc
   // so a velocity feed-forward here compounds into a fall.
   if (lowering) lower_ = std::min(search_.lower_max, lower_ + search_.lower_speed * dt_);
   ref.p_WB.z() -= lower_;
+  ref.p_WC.z() -= lower_;
   ref_z_ = ref.p_WB.z();
   return true;
 }

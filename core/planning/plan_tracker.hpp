@@ -51,9 +51,11 @@ class PlanTracker {
  public:
   // p_BC: the CoM in the base frame that the plan's CoM puts the base at (nominalComOffset);
   // load_ramp: s over which a foot is loaded after touch-down and unloaded before lift-off;
-  // max_age: s after its start beyond which a plan is not tracked; dt: the control period.
+  // max_age: s after its start beyond which a plan is not tracked; dt: the control period;
+  // track_com: the WBC tracks the plan's CoM itself (the plan made from the model's CoM), not the
+  // base at p_BC from it.
   PlanTracker(const model::Robot& robot, const Eigen::Vector3d& p_BC, double load_ramp, double max_age, double dt,
-              const TouchDownSearch& search = {});
+              const TouchDownSearch& search = {}, bool track_com = false);
 
   // A walk starts: every foot down, no plan entered yet.
   void reset();
@@ -77,6 +79,7 @@ class PlanTracker {
   Eigen::Vector3d p_BC_;
   double load_ramp_, max_age_, dt_;
   TouchDownSearch search_;
+  bool track_com_;
   std::array<bool, model::kLegs> plan_stance_{};  // the plan's, last tick
   std::array<bool, model::kLegs> searching_{};
   double lower_ = 0.0, ref_z_ = 0.0, plan_t0_ = 0.0;  // the lowering; last tick's base z and plan

@@ -145,8 +145,8 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot);
 double maxLegLength(const model::Robot& robot);
 
 // The CoM the plans start from at the state (q, u): the point p_BC fixed to the base, at
-// p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u). Not the model's CoM:
-// docs/method.md §3 says why.
+// p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u). Not the model's CoM
+// unless LocomotionOptions::track_model_com: docs/method.md §3 says why.
 void baseFixedCom(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::Vector3d& p_BC,
                   Eigen::Vector3d& p_WC, Eigen::Vector3d& v_WC);
 

@@ -107,7 +107,8 @@ LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOption
       p_BC_(planning::nominalComOffset(robot)),
       scheduler_(gaits),
       shaper_(options, dt),
-      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt, touchDownSearch(robot)),
+      tracker_(robot, p_BC_, options.load_ramp, options.plan_max_age, dt, touchDownSearch(robot),
+               options.track_model_com),
       slip_(slipOptions(robot)),
       knot_q_(Eigen::VectorXd::Zero(robot.model.nj)),
       knot_q_next_(Eigen::VectorXd::Zero(robot.model.nj)) {}
@@ -154,6 +155,8 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
     ref.load = {1.0, 1.0, 1.0, 1.0};
     ref.v_WB.setZero();
     ref.a_WB.setZero();
+    ref.v_WC.setZero();
+    ref.a_WC.setZero();
     ref.w_WB.setZero();
     tracker_.holdStance();
   }
@@ -185,7 +188,12 @@ void LocomotionMode::submit(const RobotState& s, const OperatorMotion& op, bool 
   planning::PlannerInput& in = scheduler_.input();
   const Eigen::Quaterniond q_WB(s.q.segment<4>(3));
   in.time = s.time;
-  planning::baseFixedCom(s.q, s.u, p_BC_, in.p_com, in.v_com);
+  if (opt_.track_model_com) {
+    in.p_com = s.kin->p_WCoM;
+    in.v_com.noalias() = s.kin->J_CoM * s.u;
+  } else {
+    planning::baseFixedCom(s.q, s.u, p_BC_, in.p_com, in.v_com);
+  }
   in.yaw = headingOf(q_WB);
   in.p_WH = planning::hipPitchJoints(robot_, *s.kin);
   for (int f = 0; f < model::kLegs; ++f) {

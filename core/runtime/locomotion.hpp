@@ -43,6 +43,12 @@ struct LocomotionOptions {
   // the joint's torque limit.
   double swing_joint_kp = 1.0;   // 1/rad: kp = this × effort
   double swing_joint_kd = 0.05;  // s/rad: kd = this × effort
+  // Plan from the model's CoM (p_WCoM, J_CoM u) and have the WBC track the plan's CoM through
+  // the contact forces (wbc::CentreOfMassMotion), instead of the point fixed to the base at the
+  // nominal offset. Off: with it the CoM follows its plans ten times closer and the pushes track
+  // better, but most trots overshoot a new speed (the velocity integral winds up the wrong way)
+  // and the a30's bound fell in 2 of 10 seeds (docs/method.md §3).
+  bool track_model_com = false;
 };
 
 // What the operator asked for, as the loop last took it.

@@ -107,6 +107,21 @@ void BaseLinearMotion::fill(const TaskInputs& in, TaskRows rows) const {
   rows.b = a - Ct * in.drift_base.head<3>();
 }
 
+void CentreOfMassMotion::fill(const TaskInputs& in, TaskRows rows) const {
+  const int nu = in.model->nu;
+  const WbcReference& ref = *in.ref;
+  const WbcGains& g = *in.gains;
+  const Matrix3d Ct = controlFrameT(ref);
+  const Vector3d v_WC = in.data->J_CoM * *in.u;
+  const Vector3d a = Ct * ref.a_WC + g.base_kd.cwiseProduct(Ct * (ref.v_WC - v_WC)) +
+                     g.base_kp.cwiseProduct(Ct * (ref.p_WC - in.data->p_WCoM));
+  for (int f = 0; f < in.feet; ++f) {
+    const int s = (*in.stance_index)[f];
+    if (s >= 0) rows.A.block<3, 3>(0, nu + 3 * s) = Ct / in.model->total_mass;
+  }
+  rows.b = a - Ct * in.model->gravity_W;
+}
+
 void BaseAngularMotion::fill(const TaskInputs& in, TaskRows rows) const {
   const int nu = in.model->nu;
   const WbcReference& ref = *in.ref;

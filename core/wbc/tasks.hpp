@@ -105,6 +105,17 @@ class BaseLinearMotion final : public Task {
   void fill(const TaskInputs& in, TaskRows rows) const override;
 };
 
+// The robot's centre of mass (PD plus feed-forward), in the control frame, through the contact
+// forces: Newton's law for the whole robot, (1/m) Σ λ = p̈_C − g, which the equations of motion
+// hold, sets the CoM's acceleration with no J̇_CoM u to form. With no foot down it has nothing to
+// act on: the CoM falls freely whatever the joints do.
+class CentreOfMassMotion final : public Task {
+ public:
+  const char* name() const override { return "centre of mass motion"; }
+  LevelShape shape(int, int, int) const override { return {3, 0}; }
+  void fill(const TaskInputs& in, TaskRows rows) const override;
+};
+
 // The base's orientation (the error as a rotation vector), in the control frame.
 class BaseAngularMotion final : public Task {
  public:

@@ -91,6 +91,8 @@ const WbcOutput& WholeBodyController::update(const model::Data& data, const Eige
   in.v_base.noalias() = J_base_ * u;
   in.drift_base = model::frameDrift(m, data, base_frame_);
   in.base_frame = base_frame_;
+  // The motion level's linear rows: the CoM's or the base's, as the reference asks (3 rows each).
+  levels_[kMotion].tasks[0] = ref.track_com ? static_cast<const Task*>(&com_motion_) : &base_linear_;
   for (int k = 0; k < kLevelCount; ++k) levels_[k].fill(in, qp.levels()[k]);
   out_.status = qp.solve();
 

@@ -53,6 +53,11 @@ struct WbcReference {
   Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();   // angular velocity, world
   Eigen::Vector3d dw_WB = Eigen::Vector3d::Zero();  // angular acceleration, world
   double yaw = 0.0;                                 // heading of the control frame
+  // The linear motion tracked: the robot's CoM at p_WC, v_WC, a_WC (world), or the base origin.
+  bool track_com = false;
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WC = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_WC = Eigen::Vector3d::Zero();
   // Unit, world: the friction pyramids' axis and the control frame's z (the ground the feet stand on).
   Eigen::Vector3d terrain_normal = Eigen::Vector3d::UnitZ();
   std::array<bool, model::kLegs> stance{true, true, true, true};
@@ -101,6 +106,7 @@ class WholeBodyController {
   FrictionPyramids friction_;
   TorqueLimits torque_limits_;
   BaseLinearMotion base_linear_;
+  CentreOfMassMotion com_motion_;
   BaseAngularMotion base_angular_;
   SwingFeet swing_feet_;
   LeastForces least_forces_;

@@ -295,6 +295,30 @@ TEST(Planner, TheBaseFixedComMovesWithTheBase) {
   }
 }
 
+// The tracker puts the base at p_BC from the plan's CoM; asked to track the CoM, it hands the
+// WBC the plan's CoM itself as well.
+TEST(PlanTracker, PutsTheBaseOrTheCoMOnThePlan) {
+  Planner planner(robot());
+  PlannerInput in = standingInput(robot(), gait("trot"));
+  in.v_ref = Eigen::Vector2d(0.4, 0.1);
+  Plan plan;
+  planner.plan(in, nullptr, plan);
+  ASSERT_TRUE(plan.valid);
+  const Eigen::Vector3d p_BC(0.01, -0.005, 0.02);
+  const double t = 0.013;
+  const ComState c = plan.com.at(t);
+  for (bool com : {false, true}) {
+    PlanTracker tracker(robot(), p_BC, 0.02, 1.0, 0.001, {}, com);
+    wbc::WbcReference ref;
+    ASSERT_TRUE(tracker.track(&plan, plan.t0 + t, FeetSensed{}, ref));
+    EXPECT_EQ(ref.track_com, com);
+    EXPECT_LT((ref.p_WB - (c.p - plan.baseOrientation(t) * p_BC)).norm(), 1e-12);
+    EXPECT_LT((ref.p_WC - c.p).norm(), 1e-12);
+    EXPECT_LT((ref.v_WC - c.v).norm(), 1e-12);
+    EXPECT_LT((ref.a_WC - c.a).norm(), 1e-12);
+  }
+}
+
 TEST(Planner, ATrotPlanHasReachableFootholdsAndItsZmpOnTheLines) {
   Planner planner(robot());
   PlannerInput in = standingInput(robot(), gait("trot"));

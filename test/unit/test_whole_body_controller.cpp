@@ -6,9 +6,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
 
 #include "core/model/algorithms.hpp"
+#include "core/model/configuration.hpp"
 #include "core/wbc/whole_body_controller.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/support/random_robot.hpp"
@@ -276,6 +279,53 @@ TEST(WholeBodyController, AFootsFrictionScaleNarrowsItsPyramid) {
   }
 }
 
+// Tracking the CoM: the WBC asks its acceleration of the contact forces (Newton's law, Σλ/m + g);
+// checked against the CoM's acceleration the solution's u̇ gives, by central differences of the
+// model's CoM velocity J_CoM(q) u along (u, u̇), with the base and the legs moving.
+TEST(WholeBodyController, TheCentreOfMassMotionIsWhatTheModelsCoMDoes) {
+  for (const char* name : {"a30", "m9"}) {
+    SCOPED_TRACE(name);
+    Rig s(name);
+    const model::Model& m = s.robot.model;
+    const Eigen::VectorXd q = s.robot.nominalConfiguration();
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu);
+    u.head<6>() << 0.3, -0.1, 0.05, 0.1, -0.2, 0.3;
+    model::Data d(m);
+    model::computeAll(m, d, q, u);
+    WbcReference ref = s.holdStill(q);  // four feet down: the CoM and the base's turn are both reachable
+    ref.track_com = true;
+    ref.p_WC = d.p_WCoM + Eigen::Vector3d(0.004, -0.003, 0.002);
+    ref.v_WC = d.J_CoM * u + Eigen::Vector3d(0.02, 0.01, -0.01);
+    ref.a_WC = Eigen::Vector3d(0.5, -0.3, 0.8);
+    const WbcGains g;
+    const Eigen::Vector3d a_asked = ref.a_WC + g.base_kd.cwiseProduct(ref.v_WC - d.J_CoM * u) +
+                                    g.base_kp.cwiseProduct(ref.p_WC - d.p_WCoM);  // the control frame is W here
+    const WbcOutput& out = s.wbc.update(q, u, ref);
+    ASSERT_EQ(out.status, QpStatus::kOk);
+    // The CoM's and the base origin's velocities (world) a time h along (u, u̇).
+    const auto velocities = [&](double h) {
+      Eigen::VectorXd q_h(m.nq);
+      model::integrate(m, q, u, h, q_h);
+      model::Data dh(m);
+      const Eigen::VectorXd u_h = u + h * out.u_dot;
+      model::computeAll(m, dh, q_h, u_h);
+      return std::pair<Eigen::Vector3d, Eigen::Vector3d>(dh.J_CoM * u_h, u_h.head<3>());  // v_B: world axes
+    };
+    const double h = 1e-6;
+    const auto [vC_plus, vB_plus] = velocities(h);
+    const auto [vC_minus, vB_minus] = velocities(-h);
+    const Eigen::Vector3d a_C = (vC_plus - vC_minus) / (2 * h), a_B = (vB_plus - vB_minus) / (2 * h);
+    EXPECT_LT((a_C - a_asked).norm(), 1e-4 * (1.0 + a_asked.norm()));
+    Eigen::Vector3d F = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& f : out.force) F += f;
+    EXPECT_LT((F / m.total_mass + m.gravity_W - a_C).norm(), 1e-4 * (1.0 + a_C.norm()));
+    // Not the base's acceleration (the base turns about the CoM): tracking the base would fail.
+    EXPECT_GT((a_B - a_C).norm(), 0.01);
+    std::printf("%s: CoM acceleration asked %.3f %.3f %.3f, the model's %.3f %.3f %.3f, the base's %.3f %.3f %.3f m/s²\n",
+                name, a_asked.x(), a_asked.y(), a_asked.z(), a_C.x(), a_C.y(), a_C.z(), a_B.x(), a_B.y(), a_B.z());
+  }
+}
+
 TEST(WholeBodyController, UpdateAllocatesNothing) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   Rig s("a30");
@@ -283,6 +333,7 @@ TEST(WholeBodyController, UpdateAllocatesNothing) {
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(s.robot.model.nu);
   WbcReference four = s.holdStill(q), two = four;
   two.stance[1] = two.stance[2] = false;
+  two.track_com = true;  // and the CoM's task in place of the base's
   s.wbc.update(q, u, four);
   s.wbc.update(q, u, two);
   test::AllocationScope scope;
