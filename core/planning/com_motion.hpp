@@ -65,7 +65,8 @@ struct ComProblem {
   // Path regularizer π: from path_start at `height` above the ground, the path of the command
   // over the horizon τ: v_ref (world, horizontal) turning at yaw_rate, π(t) = path_start +
   // ∫₀ᵗ R(ω s) v_ref ds (arcDisplacement), held at its end after τ, its z `height` above the
-  // ground under it. The planner starts it at the CoM (planner.cpp says why).
+  // ground under it. The planner starts it on the previous plan's path, near the CoM
+  // (Planner::pathStart says why).
   Eigen::Vector2d path_start = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref = Eigen::Vector2d::Zero();
   double yaw_rate = 0.0;

@@ -450,6 +450,24 @@ void Planner::supportStage(const PlannerInput& in, const MotionCommand& c, const
   }
 }
 
+// Where the path regularizer starts: where the previous plan's has got to by now, kept within
+// path_memory of the CoM (PlannerConfig says why); at the CoM when there is no previous plan or
+// it is past its horizon, as when a walk starts again.
+// Not, as the method notes have it, the footprint centre: from the centre of the four feet less
+// their nominal offsets, with the stance centred, the trot tracked 1 m/s at 0.022 m/s RMS instead
+// of 0.013 and the flying trots at 0.10-0.11 instead of 0.065-0.082. The hard ZMP rows keep the
+// CoM over its support either way.
+Eigen::Vector2d Planner::pathStart(const PlannerInput& in, const Plan* previous) const {
+  const Eigen::Vector2d p_com = in.p_com.head<2>();
+  if (previous == nullptr || !previous->valid || config_.path_memory <= 0.0) return p_com;
+  const double t = std::max(0.0, in.time - previous->t0);
+  if (t > previous->duration()) return p_com;
+  const Eigen::Vector2d d =
+      previous->path_start + arcDisplacement(previous->v_ref_world, previous->yaw_rate, t) - p_com;
+  const double n = d.norm();
+  return n <= config_.path_memory ? Eigen::Vector2d(p_com + d) : Eigen::Vector2d(p_com + d * (config_.path_memory / n));
+}
+
 // The CoM motion over those polygons; false if it is no plan (a solver failure, or ZMP rows or
 // z overshoot beyond their limits).
 bool Planner::comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,
@@ -458,15 +476,13 @@ bool Planner::comStage(const PlannerInput& in, const Plan* previous, const Motio
   setSegments(out.schedule, feet, config_.max_segment, cp);
   cp.p0 = in.p_com;
   cp.v0 = in.v_com;
-  // The regularizer starts at the CoM, not (as the method notes have it) at the footprint centre.
-  // From the centre of the four feet less their nominal offsets, with the stance centred, the
-  // trot tracked 1 m/s at 0.022 m/s RMS instead of 0.013 and the flying trots at 0.10-0.11 instead
-  // of 0.065-0.082. The hard ZMP rows keep the CoM over its support either way.
-  cp.path_start = in.p_com.head<2>();
+  cp.path_start = pathStart(in, previous);
+  out.path_start = cp.path_start;
   cp.v_ref = out.v_ref_world;
   cp.yaw_rate = c.yaw_rate;
   cp.height = c.height;
-  cp.ground_height = ground;
+  // `ground` is under the CoM; the problem's plane is written from the path's start.
+  cp.ground_height = ground + out.base_slope.dot(cp.path_start - in.p_com.head<2>());
   cp.ground_gradient = out.base_slope;
   cp.weights = config_.weights;
   cp.zmp_margin = config_.zmp_margin;

@@ -38,6 +38,13 @@ struct PlannerConfig {
   // singular and at its joint limit, so footholds stay short of it.
   double reach_fraction = 0.9;
   double zmp_margin = 0.02;
+  // The path regularizer goes on from where the previous plan's has got to by now, moved to
+  // within path_memory of the CoM (0: it starts at the CoM). Started at the CoM at every re-plan,
+  // it forgets the lead or lag the CoM built since the last one, and only the velocity's excess,
+  // against the acceleration cost, asks the next plan to make it up: trots then settled 3-4 %
+  // below their command with the base-fixed CoM and 7 % above with the model's tracked
+  // (docs/method.md §3). The limit keeps a push from being walked back further than this.
+  double path_memory = 0.03;  // m
   // A CoM plan this far outside its hard ZMP rows (c units), or with the CoM this far above the
   // nominal height (m), is not tracked: the solver has traded the ZMP for vertical acceleration,
   // and the plan in force is better than it.
@@ -102,6 +109,7 @@ struct Plan {
   // step the plane through the feet tilts for a cycle; the contacts do not).
   Eigen::Vector2d base_slope = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_ref_world = Eigen::Vector2d::Zero();  // after the reach cap
+  Eigen::Vector2d path_start = Eigen::Vector2d::Zero();  // of its path regularizer, world
   // Each hip pitch joint above its foot's centre standing where the foot last stood, as measured
   // when the plan was made: what the footholds' reach used.
   std::array<double, kLegs> hip_heights{};
@@ -145,8 +153,8 @@ Eigen::Vector3d nominalComOffset(const model::Robot& robot);
 double maxLegLength(const model::Robot& robot);
 
 // The CoM the plans start from at the state (q, u): the point p_BC fixed to the base, at
-// p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u). Not the model's CoM
-// unless LocomotionOptions::track_model_com: docs/method.md §3 says why.
+// p_WB + R_WB p_BC, moving at v_B + ω × R_WB p_BC (ω_WB in base axes in u): with
+// LocomotionOptions::track_model_com off, in place of the model's CoM (docs/method.md §3).
 void baseFixedCom(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::Vector3d& p_BC,
                   Eigen::Vector3d& p_WC, Eigen::Vector3d& v_WC);
 
@@ -199,6 +207,7 @@ class Planner {
   void swingStage(const PlannerInput& in, const Plan* previous, const Horizon& h, const LegTimes& lt, Plan& out) const;
   void supportStage(const PlannerInput& in, const MotionCommand& c, const LegTimes& lt, const FootholdProblem& fp,
                     Plan& out, std::vector<PhaseFeet>& feet) const;
+  Eigen::Vector2d pathStart(const PlannerInput& in, const Plan* previous) const;
   bool comStage(const PlannerInput& in, const Plan* previous, const MotionCommand& c, double ground,
                 const std::vector<PhaseFeet>& feet, Plan& out);
   void jointTargetStage(const PlannerInput& in, Plan& out);

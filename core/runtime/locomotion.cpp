@@ -77,24 +77,11 @@ int GaitScheduler::libraryIndex() const {
   return -1;
 }
 
-void CommandShaper::reset() {
-  v_filtered_.setZero();
-  v_integral_.setZero();
-  v_ramped_.setZero();
-}
+void CommandShaper::reset() { v_ramped_.setZero(); }
 
-void CommandShaper::update(const Eigen::Vector3d& v_h, const Eigen::Vector3d& asked, bool moving) {
-  v_filtered_ += std::min(1.0, dt_ / opt_.velocity_filter) * (v_h - v_filtered_);
+void CommandShaper::update(const Eigen::Vector3d& asked) {
   const double step = opt_.command_acceleration * dt_;
   v_ramped_ += (asked - v_ramped_).cwiseMax(-step).cwiseMin(step);
-  if (moving && (asked - v_ramped_).isZero(1e-9)) {
-    const Eigen::Vector3d e = v_ramped_ - v_filtered_;
-    for (int i = 0; i < 3; ++i)
-      if (std::abs(e[i]) < opt_.velocity_integral_band) v_integral_[i] += opt_.velocity_integral_gain * dt_ * e[i];
-    v_integral_ = v_integral_.cwiseMax(-opt_.velocity_integral_limit).cwiseMin(opt_.velocity_integral_limit);
-  } else {
-    v_integral_ *= std::max(0.0, 1.0 - dt_ / 0.2);  // fades when the walk stops or changes gait
-  }
 }
 
 LocomotionMode::LocomotionMode(const model::Robot& robot, const LocomotionOptions& options, double dt,
@@ -131,11 +118,8 @@ void LocomotionMode::update(const RobotState& s, const OperatorMotion& op, bool 
   scheduler_.request(go ? scheduler_.operatorGait(op) : &scheduler_.standGait());
 
   // The command: only while a gait that moves is running and the operator asks.
-  Eigen::Vector3d v_h;  // heading frame v_x, v_y and the yaw rate
-  v_h.head<2>() = Eigen::Rotation2Dd(-headingOf(s.q_WB_imu)) * s.estimate->v_WB.head<2>();
-  v_h.z() = (s.q_WB_imu * s.estimate->omega_B).z();
   const bool moving = go && scheduler_.steady();
-  shaper_.update(v_h, moving ? Eigen::Vector3d(op.v_x, op.v_y, op.yaw_rate) : Eigen::Vector3d::Zero(), moving);
+  shaper_.update(moving ? Eigen::Vector3d(op.v_x, op.v_y, op.yaw_rate) : Eigen::Vector3d::Zero());
 
   const planning::Plan* p = planner_->latest();
   wbc::WbcReference& ref = body_.reference();

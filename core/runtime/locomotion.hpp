@@ -1,8 +1,7 @@
 // LOCOMOTION: the walk, made of three parts.
 //   GaitScheduler  the gait clock and gait changes (from a gait that never lifts a foot the new
 //                  one starts at once; otherwise at the running gait's cycle boundary)
-//   CommandShaper  the operator's velocity through an acceleration limit, plus an integral of
-//                  the velocity error while a moving gait runs steadily
+//   CommandShaper  the operator's velocity through an acceleration limit
 //   PlanTracker    (core/planning) the newest plan read at the controller's time: the WBC's
 //                  reference and the swing legs' joint targets
 //   SlipDetector   (core/estimation) loaded feet that slide: the WBC's friction pyramids lowered
@@ -28,27 +27,19 @@ struct LocomotionOptions {
   double replan_period = 0.05;  // s, τ: the state goes to the planner this often
   double load_ramp = 0.04;      // s over which a foot is loaded after touch-down and unloaded before lift-off
   double plan_max_age = 0.3;    // s: an older plan is not tracked (the feet hold where they are)
-  // Each re-plan starts from the measured state; without an integral of the velocity error
-  // (heading frame v_x, v_y and yaw rate) a trot asked for 1 m/s settles at 0.96-0.97 m/s even
-  // with its stance centred (velocity RMS 0.035-0.038 m/s against 0.013-0.017 with it).
-  // The integral runs only once the acceleration ramp is done and, per axis, while the error is
-  // below integral_band (it is there for the steady-state deficit, not for transients).
-  double velocity_integral_gain = 0.6;   // 1/s
-  double velocity_integral_band = 0.35;  // m/s, rad/s
-  double velocity_integral_limit = 0.3;  // m/s, rad/s
-  double command_acceleration = 1.0;     // m/s², rad/s² of the ramp
-  double velocity_filter = 0.3;          // s, time constant of the measured velocity's low-pass
+  // The command goes to the planner as asked, through this ramp: no integral of the velocity
+  // error on it, since the re-plans carry the path on (PlannerConfig::path_memory) and settle on
+  // the command themselves (docs/method.md §4 has the figures with and without one).
+  double command_acceleration = 1.0;  // m/s², rad/s² of the ramp
   // Swing legs: the drivers' PD follows the plan's joint targets (its IK of the swing), so a
   // leg in the air keeps a sane posture whatever the task-space tracking does; gains per N·m of
   // the joint's torque limit.
   double swing_joint_kp = 1.0;   // 1/rad: kp = this × effort
   double swing_joint_kd = 0.05;  // s/rad: kd = this × effort
   // Plan from the model's CoM (p_WCoM, J_CoM u) and have the WBC track the plan's CoM through
-  // the contact forces (wbc::CentreOfMassMotion), instead of the point fixed to the base at the
-  // nominal offset. Off: with it the CoM follows its plans ten times closer and the pushes track
-  // better, but most trots overshoot a new speed (the velocity integral winds up the wrong way)
-  // and the a30's bound fell in 2 of 10 seeds (docs/method.md §3).
-  bool track_model_com = false;
+  // the contact forces (wbc::CentreOfMassMotion); off: the point fixed to the base at the nominal
+  // offset, the base tracked (docs/method.md §3 measures both).
+  bool track_model_com = true;
 };
 
 // What the operator asked for, as the loop last took it.
@@ -83,16 +74,13 @@ class CommandShaper {
  public:
   CommandShaper(const LocomotionOptions& options, double dt) : opt_(options), dt_(dt) {}
   void reset();
-  // v_h: measured heading-frame v_x, v_y and yaw rate; asked: the operator's (zero when not
-  // moving); moving: a moving gait runs steadily (with a zero command too: the integral then
-  // holds the robot on the spot, which a bound on the m9 needs).
-  void update(const Eigen::Vector3d& v_h, const Eigen::Vector3d& asked, bool moving);
-  Eigen::Vector3d reference() const { return v_ramped_ + v_integral_; }
+  // asked: the operator's heading-frame v_x, v_y and yaw rate (zero when not moving).
+  void update(const Eigen::Vector3d& asked);
+  Eigen::Vector3d reference() const { return v_ramped_; }
 
  private:
   LocomotionOptions opt_;
   double dt_;
-  Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero(), v_integral_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_ramped_ = Eigen::Vector3d::Zero();
 };
 

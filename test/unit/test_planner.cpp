@@ -922,6 +922,82 @@ TEST(Planner, ReplansAndTransitionsContinueWithoutJumps) {
   EXPECT_GT(lead_seen, transitionPause(gait("trot"), gait("walking_trot")) - tau - 1e-9);
 }
 
+// The path regularizer goes on along the previous plan's path (here integrated on its arc
+// numerically, independently of arcDisplacement), moved to within path_memory of the CoM; it
+// starts at the CoM with no memory, no previous plan, or one past its horizon.
+TEST(Planner, TheRegularizerGoesOnAlongThePreviousPathWithinItsMemory) {
+  Planner planner(robot());
+  PlannerInput in = standingInput(robot(), gait("trot"));
+  in.v_ref = Eigen::Vector2d(0.4, 0.1);
+  in.yaw_rate = 0.8;
+  in.v_com = Eigen::Vector3d(0.4, 0.1, 0);
+  Plan prev, next;
+  planner.plan(in, nullptr, prev);
+  ASSERT_TRUE(prev.valid);
+  EXPECT_LT((prev.path_start - in.p_com.head<2>()).norm(), 1e-12);
+  const double tau = 0.05, memory = PlannerConfig{}.path_memory;
+  const Eigen::Vector2d on_path =
+      hipOnArc(prev.path_start, Eigen::Vector2d::Zero(), Eigen::Rotation2Dd(prev.yaw0).inverse() * prev.v_ref_world,
+               prev.yaw_rate, tau);
+  const Eigen::Vector2d along(std::cos(prev.yaw0 + 0.3), std::sin(prev.yaw0 + 0.3));
+  for (const double off : {0.4, 0.9, 3.0}) {  // × path_memory, the CoM off the path
+    PlannerInput nin = advanceAlongPlan(prev, in, tau);
+    nin.p_com.head<2>() = on_path + off * memory * along;
+    planner.plan(nin, &prev, next);
+    ASSERT_TRUE(next.valid) << off;
+    const Eigen::Vector2d expected = off <= 1.0 ? on_path : Eigen::Vector2d(nin.p_com.head<2>() - memory * along);
+    EXPECT_LT((next.path_start - expected).norm(), 1e-6) << off;
+  }
+  PlannerInput late = advanceAlongPlan(prev, in, tau);
+  late.p_com.head<2>() = on_path + 0.5 * memory * along;
+  late.time = prev.t0 + prev.duration() + 0.01;
+  planner.plan(late, &prev, next);
+  ASSERT_TRUE(next.valid);
+  EXPECT_LT((next.path_start - late.p_com.head<2>()).norm(), 1e-12) << "past its horizon";
+  PlannerConfig forgetful;
+  forgetful.path_memory = 0.0;
+  Planner planner0(robot(), forgetful);
+  PlannerInput nin = advanceAlongPlan(prev, in, tau);
+  nin.p_com.head<2>() = on_path + 0.5 * memory * along;
+  planner0.plan(nin, &prev, next);
+  ASSERT_TRUE(next.valid);
+  EXPECT_LT((next.path_start - nin.p_com.head<2>()).norm(), 1e-12) << "no memory";
+}
+
+// What the memory is for: a robot that runs 2 mm further than each plan asks in every re-plan
+// interval (as a trot whose CoM the WBC tracks did) still travels at the command on average,
+// where re-plans that forget carry the excess on. Replayed offline, each input where the plan
+// said plus the excess.
+TEST(Planner, ReplansWithMemoryHoldTheCommandedSpeedAgainstAPersistentExcess) {
+  const double tau = 0.05, excess = 0.002, v = 0.5;
+  const int n = 60;
+  auto drift = [&](double memory) {
+    PlannerConfig config;
+    config.path_memory = memory;
+    Planner planner(robot(), config);
+    PlannerInput in = standingInput(robot(), gait("trot"));
+    in.v_ref = Eigen::Vector2d(v, 0.0);
+    in.v_com = Eigen::Vector3d(v, 0, 0);
+    const double x0 = in.p_com.x();
+    Plan prev, next;
+    planner.plan(in, nullptr, prev);
+    EXPECT_TRUE(prev.valid);
+    for (int i = 1; i <= n; ++i) {
+      PlannerInput nin = advanceAlongPlan(prev, in, tau);
+      nin.p_com.x() += excess;
+      planner.plan(nin, &prev, next);
+      EXPECT_TRUE(next.valid) << i;
+      if (!next.valid) return 1.0;
+      std::swap(prev, next);
+      in = nin;
+    }
+    return in.p_com.x() - x0 - v * n * tau;  // ahead of the command
+  };
+  const double forgetting = drift(0.0), remembering = drift(PlannerConfig{}.path_memory);
+  EXPECT_GT(forgetting, 0.5 * n * excess) << "the case the memory is for";
+  EXPECT_LT(std::abs(remembering), PlannerConfig{}.path_memory) << forgetting << " " << remembering;
+}
+
 // A swing's apex is its gait's share of the robot's swing height, by the gait the foot lifts off
 // in: through a change from the trot to the bound, legs still swinging in the trot keep theirs
 // while the others' next swings, in the bound, are lower, and no foot target jumps.
