@@ -462,10 +462,9 @@ Eigen::Vector2d Planner::pathStart(const PlannerInput& in, const Plan* previous)
   if (previous == nullptr || !previous->valid || config_.path_memory <= 0.0) return p_com;
   const double t = std::max(0.0, in.time - previous->t0);
   if (t > previous->duration()) return p_com;
-  const Eigen::Vector2d d =
-      previous->path_start + arcDisplacement(previous->v_ref_world, previous->yaw_rate, t) - p_com;
-  const double n = d.norm();
-  return n <= config_.path_memory ? Eigen::Vector2d(p_com + d) : Eigen::Vector2d(p_com + d * (config_.path_memory / n));
+  Eigen::Vector2d d = previous->path_start + arcDisplacement(previous->v_ref_world, previous->yaw_rate, t) - p_com;
+  if (d.norm() > config_.path_memory) d *= config_.path_memory / d.norm();
+  return p_com + d;
 }
 
 // The CoM motion over those polygons; false if it is no plan (a solver failure, or ZMP rows or

@@ -6,7 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
 #include <random>
 #include <utility>
 
@@ -321,8 +320,6 @@ TEST(WholeBodyController, TheCentreOfMassMotionIsWhatTheModelsCoMDoes) {
     EXPECT_LT((F / m.total_mass + m.gravity_W - a_C).norm(), 1e-4 * (1.0 + a_C.norm()));
     // Not the base's acceleration (the base turns about the CoM): tracking the base would fail.
     EXPECT_GT((a_B - a_C).norm(), 0.01);
-    std::printf("%s: CoM acceleration asked %.3f %.3f %.3f, the model's %.3f %.3f %.3f, the base's %.3f %.3f %.3f m/s²\n",
-                name, a_asked.x(), a_asked.y(), a_asked.z(), a_C.x(), a_C.y(), a_C.z(), a_B.x(), a_B.y(), a_B.z());
   }
 }
 
