@@ -10,10 +10,10 @@
 # hips that would take more friction than the feet have to hold the base level, so they land
 # inward.
 # foothold_phase (optional, default 0.25): the default foothold is the hip this fraction of the
-# stance after touch-down. At 0.5 steady walking centres the stance under the hips, and the m9
-# stepped off 6-12 cm 40 times in 40 (with a floor under the footholds, docs/method.md §5), but
-# it climbs a 6 cm step 0 times in 10, against 4 at 0.25, and the a30 6 and 7.3 cm 16 times in
-# 20, against 20 (docs/method.md §4).
+# stance after touch-down. At 0.5 steady walking centres the stance under the hips and climbs
+# steps of 6-8 cm as well or better (40 of 60 runs against 36), but the m9 steps off 12 and 14 cm
+# 16 times in 20 (against 20) and 15 of the HIL suite's runs track their command more than 10 %
+# worse, 4 better (docs/method.md §4).
 # The bound keeps the hip at touch-down: its pairs, placed by stance_length, fell at 0.5.
 # swing_height (optional, default 1): the swings' apex, of the robot's swing height (its gains').
 # The bound's pair lifts together in 0.2 s: on the a30 at 0.1 m it fell in 2 of 7 runs, at 0.08 in
