@@ -133,7 +133,10 @@ add_dependencies(test_emulator pronk-emulator)
 add_test(NAME emulator.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_emulator>)
 set_tests_properties(emulator.udp PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:23400;PRONK_TEST_LCM=udpm://239.255.76.67:7667?ttl=0")
-add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>)
+# Over vcan the tests of the bus: those of the simulated world alone (a slope, a push, the IMU's
+# noise, a badly set-up robot) run over the userspace bus only, 73 s fewer of the VM's 474.
+add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>
+         --gtest_filter=-Emulator.StartsStandingOnASlope:Emulator.PushChangesMomentumByTheImpulse:Emulator.ImuBiasAndNoiseShowInTheSamples:Emulator.ABadlySetUpRobotReadsAsItsErrorsSay)
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
@@ -278,8 +281,9 @@ set_tests_properties(hil.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 T
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
 # Locomotion scenarios (config/scenarios) by tools/pronk-hil: the CI subset (ci: in each file)
-# natively on the userspace bus, and a short trot over real vcan (natively or in the VM). The
-# full suite is `tools/pronk-hil --all` (label slow here).
+# natively on the userspace bus, and a short trot over real vcan (natively or in the VM; label
+# slow: 5 minutes in the VM, where hil.vcan already closes the loop over vcan). The full suite is
+# `tools/pronk-hil --all` (label slow here).
 add_test(NAME hil.scenarios.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
                                         ${PROJECT_SOURCE_DIR}/tools/pronk-hil --ci --out ${CMAKE_CURRENT_BINARY_DIR}/hil-ci)
 set_tests_properties(hil.scenarios.udp PROPERTIES LABELS hil TIMEOUT 1500 RUN_SERIAL ON
@@ -289,7 +293,7 @@ add_test(NAME hil.scenario.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-
                                         ${CMAKE_CURRENT_SOURCE_DIR}/support/with-vcan
                                         ${PROJECT_SOURCE_DIR}/tools/pronk-hil trot_short --bus vcan0 --wall-limit 1200
                                         --out ${CMAKE_CURRENT_BINARY_DIR}/hil-vcan)
-set_tests_properties(hil.scenario.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
+set_tests_properties(hil.scenario.vcan PROPERTIES LABELS "hil;vcan;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_BUILD_DIR=${PROJECT_BINARY_DIR}")
 add_test(NAME hil.scenarios.all COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
                                         ${PROJECT_SOURCE_DIR}/tools/pronk-hil --all --out ${CMAKE_CURRENT_BINARY_DIR}/hil-all)
