@@ -199,6 +199,10 @@ pronk_process_test(lcm_spy ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
 pronk_process_test(default_clocks)
 # Sim commands from the command line: pronkctl sim, the emulator's validation and answer.
 pronk_process_test(pronkctl_sim)
+# lcm_spy and pronkctl_sim wait on a lockstep pair by the wall clock (1 s to settle, 10 s for
+# pronkctl stand): label wallclock, left out of the sanitizer run, where on a loaded machine 10 s of
+# the wall were 1 s of the robot's.
+set_tests_properties(lcm_spy pronkctl_sim PROPERTIES LABELS "bus;wallclock")
 # A gamepad as the kernel sees one (uinput, in the VM where this kernel has none): pronkctl joy's
 # commands for both layouts.
 add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-with uinput
@@ -208,10 +212,6 @@ add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-wit
 set_tests_properties(gamepad_uinput PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
 # The 3-D view in headless Chromium (log and live) and the MCAP export read back.
 pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
-# lcm_spy and pronkctl_sim wait on a lockstep pair by the wall clock (1 s to settle, 10 s for
-# pronkctl stand): label wallclock, left out of the sanitizer run, where on a loaded machine 10 s of
-# the wall were 1 s of the robot's.
-set_tests_properties(lcm_spy pronkctl_sim PROPERTIES LABELS "bus;wallclock")
 # The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario.
 pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
 # A lockstep scenario run twice gives the same ground truth and plans, bit for bit (label hil: two
