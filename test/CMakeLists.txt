@@ -4,6 +4,15 @@ find_package(eiquadprog CONFIG REQUIRED)  # the weighted-QP comparison in test_w
 find_package(Ceres REQUIRED)  # the reference leg IK in test_planning
 include(GoogleTest)
 
+# The tests' own code at other flags than the code they test: the asan preset compiles test/ at
+# -O1 (a third less compile time per file under the sanitizers) and the libraries and programs at
+# -O2, so the sanitized controller keeps its speed.
+set(PRONK_TEST_COMPILE_OPTIONS "" CACHE STRING "compile options for test/ only, after the build type's")
+if(PRONK_TEST_COMPILE_OPTIONS)
+  separate_arguments(pronk_test_options UNIX_COMMAND "${PRONK_TEST_COMPILE_OPTIONS}")
+  add_compile_options(${pronk_test_options})
+endif()
+
 # Fixtures shared by tests and benchmarks: bundled robots, random trees, random states.
 add_library(pronk_test_support STATIC support/random_robot.cpp support/robot_variants.cpp)
 target_include_directories(pronk_test_support PUBLIC ${PROJECT_SOURCE_DIR})
@@ -210,10 +219,14 @@ add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-wit
                                      ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_gamepad_uinput.py
                                      $<TARGET_FILE_DIR:pronkctl> ${PROJECT_BINARY_DIR})
 set_tests_properties(gamepad_uinput PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
-# The 3-D view in headless Chromium (log and live) and the MCAP export read back.
+# The 3-D view in headless Chromium (log and live) and the MCAP export read back (label python: no
+# compiled code of ours runs, so the sanitizer run leaves it out).
 pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
-# The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario.
+set_tests_properties(pronk_view PROPERTIES LABELS "bus;python")
+# The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario (label
+# hil: a scenario run, as hil_replay).
 pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
+set_tests_properties(hil_plots PROPERTIES LABELS hil)
 # A lockstep scenario run twice gives the same ground truth and plans, bit for bit (label hil: two
 # scenario runs, about 20 s).
 pronk_process_test(hil_replay)
@@ -267,9 +280,10 @@ set_tests_properties(bench_loop.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRO
 
 # HIL: emulator and controller as two processes over CAN in lockstep, one scenario run checked
 # phase by phase; over the userspace bus (netns) and over real vcan (in a netns of its own,
-# natively or in the VM).
+# natively or in the VM). Over vcan with 3 s of standing before the push, not 10 (the world
+# hil_standing_short): in the VM a simulated second takes about half a minute.
 add_executable(test_hil hil/test_standing.cpp)
-target_link_libraries(test_hil PRIVATE pronk::lcm pronk_test_process pronk_test_support GTest::gtest_main)
+target_link_libraries(test_hil PRIVATE pronk::lcm pronk::sim pronk_test_process pronk_test_support GTest::gtest_main)
 pronk_target_warnings(test_hil)
 add_dependencies(test_hil pronk-emulator pronk-controller)
 add_test(NAME hil.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_hil>)
@@ -278,14 +292,14 @@ add_test(NAME hil.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan
                                ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
                                ${CMAKE_CURRENT_SOURCE_DIR}/support/with-vcan $<TARGET_FILE:test_hil>)
 set_tests_properties(hil.vcan PROPERTIES LABELS "hil;vcan" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL ON
-                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
+                     ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0;PRONK_TEST_WORLD=${PROJECT_SOURCE_DIR}/config/worlds/hil_standing_short.yaml")
 
 # Locomotion scenarios (config/scenarios) by tools/pronk-hil: the CI subset (ci: in each file)
 # natively on the userspace bus, and a short trot over real vcan (natively or in the VM; label
 # slow: 5 minutes in the VM, where hil.vcan already closes the loop over vcan). The full suite is
 # `tools/pronk-hil --all` (label slow here).
 add_test(NAME hil.scenarios.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns
-                                        ${PROJECT_SOURCE_DIR}/tools/pronk-hil --ci --out ${CMAKE_CURRENT_BINARY_DIR}/hil-ci)
+                                        ${PROJECT_SOURCE_DIR}/tools/pronk-hil --ci --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/hil-ci)
 set_tests_properties(hil.scenarios.udp PROPERTIES LABELS hil TIMEOUT 1500 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_BUILD_DIR=${PROJECT_BINARY_DIR}")
 add_test(NAME hil.scenario.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan
@@ -333,9 +347,9 @@ pronk_benchmark(bench_planner SOURCES bench/bench_planner.cpp LIBS pronk::planni
 add_test(NAME plot_plan COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_plan.py
                                 $<TARGET_FILE:pronk-plan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(plot_plan PROPERTIES LABELS unit)
-# The HIL metrics of smoothness against closed forms.
+# The HIL metrics of smoothness against closed forms (label python, as pronk_view).
 add_test(NAME hil_metrics COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_hil_metrics.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(hil_metrics PROPERTIES LABELS unit)
+set_tests_properties(hil_metrics PROPERTIES LABELS "unit;python")
 # tools/bench-compare on one build against itself (it runs bench_model briefly: label bench).
 add_test(NAME bench_compare COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench_compare.py
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
@@ -364,6 +378,7 @@ set_tests_properties(bad_input.can_frames PROPERTIES LABELS bus TIMEOUT 120 ENVI
 add_test(NAME bad_input.command_lines COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_command_lines.py
          $<TARGET_FILE_DIR:pronk-controller> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_input.command_lines PROPERTIES LABELS unit TIMEOUT 120)
+# Scenario files: pronk-hil's validation, Python alone (label python, as pronk_view).
 add_test(NAME bad_input.scenario_files COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/test_scenario_files.py
          ${PROJECT_SOURCE_DIR})
-set_tests_properties(bad_input.scenario_files PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(bad_input.scenario_files PROPERTIES LABELS "unit;python" TIMEOUT 300)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Bad scenario files: pronk-hil validates the whole file before it starts anything. Each case,
 an edit of a good scenario that used to give a Python traceback or run anyway, must exit 2 with
-one line naming the file and the key, and no traceback; every bundled scenario must validate.
+one line naming the file and the key, and no traceback; every bundled scenario must validate. Bad
+arguments (--jobs) are refused before anything runs.
 
 usage: test_scenario_files.py <source dir>
 """
@@ -60,16 +61,31 @@ with tempfile.TemporaryDirectory() as d:
         err = r.stderr.strip()
         if r.returncode != 2 or "Traceback" in err or path not in err or fragment not in err or len(err.splitlines()) != 1:
             failures.append(f"{edit!r}: rc {r.returncode}, stderr {err[:300]!r}")
+    file_failures = len(failures)
     path = os.path.join(d, "good.yaml")
     with open(path, "w") as f:
         f.write(GOOD)
     r = subprocess.run([hil, path, "--list"], capture_output=True, text=True, timeout=60)
     if r.returncode != 0:
         failures.append(f"the good scenario: rc {r.returncode}: {r.stderr}")
+    before_args = len(failures)
+    # Bad arguments: refused before any run starts (no report folder made), the option named on
+    # the last line.
+    BAD_ARGS = [["--jobs", "0"], ["--jobs", "two"], ["--jobs", "2", "--clock", "realtime"],
+                ["--jobs", "2", "--lcm-url", "udpm://239.255.76.67:7667?ttl=0"]]
+    never = os.path.join(d, "never")
+    for args in BAD_ARGS:
+        r = subprocess.run([hil, "trot_short", "--out", never, *args], capture_output=True, text=True, timeout=60)
+        err = r.stderr.strip()
+        last = err.splitlines()[-1] if err else ""
+        if r.returncode != 2 or "Traceback" in err or "--jobs" not in last or os.path.exists(never):
+            failures.append(f"arguments {args}: rc {r.returncode}, stderr {err[-300:]!r}")
+    arg_failures = len(failures) - before_args
 r = subprocess.run([hil, "--all", "--list"], capture_output=True, text=True, timeout=60)
 if r.returncode != 0:
     failures.append(f"bundled scenarios: {r.stderr}")
 for f in failures:
     print("FAIL", f)
-print(f"{len(CASES) - len([f for f in failures if not f.startswith('the good') and not f.startswith('bundled')])} of {len(CASES)} bad files refused")
+print(f"{len(CASES) - file_failures} of {len(CASES)} bad files refused; "
+      f"{len(BAD_ARGS) - arg_failures} of {len(BAD_ARGS)} bad arguments refused")
 sys.exit(1 if failures else 0)

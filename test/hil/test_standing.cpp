@@ -1,9 +1,11 @@
 // HIL: pronk-emulator and pronk-controller as two processes over CAN in lockstep (the bus named
-// by PRONK_TEST_BUS: the userspace bus in a network namespace, or vcan), one run of the scenario
-// config/worlds/hil_standing.yaml recorded over LCM, then checked phase by phase: stand up from
-// lying; hold the height within 1 cm for 10 s; survive a 50 N, 0.2 s push; DAMPING within 12 ms
-// of simulated time after a motor driver dies (K = 8 silent periods, so that 5 % frame loss does
-// not trip it). The estimator's error against the ground truth is reported.
+// by PRONK_TEST_BUS: the userspace bus in a network namespace, or vcan), one run of the world
+// PRONK_TEST_WORLD names (default config/worlds/hil_standing.yaml) recorded over LCM, then
+// checked phase by phase: stand up from lying; hold the height within 1 cm from 4 s to the push
+// (10 s in hil_standing); survive the push (50 N, 0.2 s) and settle; DAMPING within 12 ms of
+// simulated time after a motor driver dies (K = 8 silent periods, so that 5 % frame loss does not
+// trip it). The push and the driver's death are read from the world file, so its times are the
+// test's. The estimator's error against the ground truth is reported.
 #include <gtest/gtest.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -19,6 +21,7 @@
 #include "pronk_lcm/controller_state_t.hpp"
 #include "pronk_lcm/ground_truth_t.hpp"
 #include "pronk_lcm/safety_event_t.hpp"
+#include "sim/world_config.hpp"
 #include "test/support/child_process.hpp"
 #include "test/support/random_robot.hpp"
 
@@ -26,7 +29,9 @@ namespace pronk {
 namespace {
 
 constexpr double kNominalHeight = 0.484;  // config/robots/a30.yaml nominal_stance.base_height
-constexpr double kPushAt = 14.0, kKillAt = 17.0, kEnd = 17.3;
+constexpr double kHoldFrom = 4.0;         // s: stood up (2 s) and settled
+// From the world file (SetUpTestSuite): when the push comes, when the driver dies, the run's end.
+double push_at = 0.0, kill_at = 0.0, end_at = 0.0;
 
 struct Truth {
   double t, z, y, vx, vy, vz;
@@ -76,18 +81,27 @@ class Standing : public ::testing::Test {
     const std::string src = test::sourceDir();
     const std::string bus = env("PRONK_TEST_BUS", "udp:239.74.163.2:23600");
     const std::string url = env("PRONK_TEST_LCM", "udpm://239.255.76.67:7681?ttl=0");
+    const std::string world_path = env("PRONK_TEST_WORLD", (src + "/config/worlds/hil_standing.yaml").c_str());
+    const sim::WorldConfig world = sim::loadWorldConfig(world_path);
+    ASSERT_EQ(world.disturbances.size(), 1u) << world_path << ": one push";
+    ASSERT_FALSE(world.faults.silent_joints.empty()) << world_path << ": a driver that dies";
+    push_at = world.disturbances[0].start_s;
+    kill_at = world.faults.silent_after_s;
+    end_at = kill_at + 0.3;
+    ASSERT_GE(push_at, kHoldFrom + 2.0) << world_path << ": two seconds of standing before the push";
+    ASSERT_GE(kill_at, push_at + 2.0) << world_path << ": two seconds to settle after the push";
     lcm::LCM lcm(url);
     ASSERT_TRUE(lcm.good()) << url;
     lcmio::subscribeDecoded<pronk_lcm::ground_truth_t, &Record::onTruth>(lcm, "PRONK_GROUND_TRUTH", rec);
     lcmio::subscribeDecoded<pronk_lcm::controller_state_t, &Record::onState>(lcm, "PRONK_STATE", rec);
     lcmio::subscribeDecoded<pronk_lcm::safety_event_t, &Record::onEvent>(lcm, "PRONK_SAFETY", rec);
     test::ChildProcess emulator({test::helperPath("../tools/pronk-emulator"), src + "/config/robots/a30.yaml",
-                                 "--world", src + "/config/worlds/hil_standing.yaml", "--bus", bus, "--clock",
+                                 "--world", world_path, "--bus", bus, "--clock",
                                  "lockstep", "--lcm", url, "--ground-truth-every", "5", "--idle-timeout", "60"});
     ASSERT_NE(emulator.readLine(60).find("ready"), std::string::npos);
     test::ChildProcess controller({test::helperPath("../tools/pronk-controller"), src + "/config/robots/a30.yaml",
                                    "--bus", bus, "--clock", "lockstep", "--lcm", url, "--decimation", "5", "--stand",
-                                   "--duration", std::to_string(kEnd), "--lockstep-timeout", "30"});
+                                   "--duration", std::to_string(end_at), "--lockstep-timeout", "30"});
     // Record until the controller is done (its summary line) or a generous wall limit.
     std::string line;
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(20);
@@ -98,7 +112,7 @@ class Standing : public ::testing::Test {
       if (line.find("periods") != std::string::npos) break;
       if (line.empty() && controller.pid() < 0) break;
       std::lock_guard<std::mutex> l(rec->m);
-      if (!rec->state.empty() && rec->state.back().t > kEnd + 1.0) break;
+      if (!rec->state.empty() && rec->state.back().t > end_at + 1.0) break;
     }
     summary = new std::string(line);
     for (int i = 0; i < 20; ++i) lcm.handleTimeout(50);  // the last messages in flight
@@ -123,12 +137,12 @@ TEST_F(Standing, StandsUpFromLying) {
   EXPECT_LT(rec->events[1].t, 3.0);
 }
 
-TEST_F(Standing, HoldsTheHeightWithinACentimetreForTenSeconds) {
+TEST_F(Standing, HoldsTheHeightWithinACentimetreUntilThePush) {
   double worst = 0.0, est_sq = 0.0;
   int n = 0;
   std::size_t j = 0;
   for (const Truth& g : rec->truth) {
-    if (g.t < 4.0 || g.t > kPushAt) continue;
+    if (g.t < kHoldFrom || g.t > push_at) continue;
     worst = std::max(worst, std::abs(g.z - kNominalHeight));
     EXPECT_TRUE(g.all_feet) << g.t;
     // The estimator against the truth at the same time (both on the simulated clock).
@@ -141,24 +155,24 @@ TEST_F(Standing, HoldsTheHeightWithinACentimetreForTenSeconds) {
   }
   EXPECT_LT(worst, 0.01);
   ASSERT_GT(n, 100);
-  std::printf("standing 4-14 s: worst height error %.4f m; estimator velocity RMS error %.4f m/s (%d samples)\n", worst,
-              std::sqrt(est_sq / n), n);
+  std::printf("standing %.0f-%.0f s: worst height error %.4f m; estimator velocity RMS error %.4f m/s (%d samples)\n",
+              kHoldFrom, push_at, worst, std::sqrt(est_sq / n), n);
 }
 
 TEST_F(Standing, SurvivesAFiftyNewtonPush) {
   double y0 = 0, y_max = 0, z_err = 0;
   for (const Truth& g : rec->truth) {
-    if (g.t < kPushAt - 0.01) y0 = g.y;
-    if (g.t >= kPushAt && g.t < kKillAt) {
+    if (g.t < push_at - 0.01) y0 = g.y;
+    if (g.t >= push_at && g.t < kill_at) {
       y_max = std::max(y_max, std::abs(g.y - y0));
       z_err = std::max(z_err, std::abs(g.z - kNominalHeight));
     }
   }
-  for (const Event& e : rec->events) EXPECT_FALSE(e.t > kPushAt && e.t < kKillAt) << e.reason;
+  for (const Event& e : rec->events) EXPECT_FALSE(e.t > push_at && e.t < kill_at) << e.reason;
   // Still standing, and back where it was.
   const Truth* settled = nullptr;
   for (const Truth& g : rec->truth)
-    if (g.t < kKillAt - 0.01) settled = &g;
+    if (g.t < kill_at - 0.01) settled = &g;
   ASSERT_NE(settled, nullptr);
   EXPECT_LT(std::abs(settled->y - y0), 0.02);
   EXPECT_LT(z_err, 0.03);
@@ -175,10 +189,10 @@ TEST_F(Standing, GoesToDampingWithinTwelveMillisecondsOfADeadDriver) {
   ASSERT_NE(damping, nullptr) << *summary;
   EXPECT_EQ(damping->reason, "motor lost: no reply");
   EXPECT_EQ(damping->detail, 2) << "LF_KFE";
-  EXPECT_GE(damping->t, kKillAt);
-  EXPECT_LE(damping->t, kKillAt + 0.012);  // K = 8 silent periods, and the tick that sees them
-  std::printf("driver died at %.3f s, DAMPING at %.3f s (%.1f ms)\n", kKillAt, damping->t,
-              (damping->t - kKillAt) * 1e3);
+  EXPECT_GE(damping->t, kill_at);
+  EXPECT_LE(damping->t, kill_at + 0.012);  // K = 8 silent periods, and the tick that sees them
+  std::printf("driver died at %.3f s, DAMPING at %.3f s (%.1f ms)\n", kill_at, damping->t,
+              (damping->t - kill_at) * 1e3);
 }
 
 }  // namespace
