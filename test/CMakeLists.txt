@@ -142,10 +142,11 @@ add_dependencies(test_emulator pronk-emulator)
 add_test(NAME emulator.udp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns $<TARGET_FILE:test_emulator>)
 set_tests_properties(emulator.udp PROPERTIES LABELS bus TIMEOUT 300 ENVIRONMENT
   "${PRONK_TEST_ENV};PRONK_TEST_BUS=udp:239.74.163.2:23400;PRONK_TEST_LCM=udpm://239.255.76.67:7667?ttl=0")
-# Over vcan the tests of the bus: those of the simulated world alone (a slope, a push, the IMU's
-# noise, a badly set-up robot) run over the userspace bus only, 73 s fewer of the VM's 474.
+# Over vcan the tests of the bus: those of the simulated world alone (suite EmulatorWorld: a slope,
+# a push, the IMU's noise, a badly set-up robot) run over the userspace bus only, 73 s fewer of the
+# VM's 474.
 add_test(NAME emulator.vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-on-vcan $<TARGET_FILE:test_emulator>
-         --gtest_filter=-Emulator.StartsStandingOnASlope:Emulator.PushChangesMomentumByTheImpulse:Emulator.ImuBiasAndNoiseShowInTheSamples:Emulator.ABadlySetUpRobotReadsAsItsErrorsSay)
+         --gtest_filter=-EmulatorWorld.*)
 set_tests_properties(emulator.vcan PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "${PRONK_TEST_ENV};PRONK_TEST_BUS=vcan0")
 
@@ -192,26 +193,30 @@ add_test(NAME lcm_jar COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/
                               ${PROJECT_BINARY_DIR})
 set_tests_properties(lcm_jar PROPERTIES LABELS unit)
 
-# A Python test of the processes (pronk-emulator, pronk-controller, pronkctl) in a network
-# namespace of its own: test/tools/test_NAME.py <tools dir> <source dir> <build dir> [args], label bus.
+# pronk_process_test(<name> [ARGS ...] [LABELS ...]): a Python test of the processes
+# (pronk-emulator, pronk-controller, pronkctl) in a network namespace of its own:
+# test/tools/test_NAME.py <tools dir> <source dir> <build dir> [ARGS], labels LABELS (default bus).
 function(pronk_process_test name)
+  cmake_parse_arguments(ARG "" "" "ARGS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS bus)
+  endif()
   add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/in-netns ${PRONK_PYTHON}
            ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_${name}.py $<TARGET_FILE_DIR:pronk-controller>
-           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS bus TIMEOUT 300)
+           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${ARG_ARGS})
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
 endfunction()
 
 # lcm-spy as a person sees it: in Xvfb on a live run, every channel listed and decoded (read back
-# from a screenshot), and a decoded view opened.
-pronk_process_test(lcm_spy ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png)
+# from a screenshot), and a decoded view opened. Label wallclock, as pronkctl_sim.
+pronk_process_test(lcm_spy ARGS ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy.png LABELS bus wallclock)
 # Both processes on their default clocks work together; mismatched clocks are named.
 pronk_process_test(default_clocks)
-# Sim commands from the command line: pronkctl sim, the emulator's validation and answer.
-pronk_process_test(pronkctl_sim)
-# lcm_spy and pronkctl_sim wait on a lockstep pair by the wall clock (1 s to settle, 10 s for
-# pronkctl stand): label wallclock, left out of the sanitizer run, where on a loaded machine 10 s of
-# the wall were 1 s of the robot's.
-set_tests_properties(lcm_spy pronkctl_sim PROPERTIES LABELS "bus;wallclock")
+# Sim commands from the command line: pronkctl sim, the emulator's validation and answer. It and
+# lcm_spy wait on a lockstep pair by the wall clock (1 s to settle, 10 s for pronkctl stand): label
+# wallclock, left out of the sanitizer run, where on a loaded machine 10 s of the wall were 1 s of
+# the robot's.
+pronk_process_test(pronkctl_sim LABELS bus wallclock)
 # A gamepad as the kernel sees one (uinput, in the VM where this kernel has none): pronkctl joy's
 # commands for both layouts.
 add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-with uinput
@@ -221,43 +226,38 @@ add_test(NAME gamepad_uinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/run-wit
 set_tests_properties(gamepad_uinput PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
 # The 3-D view in headless Chromium (log and live) and the MCAP export read back (label python: no
 # compiled code of ours runs, so the sanitizer run leaves it out).
-pronk_process_test(pronk_view ${CMAKE_CURRENT_BINARY_DIR}/pronk-view)
-set_tests_properties(pronk_view PROPERTIES LABELS "bus;python")
+pronk_process_test(pronk_view ARGS ${CMAKE_CURRENT_BINARY_DIR}/pronk-view LABELS bus python)
 # The HIL report (limits, units, segments, ZMP margin) and its plots, on one short scenario (label
 # hil: a scenario run, as hil_replay).
-pronk_process_test(hil_plots ${CMAKE_CURRENT_BINARY_DIR}/hil-plots)
-set_tests_properties(hil_plots PROPERTIES LABELS hil)
+pronk_process_test(hil_plots ARGS ${CMAKE_CURRENT_BINARY_DIR}/hil-plots LABELS hil)
 # A lockstep scenario run twice gives the same ground truth and plans, bit for bit (label hil: two
 # scenario runs, about 20 s).
-pronk_process_test(hil_replay)
-set_tests_properties(hil_replay PROPERTIES LABELS hil)
+pronk_process_test(hil_replay LABELS hil)
 # tools/pronk-sweep: a small sweep on this machine and on a Dask cluster the test starts on
 # loopback; the table, the plots, resuming after a Ctrl-C, a failed point not retried (label hil:
 # nine lockstep runs of a short trot, too slow under the sanitizers).
 # Label slow too, out of the default run until its Ctrl-C case is made deterministic: whether the
 # point under way when the Ctrl-C comes dies by the signal, ends with exit 1, or runs on to the end
 # depends on timing (two CI runs of three on this machine disagreed).
-pronk_process_test(sweep)
-set_tests_properties(sweep PROPERTIES LABELS "hil;slow" TIMEOUT 900)
+pronk_process_test(sweep LABELS hil slow)
+set_tests_properties(sweep PROPERTIES TIMEOUT 900)
 # Operator commands end to end: pronkctl, LCM, the controller's safety and validation. Its commands
 # go by the wall clock into a lockstep controller (pronkctl's `move --for 4`), so it judges a walk
 # only where the controller keeps up with the wall: label wallclock, left out of the sanitizer run
 # (there, beside lcm_spy and pronk_view, 4 s of the wall were 0.8-1.4 s of walking).
-pronk_process_test(operator_commands)
-set_tests_properties(operator_commands PROPERTIES LABELS "bus;wallclock")
+pronk_process_test(operator_commands LABELS bus wallclock)
 # pronk-bringup jog in a real terminal (tmux), keys typed into it, against the real-time emulator
 # (label wallclock: the jog's speed is by the wall clock).
-pronk_process_test(bringup_jog)
-set_tests_properties(bringup_jog PROPERTIES LABELS "bus;wallclock")
+pronk_process_test(bringup_jog LABELS bus wallclock)
 # pronk-bringup calibrate against the real-time emulator on the jig, with every kind of zero
 # error; then the robot set up as badly stands and trots on the offsets it wrote (pronk-hil), and
 # does not on the config as it was.
 # pronk-imu-bridge: a WitMotion-protocol IMU on a pseudo-terminal to Pronk IMU frames on the bus.
 pronk_process_test(imu_bridge)
-pronk_process_test(bringup_calibrate)
-set_tests_properties(bringup_calibrate PROPERTIES LABELS "bus;wallclock" TIMEOUT 900)
+pronk_process_test(bringup_calibrate LABELS bus wallclock)
+set_tests_properties(bringup_calibrate PROPERTIES TIMEOUT 900)
 # pronk-robot init on the a30 and on published URDFs as shipped; two stand-ups on what it wrote.
-pronk_process_test(pronk_robot ${PRONK_EXAMPLE_ROBOT_DATA})
+pronk_process_test(pronk_robot ARGS ${PRONK_EXAMPLE_ROBOT_DATA})
 
 # pronk-controller --rt-check on this machine, as root and as an ordinary user.
 add_test(NAME rt_check COMMAND ${PRONK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rt_check.py

@@ -1,6 +1,8 @@
 // The emulator closed over CAN in lockstep, on the bus kind named by PRONK_TEST_BUS (`udp:...`
 // inside test/support/in-netns, or `vcan0` where vcan exists). PRONK_TEST_LCM names an LCM URL
-// for the ground-truth checks ("" to skip them).
+// for the ground-truth checks ("" to skip them). The suite EmulatorWorld checks the simulated
+// world alone (a slope, a push, the IMU's noise, a badly set-up robot), which the bus under it
+// does not change: it runs over the userspace bus only (test/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -85,7 +87,7 @@ TEST(Emulator, HoldsTheStanceAndAnswersEveryPeriod) {
 
 // On a slope the robot starts tilted with the ground, its feet on it (a level start put the a30's
 // front feet 8 cm into a 15° slope and the contacts threw it over).
-TEST(Emulator, StartsStandingOnASlope) {
+TEST(EmulatorWorld, StartsStandingOnASlope) {
   int offset = 20;  // port ranges no other test uses
   for (const char* name : {"a30", "m9"}) {
     for (const double deg : {15.0, -15.0}) {
@@ -261,7 +263,7 @@ TEST(Emulator, GroundTruthOnLcm) {
 }
 
 // A push of F for Δt changes the robot's momentum by F·Δt (free fall without gravity).
-TEST(Emulator, PushChangesMomentumByTheImpulse) {
+TEST(EmulatorWorld, PushChangesMomentumByTheImpulse) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   EmulatorOptions o = options(8);
   WorldConfig w = flatWorld();
@@ -280,7 +282,7 @@ TEST(Emulator, PushChangesMomentumByTheImpulse) {
 
 // Floating still (no gravity, no contact, no torque) the true rate is zero: the samples are the
 // configured bias plus white noise of the configured deviation.
-TEST(Emulator, ImuBiasAndNoiseShowInTheSamples) {
+TEST(EmulatorWorld, ImuBiasAndNoiseShowInTheSamples) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("m9"));
   EmulatorOptions o = options(9);
   WorldConfig w = flatWorld();
@@ -308,7 +310,7 @@ TEST(Emulator, ImuBiasAndNoiseShowInTheSamples) {
 // A badly set-up robot (config/worlds/badly_set_up.yaml), read through the config's motor map as
 // the controller reads it: every joint's reading against the emulator's truth. Floating without
 // gravity or contact, the drivers commanding only the torques below, so the joints move slowly.
-TEST(Emulator, ABadlySetUpRobotReadsAsItsErrorsSay) {
+TEST(EmulatorWorld, ABadlySetUpRobotReadsAsItsErrorsSay) {
   const model::Robot robot = model::loadRobot(test::robotConfigPath("a30"));
   const model::Model& m = robot.model;
   EmulatorOptions o = options(13);
