@@ -281,7 +281,7 @@ set_tests_properties(bench_loop.smoke PROPERTIES LABELS bench ENVIRONMENT "${PRO
 # HIL: emulator and controller as two processes over CAN in lockstep, one scenario run checked
 # phase by phase; over the userspace bus (netns) and over real vcan (in a netns of its own,
 # natively or in the VM). Over vcan with 3 s of standing before the push, not 10 (the world
-# hil_standing_short): in the VM a simulated second takes about half a minute.
+# hil_standing_short): in the VM a simulated second took 20 to 35 s of wall time in CI runs.
 add_executable(test_hil hil/test_standing.cpp)
 target_link_libraries(test_hil PRIVATE pronk::lcm pronk::sim pronk_test_process pronk_test_support GTest::gtest_main)
 pronk_target_warnings(test_hil)

@@ -34,6 +34,12 @@ def main():
                     "a lockstep pair keeps about one core busy, so up to the number of cores)")
     ap.add_argument("--list", action="store_true")
     a = ap.parse_args()
+    if a.jobs < 1:
+        ap.error("--jobs must be at least 1")
+    if a.jobs > 1 and a.clock != "lockstep":
+        ap.error("--jobs above 1 needs --clock lockstep: runs in real time would share the cores they time")
+    if a.jobs > 1 and a.lcm_url:
+        ap.error("--jobs above 1 needs an LCM URL per run: leave out --lcm-url")
     try:
         paths = []
         if a.all or a.ci or a.list:
@@ -49,12 +55,6 @@ def main():
             for s in scenarios:
                 print(f"{s['name']:28s} {','.join(s['robots']):10s} {s['duration']:5.0f} s  {s.get('description', '').strip()}")
             return 0
-        if a.jobs < 1:
-            ap.error("--jobs must be at least 1")
-        if a.jobs > 1 and a.clock != "lockstep":
-            ap.error("--jobs above 1 needs --clock lockstep: runs in real time would share the cores they time")
-        if a.jobs > 1 and a.lcm_url:
-            ap.error("--jobs above 1 needs an LCM URL per run: leave out --lcm-url")
         os.makedirs(a.out, exist_ok=True)
         runs = [(s, robot) for s in scenarios for robot in s["robots"]
                 if not (a.robot and robot not in a.robot) and not (a.ci and robot not in s["ci"])]

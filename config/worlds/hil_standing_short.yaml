@@ -1,7 +1,7 @@
 description: >
-  The standing HIL scenario shortened for the VM, where a simulated second takes about half a
-  minute (test/hil over vcan): as hil_standing, with 3 s of standing before the push (at 7 s) in
-  place of 10; the left-front knee's driver dies at 10 s.
+  The standing HIL scenario shortened for hil.vcan (test/hil over vcan; in the VM a simulated
+  second took 20 to 35 s of wall time in CI runs): as hil_standing, with 3 s of standing before
+  the push (at 7 s) in place of 10; the left-front knee's driver dies at 10 s.
 physics: {dt: 0.0005}
 contact: {stiffness: 1.0e5, damping: 2000}
 terrain:
